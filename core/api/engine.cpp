@@ -1,0 +1,309 @@
+#include "api/engine.h"
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#include "compiler/compiler.h"
+#include "lang/lexer.h"
+#include "lang/parser.h"
+#include "runtime/errors.h"
+#include "runtime/format.h"
+#include "vm/vm.h"
+
+namespace tg {
+
+namespace fs = std::filesystem;
+
+LibraryInterface makeLibraryInterface(const Registry& r) {
+  LibraryInterface li;
+  for (const NativeFunction& f : r.functions()) {
+    NativeSig s;
+    s.module = f.module;
+    s.receiver = f.receiver;
+    s.name = f.name;
+    s.key = Registry::keyOf(f);
+    s.doc = f.doc;
+    if (!parseSignature(f.signature, s.sig)) {
+      std::cerr << "internal: bad native signature " << s.key << "\n";
+      continue;
+    }
+    li.functions.push_back(std::move(s));
+  }
+  for (size_t i = 0; i < r.constants().size(); ++i) {
+    const NativeConstant& c = r.constants()[i];
+    NativeConstSig s;
+    s.module = c.module;
+    s.name = c.name;
+    if (!parseTypeString(c.type, s.type)) continue;
+    s.index = static_cast<int>(i);
+    if (c.value.isInt()) s.ival = c.value.asInt();
+    if (c.value.isDouble()) s.dval = c.value.asDouble();
+    if (c.value.isBool()) s.ival = c.value.asBool();
+    if (c.value.isKind(ObjKind::String)) s.sval = stringOf(c.value);
+    li.constants.push_back(std::move(s));
+  }
+  for (const Registry::ModuleInfo& m : r.modules()) li.modules.push_back(m.name);
+  return li;
+}
+
+const LibraryInterface& standardLibraryInterface() {
+  static const LibraryInterface li = makeLibraryInterface(Registry::standard());
+  return li;
+}
+
+std::string BuildResult::formatDiagnostics(bool withFile) const {
+  std::string out;
+  for (const Diagnostic& d : diagnostics) {
+    const SourceText* src = nullptr;
+    for (const SourceText& f : files)
+      if (f.path == d.file) src = &f;
+    out += formatDiagnostic(d, src, withFile);
+  }
+  return out;
+}
+
+namespace {
+
+bool readFileDefault(const std::string& path, std::string& text) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  text = ss.str();
+  return true;
+}
+
+bool isFileImport(const ImportDecl& imp) {
+  if (!imp.isString) return false;
+  const std::string& p = imp.path;
+  return p.size() > 3 && p.compare(p.size() - 3, 3, ".tg") == 0;
+}
+
+// Loads a file and, recursively, the .tg files it imports.
+struct Loader {
+  const BuildOptions& opts;
+  std::vector<SourceText>& files;
+  std::vector<std::unique_ptr<FileAst>> asts;
+  std::vector<std::vector<std::pair<std::string, int>>> fileImports;
+  std::vector<int> order;
+  std::map<std::string, int> byPath;
+  std::vector<int> state;  // 0 new, 1 loading, 2 done
+  DiagnosticSink& diags;
+
+  int parse(const std::string& path, std::string text) {
+    int idx = static_cast<int>(files.size());
+    files.push_back(SourceText{path, std::move(text)});
+    std::vector<Token> toks = lex(files[idx].text, idx);
+    asts.push_back(std::make_unique<FileAst>(parseFile(toks, idx, diags)));
+    fileImports.emplace_back();
+    state.push_back(1);
+    return idx;
+  }
+
+  void resolveImports(int idx) {
+    FileAst& ast = *asts[idx];
+    fs::path dir = fs::path(files[idx].path).parent_path();
+    for (ImportDecl& imp : ast.imports) {
+      if (!isFileImport(imp)) continue;
+      fs::path p = dir / imp.path;
+      std::string key = p.lexically_normal().string();
+      auto it = byPath.find(key);
+      int target;
+      if (it != byPath.end()) {
+        target = it->second;
+        if (state[target] == 1) {
+          diags.report("Import error", imp.range.begin, "import cycle: '" + imp.path + "' is already being imported");
+          continue;
+        }
+      } else {
+        std::string text;
+        auto reader = opts.readFile ? opts.readFile : readFileDefault;
+        if (!reader(key, text)) {
+          diags.report("Import error", imp.range.begin, "cannot read imported file '" + imp.path + "' (looked for " + key + ")");
+          continue;
+        }
+        target = parse(key, std::move(text));
+        byPath[key] = target;
+        resolveImports(target);
+      }
+      fileImports[idx].push_back({imp.alias, target});
+    }
+    state[idx] = 2;
+    order.push_back(idx);
+  }
+};
+
+}  // namespace
+
+BuildResult buildSource(const std::string& path, const std::string& source, const BuildOptions& opts) {
+  BuildResult res;
+  DiagnosticSink diags(&res.files);
+  Loader loader{opts, res.files, {}, {}, {}, {}, {}, diags};
+  int main = loader.parse(path, source);
+  loader.byPath[fs::path(path).lexically_normal().string()] = main;
+  loader.resolveImports(main);
+  std::vector<int> order = loader.order;
+  // REPL history: declarations only, sharing the input's namespace
+  for (const SourceText& h : opts.replHistory) {
+    int idx = loader.parse(h.path, h.text);
+    loader.asts[idx]->statements.clear();
+    loader.asts[idx]->tests.clear();
+    loader.state[idx] = 2;
+  }
+  if (diags.hasErrors()) {
+    res.diagnostics = diags.list();
+    return res;
+  }
+  CheckInput in;
+  for (auto& a : loader.asts) in.files.push_back(a.get());
+  in.fileOrder = order;
+  in.fileImports = loader.fileImports;
+  in.library = &standardLibraryInterface();
+  in.previousGlobals = opts.previousGlobals;
+  in.sharedNamespace = opts.replMode;
+  CheckedProgram checked = checkProgram(in, diags);
+  if (diags.hasErrors()) {
+    res.diagnostics = diags.list();
+    return res;
+  }
+  res.globals = checked.globals;
+  CompileOptions co;
+  co.optimize = opts.optimize;
+  res.program = compileProgram(checked, standardLibraryInterface(), res.files, co);
+  return res;
+}
+
+BuildResult buildFile(const std::string& path, const BuildOptions& opts) {
+  std::string text;
+  auto reader = opts.readFile ? opts.readFile : readFileDefault;
+  if (!reader(path, text)) {
+    BuildResult res;
+    Diagnostic d;
+    d.category = "IO error";
+    d.message = "cannot read '" + path + "'";
+    d.file = path;
+    res.diagnostics.push_back(d);
+    return res;
+  }
+  return buildSource(path, text, opts);
+}
+
+int defaultThreadCount() {
+#if defined(TG_HAVE_THREADS) && TG_HAVE_THREADS == 0
+  return 1;
+#else
+  if (const char* t = std::getenv("TG_THREADS")) {
+    int n = std::atoi(t);
+    if (n > 0) return n;
+  }
+  unsigned n = std::thread::hardware_concurrency();
+  return n == 0 ? 1 : static_cast<int>(n);
+#endif
+}
+
+namespace {
+
+std::function<void(std::string_view)> orStdout(const std::function<void(std::string_view)>& f) {
+  if (f) return f;
+  return [](std::string_view s) {
+    std::cout << s;
+    std::cout.flush();
+  };
+}
+std::function<void(std::string_view)> orStderr(const std::function<void(std::string_view)>& f) {
+  if (f) return f;
+  return [](std::string_view s) { std::cerr << s; };
+}
+
+std::unique_ptr<VM> makeVM(const Program& program, const RunOptions& opts,
+                           const std::function<void(std::string_view)>& err, bool& ok) {
+  ok = false;
+  std::shared_ptr<const LinkedProgram> lp;
+  try {
+    lp = linkProgram(program, Registry::standard());
+  } catch (std::exception& e) {
+    err(std::string("error: ") + e.what() + "\n");
+    return nullptr;
+  }
+  VMOptions vo;
+  vo.threads = opts.threads;
+  vo.out = orStdout(opts.out);
+  vo.scriptPath = opts.args.empty() ? "" : opts.args[0];
+  vo.interrupt = opts.interrupt;
+  ok = true;
+  return std::make_unique<VM>(lp, vo);
+}
+
+Value argsCollection(const RunOptions& opts) {
+  auto c = makeCollection();
+  for (const std::string& a : opts.args) c->items.push_back(makeString(a));
+  return c.value();
+}
+
+}  // namespace
+
+int runProgram(const Program& program, const RunOptions& opts) {
+  auto err = orStderr(opts.err);
+  bool ok;
+  std::unique_ptr<VM> vm = makeVM(program, opts, err, ok);
+  if (!ok) return 1;
+  int code = 0;
+  try {
+    vm->call(program.scriptFunction, {});
+    if (program.mainFunction >= 0) {
+      std::vector<Value> args;
+      if (program.mainTakesArgs) args.push_back(argsCollection(opts));
+      Value r = vm->call(program.mainFunction, std::move(args));
+      if (r.isInt()) code = static_cast<int>(r.asInt());
+    }
+  } catch (ThrownError& e) {
+    vm->flushOutput();
+    err(VM::formatError(*e.error, program));
+    return 1;
+  }
+  vm->flushOutput();
+  return code;
+}
+
+int runTests(const Program& program, const RunOptions& opts) {
+  auto err = orStderr(opts.err);
+  auto out = orStdout(opts.out);
+  bool ok;
+  std::unique_ptr<VM> vm = makeVM(program, opts, err, ok);
+  if (!ok) return 1;
+  try {
+    vm->call(program.scriptFunction, {});
+  } catch (ThrownError& e) {
+    vm->flushOutput();
+    err(VM::formatError(*e.error, program));
+    out("0 passed, 1 failed\n");
+    return 1;
+  }
+  int passed = 0, failed = 0;
+  for (const TestProto& t : program.tests) {
+    try {
+      vm->call(t.function, {});
+      vm->flushOutput();
+      out("PASS " + t.name + "\n");
+      ++passed;
+    } catch (ThrownError& e) {
+      vm->flushOutput();
+      std::string msg = VM::formatError(*e.error, program);
+      std::string indented;
+      std::istringstream ss(msg);
+      std::string line;
+      while (std::getline(ss, line)) indented += "  " + line + "\n";
+      out("FAIL " + t.name + "\n" + indented);
+      ++failed;
+    }
+  }
+  out(std::to_string(passed) + " passed, " + std::to_string(failed) + " failed\n");
+  return failed == 0 ? 0 : 1;
+}
+
+}  // namespace tg

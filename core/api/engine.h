@@ -1,0 +1,67 @@
+// The one entry point hosts use (CLI, REPL, wasm bindings, tests): source -> diagnostics
+// or a linked program, and running it. Everything here is plain data and callbacks so the
+// browser worker and the native CLI share it unchanged.
+#pragma once
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "compiler/bytecode.h"
+#include "lang/checker.h"
+#include "lang/source.h"
+#include "runtime/registry.h"
+
+namespace tg {
+
+struct LinkedProgram;
+
+// The library as the front end sees it (from the runtime registry).
+const LibraryInterface& standardLibraryInterface();
+LibraryInterface makeLibraryInterface(const Registry& r);
+
+struct BuildOptions {
+  bool optimize = true;
+  // REPL: share one namespace across all inputs and keep earlier globals.
+  bool replMode = false;
+  const std::vector<GlobalInfo>* previousGlobals = nullptr;
+  // REPL: earlier inputs whose declarations stay visible (their statements do not rerun).
+  std::vector<SourceText> replHistory;
+  // Reads a file for imports; defaults to the filesystem.
+  std::function<bool(const std::string& path, std::string& text)> readFile;
+};
+
+struct BuildResult {
+  std::vector<SourceText> files;        // main file first, then imports
+  std::vector<Diagnostic> diagnostics;  // empty on success
+  Program program;                      // valid when ok()
+  std::vector<GlobalInfo> globals;      // REPL: carried to the next input
+  bool ok() const { return diagnostics.empty(); }
+  // All diagnostics in Figure 53's format (with "file:line:col: " prefixes if withFile).
+  std::string formatDiagnostics(bool withFile) const;
+};
+
+BuildResult buildSource(const std::string& path, const std::string& source, const BuildOptions& opts);
+BuildResult buildFile(const std::string& path, const BuildOptions& opts);
+
+struct RunOptions {
+  std::vector<std::string> args;  // args[0] is the script path
+  int threads = 1;
+  std::function<void(std::string_view)> out;  // stdout; default std::cout
+  std::function<void(std::string_view)> err;  // stderr; default std::cerr
+  std::atomic<bool>* interrupt = nullptr;
+};
+
+// Runs the top-level statements, then main if present. Returns the process exit code:
+// main's int result (0 otherwise), 1 after an uncaught error (reported on err).
+int runProgram(const Program& program, const RunOptions& opts);
+// Test mode: top-level statements, then each test block; prints PASS/FAIL per test and
+// "N passed, N failed". Returns 0 when all pass, 1 otherwise.
+int runTests(const Program& program, const RunOptions& opts);
+
+// The worker count parfor uses by default: TG_THREADS if set, else the core count.
+int defaultThreadCount();
+
+}  // namespace tg

@@ -1,0 +1,166 @@
+#include "api/repl_session.h"
+
+#include <map>
+#include <set>
+
+#include "api/engine.h"
+#include "lang/lexer.h"
+#include "runtime/errors.h"
+#include "vm/vm.h"
+
+namespace tg {
+
+ReplSession::ReplSession(std::function<void(std::string_view)> out, int threads)
+    : out_(std::move(out)), threads_(threads) {}
+ReplSession::~ReplSession() = default;
+
+bool ReplSession::isComplete(std::string_view text) {
+  int depth = 0;
+  bool inString = false;
+  for (size_t i = 0; i < text.size(); ++i) {
+    char c = text[i];
+    if (inString) {
+      if (c == '\\') ++i;
+      else if (c == '"') inString = false;
+      continue;
+    }
+    if (c == '"') inString = true;
+    else if (c == '/' && i + 1 < text.size() && text[i + 1] == '/') {
+      while (i < text.size() && text[i] != '\n') ++i;
+    } else if (c == '/' && i + 1 < text.size() && text[i + 1] == '*') {
+      size_t end = text.find("*/", i + 2);
+      if (end == std::string_view::npos) return false;
+      i = end + 1;
+    } else if (c == '(' || c == '[' || c == '{') {
+      ++depth;
+    } else if (c == ')' || c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return depth <= 0 && !inString;
+}
+
+namespace {
+
+// An input is auto-printed when it is a bare expression: no trailing ';' or '}', and it
+// does not start a statement or declaration.
+bool isBareExpression(const std::string& input) {
+  std::vector<Token> toks = lex(input, 0);
+  if (toks.size() < 2) return false;
+  const Token& last = toks[toks.size() - 2];
+  if (last.kind == Tok::Semicolon || last.kind == Tok::RBrace) return false;
+  switch (toks[0].kind) {
+    case Tok::Print: case Tok::Return: case Tok::If: case Tok::For: case Tok::ParFor:
+    case Tok::While: case Tok::Func: case Tok::Special: case Tok::Import: case Tok::Module:
+    case Tok::ExtendModule: case Tok::Extend: case Tok::Test: case Tok::Try: case Tok::Throw:
+    case Tok::Break: case Tok::Continue: case Tok::Error:
+      return false;
+    default: break;
+  }
+  // `TYPE NAME ...` is a declaration missing its ';'
+  if (toks[0].kind == Tok::Ident && toks.size() > 2 &&
+      (toks[1].kind == Tok::Ident || (toks[0].text == "array" && toks[1].kind == Tok::Lt)))
+    return false;
+  for (const Token& t : toks)
+    if (t.kind == Tok::Assign) return false;
+  return true;
+}
+
+bool declaresSomething(const std::string& input) {
+  std::vector<Token> toks = lex(input, 0);
+  int depth = 0;
+  for (const Token& t : toks) {
+    if (t.kind == Tok::LBrace) ++depth;
+    if (t.kind == Tok::RBrace) --depth;
+    if (depth == 0 && (t.kind == Tok::Func || t.kind == Tok::Special || t.kind == Tok::Import ||
+                       t.kind == Tok::Module || t.kind == Tok::ExtendModule || t.kind == Tok::Extend))
+      return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+bool ReplSession::eval(const std::string& input, const std::function<void(std::string_view)>& err) {
+  std::string src = isBareExpression(input) ? "print(" + input + ");" : input;
+  BuildOptions bo;
+  bo.replMode = true;
+  bo.previousGlobals = &globals_;
+  bo.replHistory = history_;
+  BuildResult r = buildSource("<repl>", src, bo);
+  if (!r.ok()) {
+    // report against what the user typed (the print wrapper only shifts columns)
+    if (src != input) {
+      BuildResult raw = buildSource("<repl>", input, bo);
+      if (!raw.ok()) r = std::move(raw);
+    }
+    err(r.formatDiagnostics(false));
+    return false;
+  }
+  std::shared_ptr<const LinkedProgram> lp;
+  try {
+    lp = linkProgram(r.program, Registry::standard());
+  } catch (std::exception& e) {
+    err(std::string("error: ") + e.what() + "\n");
+    return false;
+  }
+  if (!vm_) {
+    VMOptions vo;
+    vo.threads = threads_;
+    vo.out = out_;
+    vm_ = std::make_unique<VM>(lp, vo);
+  } else {
+    vm_->replaceProgram(lp);
+  }
+  globals_ = r.globals;
+  if (declaresSomething(input)) history_.push_back(SourceText{"<repl:" + std::to_string(++counter_) + ">", input});
+  try {
+    vm_->call(lp->program.scriptFunction, {});
+    vm_->flushOutput();
+  } catch (ThrownError& e) {
+    vm_->flushOutput();
+    err(VM::formatError(*e.error, lp->program));
+    return false;
+  }
+  return true;
+}
+
+std::string describeModules() {
+  const Registry& r = Registry::standard();
+  std::map<std::string, std::vector<const NativeFunction*>> byModule;
+  std::set<std::string> names;
+  for (const auto& m : r.modules()) names.insert(m.name);
+  for (const NativeFunction& f : r.functions())
+    if (f.receiver.empty()) {
+      byModule[f.module].push_back(&f);
+      if (!f.module.empty()) names.insert(f.module);
+    }
+  std::string out;
+  for (const auto& c : r.constants()) names.insert(c.module);
+  for (const std::string& m : names) {
+    out += "module \"" + m + "\"\n";
+    for (const NativeFunction* f : byModule[m]) out += "  " + f->name + f->signature + "  -- " + f->doc + "\n";
+    for (const auto& c : r.constants())
+      if (c.module == m) out += "  " + c.name + " : " + c.type + "  -- " + c.doc + "\n";
+  }
+  out += "global functions\n";
+  for (const NativeFunction* f : byModule[""]) out += "  " + f->name + f->signature + "  -- " + f->doc + "\n";
+  return out;
+}
+
+std::string describeTypes() {
+  const Registry& r = Registry::standard();
+  std::map<std::string, std::vector<const NativeFunction*>> byType;
+  for (const NativeFunction& f : r.functions())
+    if (!f.receiver.empty()) byType[f.receiver].push_back(&f);
+  std::string out = "types: int double bool string none array<dtype,rank|{shape}> collection table error\n"
+                    "       plot ifile ofile lineGrid squareGrid cubeGrid fdmGrid<dim> surfaceMesh\n"
+                    "       volumeMesh pointCloud curveNetwork, and user specials\n";
+  for (const auto& [type, fns] : byType) {
+    out += type + "\n";
+    for (const NativeFunction* f : fns) out += "  ." + f->name + f->signature + "  -- " + f->doc + "\n";
+  }
+  return out;
+}
+
+}  // namespace tg

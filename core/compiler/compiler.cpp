@@ -1,0 +1,1049 @@
+#include "compiler/compiler.h"
+
+#include <cstring>
+#include <functional>
+#include <map>
+#include <unordered_map>
+
+#include "compiler/optimizer.h"
+
+namespace tg {
+namespace {
+
+bool fitsImm(int64_t v) { return v >= INT32_MIN && v <= INT32_MAX; }
+
+// Per-function code buffer with stack-depth accounting and the pc -> source map.
+class Emitter {
+ public:
+  explicit Emitter(FunctionProto& f) : f_(f) {}
+
+  int pc() const { return static_cast<int>(f_.code.size()); }
+
+  void at(const SrcPos& p) { pos_ = p; }
+
+  // Emits `op` with operands; `delta` is the net stack effect.
+  void emit(Op op, std::initializer_list<int32_t> operands, int delta) {
+    markLoc();
+    f_.code.push_back(static_cast<int32_t>(op));
+    for (int32_t x : operands) f_.code.push_back(x);
+    depth_ += delta;
+    if (depth_ > f_.maxStack) f_.maxStack = depth_;
+    if (depth_ < 0) depth_ = 0;  // defensive: never underflow the accounting
+  }
+
+  // Emits a jump-like instruction whose last operand is patched later; returns its slot.
+  int emitJump(Op op, std::initializer_list<int32_t> operands, int delta) {
+    emit(op, operands, delta);
+    f_.code.push_back(-1);
+    return pc() - 1;
+  }
+  void patch(int slot) { f_.code[slot] = pc(); }
+  void patchTo(int slot, int target) { f_.code[slot] = target; }
+
+  int depth() const { return depth_; }
+  void setDepth(int d) {
+    depth_ = d;
+    if (depth_ > f_.maxStack) f_.maxStack = depth_;
+  }
+
+ private:
+  void markLoc() {
+    if (pos_.line == 0) return;
+    if (!f_.locs.empty()) {
+      SourceLoc& last = f_.locs.back();
+      if (last.line == pos_.line && last.col == pos_.col && last.file == pos_.file) return;
+      if (last.pc == pc()) {
+        last.file = pos_.file;
+        last.line = pos_.line;
+        last.col = pos_.col;
+        return;
+      }
+    }
+    f_.locs.push_back(SourceLoc{pc(), pos_.file, pos_.line, pos_.col});
+  }
+
+  FunctionProto& f_;
+  SrcPos pos_;
+  int depth_ = 0;
+};
+
+struct LoopCtx {
+  std::vector<int> breaks;
+  std::vector<int> continues;
+  int tryDepth = 0;
+  bool parforBody = false;  // `continue` returns from the lifted body
+};
+
+class Compiler {
+ public:
+  Compiler(CheckedProgram& c, const LibraryInterface& lib, const std::vector<SourceText>& files,
+           const CompileOptions& o)
+      : c_(c), lib_(lib), files_(files), opts_(o) {}
+
+  Program run() {
+    for (const SourceText& f : files_) p_.files.push_back(SourceFile{f.path, f.text});
+    for (const GlobalInfo& g : c_.globals) p_.globals.push_back(GlobalSlot{g.name, typeToString(g.type)});
+    for (const SpecialInfo& s : c_.specials) {
+      SpecialProto sp;
+      sp.name = s.name;
+      for (const FieldInfo& f : s.fields) {
+        sp.fields.push_back(f.name);
+        sp.fieldTypes.push_back(typeToString(f.type));
+      }
+      p_.specials.push_back(std::move(sp));
+    }
+    p_.functions.resize(c_.functions.size());
+    if (opts_.optimize) foldAll();
+    for (size_t i = 0; i < c_.functions.size(); ++i) compileFunction(static_cast<int>(i));
+    p_.scriptFunction = c_.script;
+    p_.mainFunction = c_.main;
+    p_.mainTakesArgs = c_.mainTakesArgs;
+    for (int t : c_.tests) p_.tests.push_back(TestProto{c_.functions[t].test->name, t});
+    return std::move(p_);
+  }
+
+ private:
+  // ---------- pools ----------
+  int constInt(int64_t v) {
+    Constant k;
+    k.kind = Constant::Kind::Int;
+    k.i = v;
+    return addConst(k);
+  }
+  int constDouble(double v) {
+    Constant k;
+    k.kind = Constant::Kind::Double;
+    k.d = v;
+    return addConst(k);
+  }
+  int constString(const std::string& s) {
+    Constant k;
+    k.kind = Constant::Kind::String;
+    k.s = s;
+    return addConst(k);
+  }
+  int addConst(const Constant& k) {
+    for (size_t i = 0; i < p_.constants.size(); ++i)
+      if (p_.constants[i] == k) return static_cast<int>(i);
+    p_.constants.push_back(k);
+    return static_cast<int>(p_.constants.size() - 1);
+  }
+  int str(const std::string& s) { return intern(p_.strings, stringIndex_, s); }
+  int typeDesc(const Type& t) { return intern(p_.types, typeIndex_, typeToString(t)); }
+  int native(int sigIndex) { return intern(p_.natives, nativeIndex_, lib_.functions[sigIndex].key); }
+  static int intern(std::vector<std::string>& v, std::unordered_map<std::string, int>& idx,
+                    const std::string& s) {
+    auto it = idx.find(s);
+    if (it != idx.end()) return it->second;
+    v.push_back(s);
+    int i = static_cast<int>(v.size() - 1);
+    idx[s] = i;
+    return i;
+  }
+
+  void foldAll() {
+    for (FunctionInfo& f : c_.functions) {
+      if (f.decl) foldBlock(f.decl->body);
+      for (Stmt* s : f.body) {
+        Block tmp;  // fold through a non-owning view
+        foldStmt(*s);
+      }
+    }
+    for (SpecialInfo& s : c_.specials)
+      for (FieldInfo& f : s.fields)
+        if (f.init) foldConstants(*f.init);
+  }
+  void foldStmt(Stmt& s) {
+    for (Expr* e : {s.init.get(), s.target.get(), s.value.get(), s.from.get(), s.to.get(), s.by.get(), s.when.get()})
+      if (e) foldConstants(*e);
+    for (auto& e : s.ctorArgs) foldConstants(*e);
+    for (auto& e : s.args) foldConstants(*e);
+    for (auto& e : s.conds) foldConstants(*e);
+    for (Block& b : s.blocks) foldBlock(b);
+    foldBlock(s.elseBlock);
+    foldBlock(s.body);
+    for (CatchClause& c : s.catches) foldBlock(c.body);
+  }
+
+  // ---------- functions ----------
+  void compileFunction(int idx) {
+    FunctionInfo& fi = c_.functions[idx];
+    FunctionProto& fp = p_.functions[idx];
+    fp.name = fi.name;
+    fp.cached = fi.cached;
+    fp.returnsValue = !fi.ret.is(TypeKind::None) && !fi.ret.is(TypeKind::Invalid);
+    fp.file = fi.file;
+    fp.line = fi.line;
+    for (const Type& t : fi.params) fp.paramTypes.push_back(typeToString(t));
+    Emitter em(fp);
+    em_ = &em;
+    fn_ = &fi;
+    tryDepth_ = 0;
+    loops_.clear();
+    switch (fi.kind) {
+      case FunctionInfo::Kind::User: {
+        fp.numParams = static_cast<int>(fi.params.size());
+        if (fi.decl) em.at(fi.decl->range.begin);
+        bool ended = compileBlock(fi.decl->body);
+        if (!ended) {
+          if (fp.returnsValue) {
+            if (fi.decl) em.at(fi.decl->range.end);
+            em.emit(Op::MISSING_RETURN, {}, 0);
+          } else {
+            em.emit(Op::RETURN_NONE, {}, 0);
+          }
+        }
+        break;
+      }
+      case FunctionInfo::Kind::Script: {
+        fp.numParams = 0;
+        for (auto& [module, alias] : c_.imports) em.emit(Op::IMPORT_MODULE, {str(module), str(alias)}, 0);
+        compileStmtList(fi.body);
+        em.emit(Op::RETURN_NONE, {}, 0);
+        break;
+      }
+      case FunctionInfo::Kind::Test: {
+        fp.numParams = 0;
+        compileStmtList(fi.body);
+        em.emit(Op::RETURN_NONE, {}, 0);
+        break;
+      }
+      case FunctionInfo::Kind::ParforBody: {
+        fp.numParams = 1 + fi.captureCount;
+        LoopCtx lc;
+        lc.parforBody = true;
+        loops_.push_back(std::move(lc));
+        if (parforWhen_.count(idx)) {
+          Expr* w = parforWhen_[idx];
+          int skip = condJumpFalse(*w);
+          compileStmtList(fi.body);
+          em.patch(skip);
+        } else {
+          compileStmtList(fi.body);
+        }
+        for (int c : loops_.back().continues) em.patch(c);
+        loops_.pop_back();
+        em.emit(Op::RETURN_NONE, {}, 0);
+        break;
+      }
+      case FunctionInfo::Kind::Constructor: compileConstructor(fi, fp); break;
+    }
+    fp.numLocals = std::max(fi.numLocals, fp.numParams);
+    fp.localNames = fi.localNames;
+    fp.localNames.resize(fp.numLocals);
+    fp.maxStack += 2;
+    em_ = nullptr;
+  }
+
+  void compileConstructor(FunctionInfo& fi, FunctionProto& fp) {
+    Emitter& em = *em_;
+    const SpecialInfo& sp = c_.specials[fi.special];
+    fp.numParams = static_cast<int>(fi.params.size());
+    em.emit(Op::NEW_SPECIAL, {fi.special}, 1);
+    em.emit(Op::STORE_LOCAL, {fi.selfSlot}, -1);
+    for (size_t i = 0; i < sp.fields.size(); ++i) {
+      const FieldInfo& f = sp.fields[i];
+      if (!f.init) continue;
+      em.at(f.init->range.begin);
+      em.emit(Op::LOAD_LOCAL, {fi.selfSlot}, 1);
+      expr(*f.init);
+      em.emit(Op::FIELD_SET, {static_cast<int32_t>(i)}, -2);
+    }
+    if (fi.initFunction >= 0) {
+      em.emit(Op::LOAD_LOCAL, {fi.selfSlot}, 1);
+      for (int i = 0; i < fp.numParams; ++i) em.emit(Op::LOAD_LOCAL, {i}, 1);
+      em.emit(Op::CALL, {fi.initFunction, fp.numParams + 1}, -fp.numParams);
+      em.emit(Op::POP, {}, -1);
+    }
+    em.emit(Op::LOAD_LOCAL, {fi.selfSlot}, 1);
+    em.emit(Op::RETURN, {}, -1);
+  }
+
+  // ---------- statements ----------
+  static bool endsFlow(const Stmt& s) {
+    return s.kind == StmtKind::Return || s.kind == StmtKind::Break || s.kind == StmtKind::Continue ||
+           s.kind == StmtKind::Throw;
+  }
+
+  // Returns true when control cannot fall off the end (for the missing-return check).
+  bool compileBlock(const Block& b) {
+    for (const StmtPtr& s : b) {
+      stmt(*s);
+      if (endsFlow(*s) && opts_.optimize) return true;  // the rest is unreachable
+      if (endsFlow(*s) && s->kind == StmtKind::Return) return true;
+    }
+    return !b.empty() && b.back()->kind == StmtKind::Return;
+  }
+  void compileStmtList(const std::vector<Stmt*>& b) {
+    for (Stmt* s : b) {
+      stmt(*s);
+      if (endsFlow(*s) && opts_.optimize) return;
+    }
+  }
+
+  void stmt(const Stmt& s) {
+    Emitter& em = *em_;
+    em.at(s.range.begin);
+    int depthBefore = em.depth();
+    switch (s.kind) {
+      case StmtKind::VarDecl: varDecl(s); break;
+      case StmtKind::Assign: assign(s); break;
+      case StmtKind::ExprStmt:
+        expr(*s.value);
+        em.emit(Op::POP, {}, -1);
+        break;
+      case StmtKind::Print:
+        for (const ExprPtr& a : s.args) expr(*a);
+        em.at(s.range.begin);
+        em.emit(Op::PRINT, {static_cast<int32_t>(s.args.size())}, -static_cast<int>(s.args.size()));
+        break;
+      case StmtKind::Return:
+        if (fn_->decl && fn_->decl->isInit) {
+          em.emit(Op::RETURN_NONE, {}, 0);
+        } else if (s.value && !s.value->type.is(TypeKind::None)) {
+          expr(*s.value);
+          em.emit(Op::RETURN, {}, -1);
+        } else {
+          if (s.value) {
+            expr(*s.value);
+            em.emit(Op::POP, {}, -1);
+          }
+          em.emit(Op::RETURN_NONE, {}, 0);
+        }
+        break;
+      case StmtKind::If: ifStmt(s); break;
+      case StmtKind::While: whileStmt(s); break;
+      case StmtKind::ForRange:
+        if (s.parallel) parFor(s);
+        else forRange(s);
+        break;
+      case StmtKind::ForIter: case StmtKind::ForEnumerate: forIter(s); break;
+      case StmtKind::ForZip: forZip(s); break;
+      case StmtKind::ForGrid: forGrid(s); break;
+      case StmtKind::Break: case StmtKind::Continue: jumpOut(s.kind == StmtKind::Break); break;
+      case StmtKind::Throw:
+        if (s.rethrow) {
+          expr(*s.value);
+          em.emit(Op::RETHROW, {}, -1);
+        } else {
+          if (!s.value) {
+            em.emit(Op::PUSH_CONST, {constString("")}, 1);
+          } else if (s.value->type.is(TypeKind::String)) {
+            expr(*s.value);
+          } else {
+            em.emit(Op::PUSH_CONST, {constString("")}, 1);
+            expr(*s.value);
+            em.emit(Op::CONCAT, {}, -1);
+          }
+          em.at(s.range.begin);
+          em.emit(Op::THROW, {str(s.name)}, -1);
+        }
+        break;
+      case StmtKind::Try: tryStmt(s); break;
+      case StmtKind::Block: compileBlock(s.body); break;
+    }
+    em.setDepth(depthBefore);
+  }
+
+  void storeVar(bool global, int slot) {
+    em_->emit(global ? Op::STORE_GLOBAL : Op::STORE_LOCAL, {slot}, -1);
+  }
+
+  void varDecl(const Stmt& s) {
+    Emitter& em = *em_;
+    if (s.init) {
+      expr(*s.init);
+    } else if (s.calleeRes == Res::Constructor) {
+      for (const ExprPtr& a : s.ctorArgs) expr(*a);
+      int n = static_cast<int>(s.ctorArgs.size());
+      em.emit(Op::CALL, {s.calleeIndex, n}, 1 - n);
+    } else if (s.calleeRes == Res::NativeCtor) {
+      for (const ExprPtr& a : s.ctorArgs) expr(*a);
+      int n = static_cast<int>(s.ctorArgs.size());
+      em.emit(Op::CALL_NATIVE, {native(s.calleeIndex), n}, 1 - n);
+    } else {
+      em.emit(Op::PUSH_DEFAULT, {typeDesc(s.varType)}, 1);
+    }
+    storeVar(s.isGlobal, s.slot);
+  }
+
+  bool isLocalRef(const Expr& e, int slot) const {
+    return e.kind == ExprKind::Name && e.res == Res::Local && e.slot == slot && e.conv == Conv::None;
+  }
+
+  void assign(const Stmt& s) {
+    Emitter& em = *em_;
+    const Expr& t = *s.target;
+    const Expr& v = *s.value;
+    if (t.kind == ExprKind::Name || t.kind == ExprKind::ModuleName) {
+      bool global = t.res == Res::Global;
+      // x = x + k  /  x = x + expr on int or double locals
+      if (!global && v.kind == ExprKind::Binary && v.op == Tok::Plus && v.conv == Conv::None &&
+          isLocalRef(*v.args[0], t.slot)) {
+        const Expr& rhs = *v.args[1];
+        if (t.type.is(TypeKind::Int) && v.type.is(TypeKind::Int)) {
+          if (rhs.kind == ExprKind::IntLit && fitsImm(rhs.ival)) {
+            em.emit(Op::INC_LOCAL_I, {t.slot, static_cast<int32_t>(rhs.ival)}, 0);
+          } else {
+            expr(rhs);
+            em.emit(Op::ADD_TO_LOCAL_I, {t.slot}, -1);
+          }
+          return;
+        }
+        if (t.type.is(TypeKind::Double) && v.type.is(TypeKind::Double)) {
+          expr(rhs);
+          em.emit(Op::ADD_TO_LOCAL_D, {t.slot}, -1);
+          return;
+        }
+      }
+      if (!global && v.kind == ExprKind::Binary && v.op == Tok::Minus && v.conv == Conv::None &&
+          isLocalRef(*v.args[0], t.slot) && t.type.is(TypeKind::Int) && v.type.is(TypeKind::Int) &&
+          v.args[1]->kind == ExprKind::IntLit && fitsImm(-v.args[1]->ival)) {
+        em.emit(Op::INC_LOCAL_I, {t.slot, static_cast<int32_t>(-v.args[1]->ival)}, 0);
+        return;
+      }
+      expr(v);
+      storeVar(global, t.slot);
+      return;
+    }
+    if (t.kind == ExprKind::Index) {
+      expr(*t.object);
+      for (const ExprPtr& i : t.args) expr(*i);
+      expr(v);
+      int n = static_cast<int>(t.args.size());
+      em.at(t.range.begin);
+      const Type& ot = t.object->type;
+      Op op = Op::INDEX_SET;
+      if (ot.is(TypeKind::Array)) {
+        if (ot.elem == ElemType::Double) op = Op::ASTORE_D;
+        else if (ot.elem == ElemType::Int) op = Op::ASTORE_I;
+        else if (ot.elem == ElemType::Bool) op = Op::ASTORE_B;
+      }
+      em.emit(op, {n}, -(n + 2));
+      return;
+    }
+    if (t.kind == ExprKind::Field) {
+      expr(*t.object);
+      expr(v);
+      em.at(t.range.begin);
+      if (t.res == Res::SpecialField) em.emit(Op::FIELD_SET, {t.slot}, -2);
+      else em.emit(Op::FIELD_SET_DYN, {str(t.name)}, -2);
+    }
+  }
+
+  static bool isConstBool(const Expr& e, bool& v) {
+    if (e.kind == ExprKind::BoolLit && e.conv == Conv::None) {
+      v = e.bval;
+      return true;
+    }
+    return false;
+  }
+
+  void ifStmt(const Stmt& s) {
+    Emitter& em = *em_;
+    std::vector<int> ends;
+    for (size_t i = 0; i < s.conds.size(); ++i) {
+      bool cv;
+      if (opts_.optimize && isConstBool(*s.conds[i], cv)) {
+        if (!cv) continue;  // dead branch
+        compileBlock(s.blocks[i]);
+        for (int e : ends) em.patch(e);
+        return;  // later branches are dead
+      }
+      int next = condJumpFalse(*s.conds[i]);
+      bool ended = compileBlock(s.blocks[i]);
+      if (i + 1 < s.conds.size() || s.hasElse) {
+        if (!ended) ends.push_back(em.emitJump(Op::JUMP, {}, 0));
+      }
+      em.patch(next);
+    }
+    if (s.hasElse) compileBlock(s.elseBlock);
+    for (int e : ends) em.patch(e);
+  }
+
+  void whileStmt(const Stmt& s) {
+    Emitter& em = *em_;
+    bool cv;
+    if (opts_.optimize && isConstBool(*s.value, cv) && !cv) return;
+    int top = em.pc();
+    int exit = -1;
+    if (!(isConstBool(*s.value, cv) && cv)) exit = condJumpFalse(*s.value);
+    beginLoop();
+    compileBlock(s.body);
+    LoopCtx lc = endLoopCtx();
+    for (int c : lc.continues) em.patchTo(c, top);
+    em.at(s.range.begin);
+    em.emit(Op::JUMP, {top}, 0);
+    if (exit >= 0) em.patch(exit);
+    for (int b : lc.breaks) em.patch(b);
+  }
+
+  void beginLoop() {
+    LoopCtx lc;
+    lc.tryDepth = tryDepth_;
+    loops_.push_back(std::move(lc));
+  }
+  LoopCtx endLoopCtx() {
+    LoopCtx lc = std::move(loops_.back());
+    loops_.pop_back();
+    return lc;
+  }
+
+  void jumpOut(bool isBreak) {
+    Emitter& em = *em_;
+    if (loops_.empty()) return;
+    LoopCtx& lc = loops_.back();
+    for (int i = lc.tryDepth; i < tryDepth_; ++i) em.emit(Op::END_TRY, {}, 0);
+    if (lc.parforBody && !isBreak) {
+      lc.continues.push_back(em.emitJump(Op::JUMP, {}, 0));
+      return;
+    }
+    if (isBreak) lc.breaks.push_back(em.emitJump(Op::JUMP, {}, 0));
+    else lc.continues.push_back(em.emitJump(Op::JUMP, {}, 0));
+  }
+
+  // Counted loop over slots base (var), base+1 (limit), base+2 (step).
+  void countedLoop(int base, bool dbl, bool inclusive, const Expr* when, const std::function<void()>& body) {
+    Emitter& em = *em_;
+    Op prep, loop;
+    if (dbl) {
+      prep = inclusive ? Op::FOR_PREP_INCL_D : Op::FOR_PREP_D;
+      loop = inclusive ? Op::FOR_LOOP_INCL_D : Op::FOR_LOOP_D;
+    } else {
+      prep = inclusive ? Op::FOR_PREP_INCL : Op::FOR_PREP;
+      loop = inclusive ? Op::FOR_LOOP_INCL : Op::FOR_LOOP;
+    }
+    int exit = em.emitJump(prep, {base}, 0);
+    int bodyStart = em.pc();
+    beginLoop();
+    int skip = -1;
+    if (when) skip = condJumpFalse(*when);
+    body();
+    LoopCtx lc = endLoopCtx();
+    if (skip >= 0) em.patch(skip);
+    for (int c : lc.continues) em.patch(c);
+    em.emit(loop, {base, bodyStart}, 0);
+    em.patch(exit);
+    for (int b : lc.breaks) em.patch(b);
+  }
+
+  void forRange(const Stmt& s) {
+    Emitter& em = *em_;
+    bool dbl = s.varType.is(TypeKind::Double);
+    int base = s.tempBase;
+    expr(*s.from);
+    em.emit(Op::STORE_LOCAL, {base}, -1);
+    expr(*s.to);
+    em.emit(Op::STORE_LOCAL, {base + 1}, -1);
+    if (s.by) {
+      expr(*s.by);
+    } else if (dbl) {
+      em.emit(Op::PUSH_CONST, {constDouble(1.0)}, 1);
+    } else {
+      em.emit(Op::PUSH_INT, {1}, 1);
+    }
+    em.emit(Op::STORE_LOCAL, {base + 2}, -1);
+    em.at(s.range.begin);
+    countedLoop(base, dbl, s.inclusive, s.when.get(), [&] { compileBlock(s.body); });
+  }
+
+  // for x : e / for (i, x) : enumerate(e): slots base (view), base+1 (index)
+  void forIter(const Stmt& s) {
+    Emitter& em = *em_;
+    int view = s.tempBase, index = s.tempBase + 1;
+    expr(*s.value);
+    em.emit(Op::ITER_PREP, {}, 0);
+    em.emit(Op::STORE_LOCAL, {view}, -1);
+    em.emit(Op::PUSH_INT, {0}, 1);
+    em.emit(Op::STORE_LOCAL, {index}, -1);
+    int top = em.pc();
+    em.emit(Op::LOAD_LOCAL, {index}, 1);
+    em.emit(Op::ITER_LEN, {view}, 1);
+    em.emit(Op::LT_I, {}, -1);
+    int exit = em.emitJump(Op::JUMP_IF_FALSE, {}, -1);
+    int valueSlot = s.kind == StmtKind::ForEnumerate ? s.varSlots[1] : s.varSlots[0];
+    if (s.kind == StmtKind::ForEnumerate) {
+      em.emit(Op::LOAD_LOCAL, {index}, 1);
+      em.emit(Op::STORE_LOCAL, {s.varSlots[0]}, -1);
+    }
+    em.emit(Op::ITER_GET, {view, index}, 1);
+    iterElemCheck(s.varType);
+    em.emit(Op::STORE_LOCAL, {valueSlot}, -1);
+    beginLoop();
+    int skip = -1;
+    if (s.when) skip = condJumpFalse(*s.when);
+    compileBlock(s.body);
+    LoopCtx lc = endLoopCtx();
+    if (skip >= 0) em.patch(skip);
+    for (int c : lc.continues) em.patch(c);
+    em.emit(Op::INC_LOCAL_I, {index, 1}, 0);
+    em.emit(Op::JUMP, {top}, 0);
+    em.patch(exit);
+    for (int b : lc.breaks) em.patch(b);
+  }
+
+  // Items of statically typed iterables (arrays of known dtype) come out typed already;
+  // nothing to check. Kept as a hook for typed views.
+  void iterElemCheck(const Type&) {}
+
+  // for (a, b) : zip(x, y): base (index), base+1 (unused), base+2.. (views)
+  void forZip(const Stmt& s) {
+    Emitter& em = *em_;
+    int index = s.tempBase;
+    int n = static_cast<int>(s.args.size());
+    for (int i = 0; i < n; ++i) {
+      expr(*s.args[i]);
+      em.emit(Op::ITER_PREP, {}, 0);
+      em.emit(Op::STORE_LOCAL, {s.tempBase + 2 + i}, -1);
+    }
+    em.emit(Op::PUSH_INT, {0}, 1);
+    em.emit(Op::STORE_LOCAL, {index}, -1);
+    int top = em.pc();
+    std::vector<int> exits;
+    for (int i = 0; i < n; ++i) {
+      em.emit(Op::LOAD_LOCAL, {index}, 1);
+      em.emit(Op::ITER_LEN, {s.tempBase + 2 + i}, 1);
+      em.emit(Op::LT_I, {}, -1);
+      exits.push_back(em.emitJump(Op::JUMP_IF_FALSE, {}, -1));
+    }
+    for (int i = 0; i < n && i < static_cast<int>(s.varSlots.size()); ++i) {
+      em.emit(Op::ITER_GET, {s.tempBase + 2 + i, index}, 1);
+      em.emit(Op::STORE_LOCAL, {s.varSlots[i]}, -1);
+    }
+    beginLoop();
+    int skip = -1;
+    if (s.when) skip = condJumpFalse(*s.when);
+    compileBlock(s.body);
+    LoopCtx lc = endLoopCtx();
+    if (skip >= 0) em.patch(skip);
+    for (int c : lc.continues) em.patch(c);
+    em.emit(Op::INC_LOCAL_I, {index, 1}, 0);
+    em.emit(Op::JUMP, {top}, 0);
+    for (int e : exits) em.patch(e);
+    for (int b : lc.breaks) em.patch(b);
+  }
+
+  // for (i, j) : grid(n, m): nested counted loops; break leaves the whole grid.
+  void forGrid(const Stmt& s) {
+    Emitter& em = *em_;
+    int n = static_cast<int>(s.args.size());
+    for (int d = 0; d < n; ++d) {
+      int base = s.tempBase + 3 * d;
+      expr(*s.args[d]);
+      em.emit(Op::STORE_LOCAL, {base + 1}, -1);
+      em.emit(Op::PUSH_INT, {1}, 1);
+      em.emit(Op::STORE_LOCAL, {base + 2}, -1);
+    }
+    beginLoop();  // the grid's break target
+    std::vector<int> exits;
+    std::vector<int> starts;
+    for (int d = 0; d < n; ++d) {
+      int base = s.tempBase + 3 * d;
+      em.emit(Op::PUSH_INT, {0}, 1);
+      em.emit(Op::STORE_LOCAL, {base}, -1);
+      exits.push_back(em.emitJump(Op::FOR_PREP, {base}, 0));
+      starts.push_back(em.pc());
+    }
+    int skip = -1;
+    if (s.when) skip = condJumpFalse(*s.when);
+    compileBlock(s.body);
+    LoopCtx lc = endLoopCtx();
+    if (skip >= 0) em.patch(skip);
+    for (int c : lc.continues) em.patch(c);
+    for (int d = n - 1; d >= 0; --d) {
+      int base = s.tempBase + 3 * d;
+      em.emit(Op::FOR_LOOP, {base, starts[d]}, 0);
+      em.patch(exits[d]);
+    }
+    for (int b : lc.breaks) em.patch(b);
+  }
+
+  void parFor(const Stmt& s) {
+    Emitter& em = *em_;
+    expr(*s.from);
+    expr(*s.to);
+    if (s.by) expr(*s.by);
+    else em.emit(Op::PUSH_INT, {1}, 1);
+    for (int slot : s.captureSlots) em.emit(Op::LOAD_LOCAL, {slot}, 1);
+    if (s.when) parforWhen_[s.parforFunction] = s.when.get();
+    int n = static_cast<int>(s.captureSlots.size());
+    em.at(s.range.begin);
+    em.emit(Op::PARFOR, {s.parforFunction, n}, -(3 + n));
+    // the body function is compiled later from its own FunctionInfo; make sure its
+    // `when` filter is known before that
+    if (s.parforFunction < currentFunctionIndex()) {
+      // already compiled (cannot happen: bodies are created after their parents)
+    }
+  }
+  int currentFunctionIndex() const { return static_cast<int>(fn_ - c_.functions.data()); }
+
+  void tryStmt(const Stmt& s) {
+    Emitter& em = *em_;
+    int depth = em.depth();
+    int handler = em.emitJump(Op::TRY, {}, 0);
+    ++tryDepth_;
+    compileBlock(s.body);
+    --tryDepth_;
+    em.emit(Op::END_TRY, {}, 0);
+    std::vector<int> ends;
+    ends.push_back(em.emitJump(Op::JUMP, {}, 0));
+    em.patch(handler);
+    em.setDepth(depth + 1);  // the VM pushes the caught error
+    for (const CatchClause& c : s.catches) {
+      em.at(c.range.begin);
+      int next = -1;
+      if (!c.category.empty()) {
+        em.emit(Op::ERROR_MATCH, {str(c.category)}, 1);
+        next = em.emitJump(Op::JUMP_IF_FALSE, {}, -1);
+      }
+      em.emit(Op::STORE_LOCAL, {c.bindSlot}, -1);
+      compileBlock(c.body);
+      ends.push_back(em.emitJump(Op::JUMP, {}, 0));
+      em.setDepth(depth + 1);
+      if (next >= 0) em.patch(next);
+      if (c.category.empty()) break;  // a catch-all ends the chain
+    }
+    bool hasCatchAll = false;
+    for (const CatchClause& c : s.catches) hasCatchAll |= c.category.empty();
+    if (!hasCatchAll) em.emit(Op::RETHROW, {}, -1);
+    for (int e : ends) em.patch(e);
+    em.setDepth(depth);
+  }
+
+  // ---------- conditions ----------
+  static bool intLocal(const Expr& e) {
+    return e.kind == ExprKind::Name && e.res == Res::Local && e.type.is(TypeKind::Int) && e.conv == Conv::None;
+  }
+  static bool smallIntLit(const Expr& e) {
+    return e.kind == ExprKind::IntLit && e.conv == Conv::None && fitsImm(e.ival);
+  }
+
+  // Emits a jump taken when `c` is false; returns the patch slot.
+  int condJumpFalse(const Expr& c) {
+    Emitter& em = *em_;
+    em.at(c.range.begin);
+    if (c.kind == ExprKind::Binary && c.conv == Conv::None && c.type.is(TypeKind::Bool)) {
+      const Expr& l = *c.args[0];
+      const Expr& r = *c.args[1];
+      if (intLocal(l) && smallIntLit(r)) {
+        Op op;
+        bool ok = true;
+        switch (c.op) {
+          case Tok::Lt: op = Op::JUMP_IF_NOT_LT_LK_I; break;
+          case Tok::Le: op = Op::JUMP_IF_NOT_LE_LK_I; break;
+          case Tok::Gt: op = Op::JUMP_IF_NOT_GT_LK_I; break;
+          case Tok::Ge: op = Op::JUMP_IF_NOT_GE_LK_I; break;
+          case Tok::Eq: op = Op::JUMP_IF_NOT_EQ_LK_I; break;
+          case Tok::Ne: op = Op::JUMP_IF_NOT_NE_LK_I; break;
+          default: ok = false; op = Op::NOP;
+        }
+        if (ok) return em.emitJump(op, {l.slot, static_cast<int32_t>(r.ival)}, 0);
+      }
+      if (intLocal(l) && intLocal(r) && c.op == Tok::Lt)
+        return em.emitJump(Op::JUMP_IF_NOT_LT_LL_I, {l.slot, r.slot}, 0);
+      if (c.op == Tok::AndAnd && l.type.is(TypeKind::Bool) && r.type.is(TypeKind::Bool)) {
+        int a = condJumpFalse(l);
+        int b = condJumpFalse(r);
+        int over = em.emitJump(Op::JUMP, {}, 0);  // both true: continue past the landing
+        em.patchTo(a, em.pc());
+        em.patchTo(b, em.pc());
+        int tail = em.emitJump(Op::JUMP, {}, 0);  // either false: on to the caller's target
+        em.patch(over);
+        return tail;
+      }
+    }
+    if (c.kind == ExprKind::Unary && c.op == Tok::Bang && c.conv == Conv::None && c.type.is(TypeKind::Bool)) {
+      expr(*c.args[0]);
+      return em.emitJump(Op::JUMP_IF_TRUE, {}, -1);
+    }
+    expr(c);
+    return em.emitJump(Op::JUMP_IF_FALSE, {}, -1);
+  }
+
+  // ---------- expressions ----------
+  void applyConv(const Expr& e) {
+    if (e.conv == Conv::IntToDouble) em_->emit(Op::I2D, {}, 0);
+    else if (e.conv == Conv::Check) em_->emit(Op::CHECK_TYPE, {typeDesc(e.convType)}, 0);
+  }
+
+  void expr(const Expr& e) {
+    Emitter& em = *em_;
+    em.at(e.range.begin);
+    switch (e.kind) {
+      case ExprKind::IntLit:
+        if (e.conv == Conv::IntToDouble) {
+          em.emit(Op::PUSH_CONST, {constDouble(static_cast<double>(e.ival))}, 1);
+          return;
+        }
+        if (fitsImm(e.ival)) em.emit(Op::PUSH_INT, {static_cast<int32_t>(e.ival)}, 1);
+        else em.emit(Op::PUSH_CONST, {constInt(e.ival)}, 1);
+        break;
+      case ExprKind::DoubleLit: em.emit(Op::PUSH_CONST, {constDouble(e.dval)}, 1); break;
+      case ExprKind::BoolLit: em.emit(e.bval ? Op::PUSH_TRUE : Op::PUSH_FALSE, {}, 1); break;
+      case ExprKind::StringLit: em.emit(Op::PUSH_CONST, {constString(e.name)}, 1); break;
+      case ExprKind::NoneLit: em.emit(Op::PUSH_NONE, {}, 1); break;
+      case ExprKind::Name:
+      case ExprKind::ModuleName:
+        if (e.res == Res::Local) em.emit(Op::LOAD_LOCAL, {e.slot}, 1);
+        else if (e.res == Res::Global) em.emit(Op::LOAD_GLOBAL, {e.slot}, 1);
+        else if (e.res == Res::EmptyCollection) em.emit(Op::BUILD_VECTOR, {0}, 1);
+        else if (e.res == Res::Constant) pushLibraryConstant(e.slot);
+        else em.emit(Op::PUSH_NONE, {}, 1);
+        break;
+      case ExprKind::Unary: unary(e); break;
+      case ExprKind::Binary: binary(e); break;
+      case ExprKind::Call: case ExprKind::ModuleCall: call(e); break;
+      case ExprKind::MethodCall: methodCall(e); break;
+      case ExprKind::Field:
+        expr(*e.object);
+        em.at(e.range.begin);
+        if (e.res == Res::SpecialField) em.emit(Op::FIELD_GET, {e.slot}, 0);
+        else em.emit(Op::FIELD_GET_DYN, {str(e.name)}, 0);
+        break;
+      case ExprKind::Index: index(e); break;
+      case ExprKind::Vector: case ExprKind::Matrix: literal(e); break;
+      case ExprKind::TableLit: {
+        for (const ExprPtr& a : e.args) expr(*a);
+        int n = static_cast<int>(e.args.size() / 2);
+        em.at(e.range.begin);
+        em.emit(Op::BUILD_TABLE, {n}, 1 - 2 * n);
+        break;
+      }
+    }
+    applyConv(e);
+  }
+
+  void pushLibraryConstant(int i) {
+    const NativeConstSig& c = lib_.constants[i];
+    switch (c.type.kind) {
+      case TypeKind::Int: em_->emit(Op::PUSH_CONST, {constInt(c.ival)}, 1); break;
+      case TypeKind::Double: em_->emit(Op::PUSH_CONST, {constDouble(c.dval)}, 1); break;
+      case TypeKind::String: em_->emit(Op::PUSH_CONST, {constString(c.sval)}, 1); break;
+      case TypeKind::Bool: em_->emit(c.ival ? Op::PUSH_TRUE : Op::PUSH_FALSE, {}, 1); break;
+      default: em_->emit(Op::PUSH_NONE, {}, 1);
+    }
+  }
+
+  void unary(const Expr& e) {
+    Emitter& em = *em_;
+    const Expr& a = *e.args[0];
+    expr(a);
+    em.at(e.range.begin);
+    if (e.op == Tok::Minus) {
+      if (e.type.is(TypeKind::Int)) em.emit(Op::NEG_I, {}, 0);
+      else if (e.type.is(TypeKind::Double)) em.emit(Op::NEG_D, {}, 0);
+      else em.emit(Op::UNARY, {static_cast<int32_t>(UnOp::Neg)}, 0);
+    } else {
+      if (e.type.is(TypeKind::Bool) && a.type.is(TypeKind::Bool)) em.emit(Op::NOT, {}, 0);
+      else em.emit(Op::UNARY, {static_cast<int32_t>(UnOp::Not)}, 0);
+    }
+  }
+
+  static BinOp binOpOf(Tok t) {
+    switch (t) {
+      case Tok::Plus: return BinOp::Add;
+      case Tok::Minus: return BinOp::Sub;
+      case Tok::Star: return BinOp::Mul;
+      case Tok::Slash: return BinOp::Div;
+      case Tok::Percent: return BinOp::Mod;
+      case Tok::StarStar: return BinOp::Pow;
+      case Tok::Eq: return BinOp::Eq;
+      case Tok::Ne: return BinOp::Ne;
+      case Tok::Lt: return BinOp::Lt;
+      case Tok::Le: return BinOp::Le;
+      case Tok::Gt: return BinOp::Gt;
+      case Tok::Ge: return BinOp::Ge;
+      case Tok::AndAnd: return BinOp::And;
+      default: return BinOp::Or;
+    }
+  }
+
+  // The operand's type after its implicit conversion.
+  static TypeKind effKind(const Expr& e) {
+    if (e.conv == Conv::IntToDouble) return TypeKind::Double;
+    if (e.conv == Conv::Check) return e.convType.kind;
+    return e.type.kind;
+  }
+
+  void binary(const Expr& e) {
+    Emitter& em = *em_;
+    const Expr& l = *e.args[0];
+    const Expr& r = *e.args[1];
+    TypeKind lk = effKind(l), rk = effKind(r);
+    if ((e.op == Tok::AndAnd || e.op == Tok::OrOr) && lk == TypeKind::Bool && rk == TypeKind::Bool) {
+      expr(l);
+      int shortCut = em.emitJump(e.op == Tok::AndAnd ? Op::JUMP_IF_FALSE : Op::JUMP_IF_TRUE, {}, -1);
+      expr(r);
+      int end = em.emitJump(Op::JUMP, {}, 0);
+      em.patch(shortCut);
+      em.setDepth(em.depth() - 1);
+      em.emit(e.op == Tok::AndAnd ? Op::PUSH_FALSE : Op::PUSH_TRUE, {}, 1);
+      em.patch(end);
+      return;
+    }
+    bool ints = lk == TypeKind::Int && rk == TypeKind::Int;
+    bool dbls = lk == TypeKind::Double && rk == TypeKind::Double;
+    // fused local forms
+    if (ints && e.type.is(TypeKind::Int) && intLocal(l)) {
+      if (intLocal(r) && (e.op == Tok::Plus || e.op == Tok::Minus || e.op == Tok::Star)) {
+        Op op = e.op == Tok::Plus ? Op::ADD_LL_I : e.op == Tok::Minus ? Op::SUB_LL_I : Op::MUL_LL_I;
+        em.emit(op, {l.slot, r.slot}, 1);
+        return;
+      }
+      if (smallIntLit(r) && (e.op == Tok::Plus || e.op == Tok::Minus)) {
+        em.emit(e.op == Tok::Plus ? Op::ADD_LK_I : Op::SUB_LK_I, {l.slot, static_cast<int32_t>(r.ival)}, 1);
+        return;
+      }
+    }
+    if (dbls && e.type.is(TypeKind::Double) && l.kind == ExprKind::Name && r.kind == ExprKind::Name &&
+        l.res == Res::Local && r.res == Res::Local && l.conv == Conv::None && r.conv == Conv::None &&
+        (e.op == Tok::Plus || e.op == Tok::Minus || e.op == Tok::Star)) {
+      Op op = e.op == Tok::Plus ? Op::ADD_LL_D : e.op == Tok::Minus ? Op::SUB_LL_D : Op::MUL_LL_D;
+      em.emit(op, {l.slot, r.slot}, 1);
+      return;
+    }
+    expr(l);
+    expr(r);
+    em.at(e.range.begin);
+    if (e.type.is(TypeKind::String) && e.op == Tok::Plus) {
+      em.emit(Op::CONCAT, {}, -1);
+      return;
+    }
+    Op op = Op::NOP;
+    if (ints) {
+      switch (e.op) {
+        case Tok::Plus: op = Op::ADD_I; break;
+        case Tok::Minus: op = Op::SUB_I; break;
+        case Tok::Star: op = Op::MUL_I; break;
+        case Tok::Slash: op = Op::DIV_I; break;
+        case Tok::Percent: op = Op::MOD_I; break;
+        case Tok::StarStar: op = Op::POW_I; break;
+        case Tok::Lt: op = Op::LT_I; break;
+        case Tok::Le: op = Op::LE_I; break;
+        case Tok::Gt: op = Op::GT_I; break;
+        case Tok::Ge: op = Op::GE_I; break;
+        case Tok::Eq: op = Op::EQ_I; break;
+        case Tok::Ne: op = Op::NE_I; break;
+        default: break;
+      }
+    } else if (dbls) {
+      switch (e.op) {
+        case Tok::Plus: op = Op::ADD_D; break;
+        case Tok::Minus: op = Op::SUB_D; break;
+        case Tok::Star: op = Op::MUL_D; break;
+        case Tok::Slash: op = Op::DIV_D; break;
+        case Tok::Percent: op = Op::MOD_D; break;
+        case Tok::StarStar: op = Op::POW_D; break;
+        case Tok::Lt: op = Op::LT_D; break;
+        case Tok::Le: op = Op::LE_D; break;
+        case Tok::Gt: op = Op::GT_D; break;
+        case Tok::Ge: op = Op::GE_D; break;
+        case Tok::Eq: op = Op::EQ_D; break;
+        case Tok::Ne: op = Op::NE_D; break;
+        default: break;
+      }
+    } else if (lk == TypeKind::Bool && rk == TypeKind::Bool) {
+      if (e.op == Tok::Eq) op = Op::EQ_B;
+      else if (e.op == Tok::Ne) op = Op::NE_B;
+    }
+    if (op != Op::NOP) em.emit(op, {}, -1);
+    else em.emit(Op::BINARY, {static_cast<int32_t>(binOpOf(e.op))}, -1);
+  }
+
+  void call(const Expr& e) {
+    Emitter& em = *em_;
+    for (const ExprPtr& a : e.args) expr(*a);
+    int n = static_cast<int>(e.args.size());
+    em.at(e.range.begin);
+    switch (e.res) {
+      case Res::UserFunction: case Res::Constructor: em.emit(Op::CALL, {e.slot, n}, 1 - n); break;
+      case Res::Native: em.emit(Op::CALL_NATIVE, {native(e.slot), n}, 1 - n); break;
+      default:
+        em.emit(Op::CALL_BY_NAME, {str(e.name), n}, 1 - n);
+        break;
+    }
+  }
+
+  void methodCall(const Expr& e) {
+    Emitter& em = *em_;
+    expr(*e.object);
+    for (const ExprPtr& a : e.args) expr(*a);
+    int n = static_cast<int>(e.args.size());
+    em.at(e.range.begin);
+    switch (e.res) {
+      case Res::UserFunction: em.emit(Op::CALL, {e.slot, n + 1}, -n); break;
+      case Res::Native: em.emit(Op::CALL_NATIVE, {native(e.slot), n + 1}, -n); break;
+      default: em.emit(Op::CALL_METHOD, {str(e.name), n}, -n); break;
+    }
+  }
+
+  void index(const Expr& e) {
+    Emitter& em = *em_;
+    expr(*e.object);
+    for (const ExprPtr& a : e.args) expr(*a);
+    int n = static_cast<int>(e.args.size());
+    em.at(e.range.begin);
+    const Type& ot = e.object->type;
+    Op op = Op::INDEX_GET;
+    if (ot.is(TypeKind::Array)) {
+      if (ot.elem == ElemType::Double) op = Op::ALOAD_D;
+      else if (ot.elem == ElemType::Int) op = Op::ALOAD_I;
+      else if (ot.elem == ElemType::Bool) op = Op::ALOAD_B;
+    }
+    em.emit(op, {n}, -n);
+  }
+
+  static int32_t dtypeCode(ElemType e) {
+    switch (e) {
+      case ElemType::Int: return 1;
+      case ElemType::Bool: return 2;
+      default: return 0;
+    }
+  }
+
+  void literal(const Expr& e) {
+    Emitter& em = *em_;
+    for (const ExprPtr& a : e.args) expr(*a);
+    int n = static_cast<int>(e.args.size());
+    em.at(e.range.begin);
+    if (e.literalAsCollection) {
+      em.emit(Op::BUILD_VECTOR, {n}, 1 - n);
+      return;
+    }
+    if (e.rowLengths.size() == 1 && e.rowLengths[0] == -1) {
+      em.emit(Op::STACK_ROWS, {n}, 1 - n);
+      return;
+    }
+    const Type& t = e.type;
+    if (t.elem == ElemType::Unknown) em.emit(Op::BUILD_ARRAY_DYN, {n}, 1 - n);
+    else em.emit(Op::BUILD_ARRAY, {dtypeCode(t.elem), n}, 1 - n);
+    std::vector<int64_t> shape;
+    if (e.kind == ExprKind::Matrix) shape = {static_cast<int64_t>(e.rowLengths.size()), e.rowLengths[0]};
+    if (!e.withShape.empty()) shape = e.withShape;
+    if (!shape.empty()) {
+      for (int64_t d : shape) em.emit(Op::PUSH_INT, {static_cast<int32_t>(d)}, 1);
+      em.emit(Op::RESHAPE, {static_cast<int32_t>(shape.size())}, -static_cast<int>(shape.size()));
+    }
+  }
+
+  CheckedProgram& c_;
+  const LibraryInterface& lib_;
+  const std::vector<SourceText>& files_;
+  CompileOptions opts_;
+  Program p_;
+  std::unordered_map<std::string, int> stringIndex_, typeIndex_, nativeIndex_;
+  Emitter* em_ = nullptr;
+  FunctionInfo* fn_ = nullptr;
+  int tryDepth_ = 0;
+  std::vector<LoopCtx> loops_;
+  std::map<int, Expr*> parforWhen_;
+};
+
+}  // namespace
+
+Program compileProgram(CheckedProgram& checked, const LibraryInterface& lib,
+                       const std::vector<SourceText>& files, const CompileOptions& opts) {
+  return Compiler(checked, lib, files, opts).run();
+}
+
+}  // namespace tg

@@ -1,0 +1,108 @@
+// Static checking: resolves every name to a slot, function, native or field, computes the
+// type of every expression, inserts implicit conversions and reports type and name errors.
+// Its output (annotations on the AST plus the tables below) is all the compiler needs.
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "lang/ast.h"
+#include "lang/types.h"
+
+namespace tg {
+
+// What the library offers, as the front end sees it (built from the runtime registry by
+// api/, so the front end never depends on the VM).
+struct NativeSig {
+  std::string module;    // "" for globals and methods
+  std::string receiver;  // "" for functions
+  std::string name;
+  Signature sig;
+  std::string key;       // registry key, written to bytecode
+  std::string doc;
+};
+struct NativeConstSig {
+  std::string module;
+  std::string name;
+  Type type;
+  int index;  // registry constant index
+  // the value, copied into the program's constant pool
+  int64_t ival = 0;
+  double dval = 0;
+  std::string sval;
+};
+struct LibraryInterface {
+  std::vector<NativeSig> functions;
+  std::vector<NativeConstSig> constants;
+  std::vector<std::string> modules;
+};
+
+struct FunctionInfo {
+  enum class Kind { User, Script, Test, Constructor, ParforBody } kind = Kind::User;
+  std::string name;                 // qualified display name
+  FuncDecl* decl = nullptr;         // User (methods included)
+  std::vector<Stmt*> body;          // Script, Test, ParforBody: statements to compile
+  TestDecl* test = nullptr;
+  int special = -1;                 // Constructor: which special; methods: owner
+  std::vector<Type> params;         // including self for methods
+  Type ret;
+  bool cached = false;
+  int numLocals = 0;
+  std::vector<std::string> localNames;
+  int file = 0;
+  int line = 0;
+  // Constructor: slot of `self` (after the init parameters) and the init to call.
+  int selfSlot = -1;
+  int initFunction = -1;
+  // ParforBody: slot 0 is the loop variable, 1..captures the captured outer locals.
+  int captureCount = 0;
+};
+
+struct FieldInfo {
+  std::string name;
+  Type type;
+  Expr* init = nullptr;
+};
+
+struct SpecialInfo {
+  std::string name;
+  std::vector<FieldInfo> fields;
+  std::vector<int> methods;  // function indices
+  int constructor = -1;      // function index of the synthesized constructor
+  int init = -1;
+};
+
+struct GlobalInfo {
+  std::string name;
+  Type type;
+  int file = 0;
+};
+
+struct CheckedProgram {
+  std::vector<FunctionInfo> functions;
+  std::vector<SpecialInfo> specials;
+  std::vector<GlobalInfo> globals;
+  std::vector<std::pair<std::string, std::string>> imports;  // native module, alias
+  int script = -1;
+  int main = -1;
+  bool mainTakesArgs = false;
+  std::vector<int> tests;  // function indices, in source order
+};
+
+// files[0] is the main file; imported files follow (the caller parses them, see api/).
+// `fileOrder` lists file indices in the order their top-level code runs.
+struct CheckInput {
+  std::vector<FileAst*> files;
+  std::vector<int> fileOrder;
+  // For each file: alias -> file index of file imports (resolved by the caller).
+  std::vector<std::vector<std::pair<std::string, int>>> fileImports;
+  const LibraryInterface* library = nullptr;
+  // REPL: globals declared by earlier inputs stay visible and keep their slots.
+  const std::vector<GlobalInfo>* previousGlobals = nullptr;
+  // REPL: every file shares the main file's namespace.
+  bool sharedNamespace = false;
+};
+
+CheckedProgram checkProgram(CheckInput& in, DiagnosticSink& diags);
+
+}  // namespace tg

@@ -1,0 +1,97 @@
+#include "lang/source.h"
+
+#include <cstdio>
+
+namespace tg {
+
+std::string_view SourceText::lineAt(int line) const {
+  if (line < 1) return {};
+  size_t pos = 0;
+  for (int l = 1; l < line; ++l) {
+    pos = text.find('\n', pos);
+    if (pos == std::string::npos) return {};
+    ++pos;
+  }
+  size_t end = text.find('\n', pos);
+  if (end == std::string::npos) end = text.size();
+  std::string_view v(text.data() + pos, end - pos);
+  if (!v.empty() && v.back() == '\r') v.remove_suffix(1);
+  return v;
+}
+
+std::string formatDiagnostic(const Diagnostic& d, const SourceText* src, bool withFile) {
+  std::string out;
+  if (withFile) out += d.file + ":" + std::to_string(d.line) + ":" + std::to_string(d.col) + ": ";
+  out += d.category + " at line " + std::to_string(d.line) + ", column " + std::to_string(d.col) +
+         ": " + d.message + "\n";
+  if (src && d.line > 0) {
+    std::string_view line = src->lineAt(d.line);
+    out.append(line);
+    out += "\n";
+    std::string caret;
+    for (int i = 1; i < d.col && i - 1 < static_cast<int>(line.size()); ++i)
+      caret += line[i - 1] == '\t' ? '\t' : ' ';
+    out += caret + "^\n";
+  }
+  return out;
+}
+
+static void jsonString(std::string& out, std::string_view s) {
+  out += '"';
+  for (unsigned char c : s) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      case '\r': out += "\\r"; break;
+      default:
+        if (c < 0x20) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\u%04x", c);
+          out += buf;
+        } else {
+          out += static_cast<char>(c);
+        }
+    }
+  }
+  out += '"';
+}
+
+std::string diagnosticsToJson(const std::vector<Diagnostic>& ds) {
+  std::string out = "[";
+  for (size_t i = 0; i < ds.size(); ++i) {
+    const Diagnostic& d = ds[i];
+    if (i) out += ",";
+    out += "\n  {\"category\": ";
+    jsonString(out, d.category);
+    out += ", \"message\": ";
+    jsonString(out, d.message);
+    out += ", \"file\": ";
+    jsonString(out, d.file);
+    out += ", \"line\": " + std::to_string(d.line) + ", \"column\": " + std::to_string(d.col) +
+           ", \"endLine\": " + std::to_string(d.endLine) +
+           ", \"endColumn\": " + std::to_string(d.endCol) + "}";
+  }
+  out += ds.empty() ? "]\n" : "\n]\n";
+  return out;
+}
+
+void DiagnosticSink::report(std::string category, SrcPos at, std::string message, SrcPos end) {
+  Diagnostic d;
+  d.category = std::move(category);
+  d.message = std::move(message);
+  if (files_ && at.file >= 0 && at.file < static_cast<int>(files_->size()))
+    d.file = (*files_)[at.file].path;
+  d.line = at.line;
+  d.col = at.col;
+  if (end.line == 0) end = at;
+  d.endLine = end.line;
+  d.endCol = end.col;
+  // One report per position and message: recovery can revisit the same spot.
+  for (const Diagnostic& o : list_)
+    if (o.line == d.line && o.col == d.col && o.file == d.file && o.message == d.message) return;
+  list_.push_back(std::move(d));
+}
+
+}  // namespace tg

@@ -1,0 +1,69 @@
+// Elementwise operators on N-d arrays (the VM's BINARY/UNARY opcodes call these when an
+// operand is an array), with NumPy broadcasting, and the small array helpers the array,
+// math, linalg and parallel natives share.
+//
+// Operator rules (the scalar language rules, applied per element):
+//   + - * / % **  on int/double arrays and int/double scalars; int op int -> int (`/`
+//                 truncates, `/` and `%` by zero raise tgValueError "integer division by
+//                 zero", `**` with a negative int exponent raises tgValueError; + - * wrap
+//                 on overflow), any double operand -> double (`%` is fmod).
+//   == !=         numeric with numeric, or bool with bool -> array<bool>
+//   < <= > >=     numeric with numeric -> array<bool>
+//   && ||         bool with bool -> array<bool>
+//   - (unary)     int/double arrays; ! (unary) bool arrays.
+// Anything else (bool arithmetic, strings, ...) raises tgTypeError. Shapes broadcast as in
+// NumPy (trailing axes aligned, sizes equal or 1); otherwise tgValueError
+// "operands could not be broadcast together with shapes [2,3] and [4]".
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "compiler/opcodes.h"
+#include "vm/objects.h"
+
+namespace tg {
+
+// At least one operand is an array; the other an array or an int/double/bool scalar.
+// Never modifies its operands; the result is a fresh array.
+Value arrayBinary(BinOp op, const Value& a, const Value& b);
+Value arrayUnary(UnOp op, const Value& a);
+
+// As arrayBinary, but the operands are consumed: when an operand array is referenced only
+// by the Value passed in (refs == 1, i.e. a temporary popped off the operand stack) and has
+// the result's shape and dtype, its buffer is reused for the result (NumPy's temporary
+// elision), saving one allocation and one pass over memory in chained expressions such as
+// `(s ** 2.0) + (x * 2.0) + 1.0`. Only call it with Values nobody else will read again.
+Value arrayBinaryConsume(BinOp op, Value&& a, Value&& b);
+
+// ------------------------------------------------------------------ shared helpers
+
+// As makeArray (zero-filled), but big buffers (>= 4 MiB) are first reserved and marked for
+// transparent huge pages before they are touched: on Linux, first-touch page faults of a
+// fresh 40 MB buffer otherwise cost more than the arithmetic on it (~170 ms vs ~3 ms on
+// the reference VM). Every array the array library creates goes through this.
+Ref<ArrayObject> newArray(DType t, const std::vector<int64_t>& shape);
+
+bool isArray(const Value& v);
+// "[2,3]"
+std::string shapeString(const std::vector<int64_t>& shape);
+// "array<double> of shape [2,3]"
+std::string describeArray(const ArrayObject& a);
+// NumPy broadcast of two shapes; tgValueError naming both shapes if incompatible.
+std::vector<int64_t> broadcastShapes(const std::vector<int64_t>& a, const std::vector<int64_t>& b);
+int64_t shapeProduct(const std::vector<int64_t>& shape);
+
+// "double" | "int" | "bool" -> DType; else tgValueError.
+DType parseDType(const std::string& name);
+// The array argument `v` (tgTypeError naming `what` otherwise).
+ArrayObject& arrayArg(const Value& v, const char* what);
+// A dims argument: an int array of rank 1 (or double array of integral values, or a
+// collection of ints); negative sizes raise tgValueError.
+std::vector<int64_t> dimsArg(const Value& v, const char* what);
+// Copy of `a` converted to dtype `t` (double->int truncates toward zero; numbers -> bool
+// are != 0; bool -> numbers are 0/1).
+Ref<ArrayObject> convertArray(const ArrayObject& a, DType t);
+// Fresh array of the same dtype and shape holding the same elements.
+Ref<ArrayObject> copyArray(const ArrayObject& a);
+
+}  // namespace tg

@@ -1,0 +1,15 @@
+// The printed form of every value (print, string concatenation, toString, the REPL).
+#pragma once
+#include <string>
+
+#include "vm/value.h"
+
+namespace tg {
+
+// Shortest round-trip decimal; integral values print without ".0" (2.0 -> "2").
+std::string formatDouble(double d);
+// Top-level form: strings raw. Inside containers strings are quoted.
+std::string formatValue(const Value& v);
+std::string formatNested(const Value& v);
+
+}  // namespace tg

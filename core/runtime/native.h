@@ -1,0 +1,31 @@
+// The interface natives see while they run: output, host facts, and calling back into
+// tgLang code (parallel::map and friends take functions by name).
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <string_view>
+
+#include "vm/value.h"
+
+namespace tg {
+
+class NativeContext {
+ public:
+  virtual ~NativeContext() = default;
+  // Call a user function by name (resolved by exact arity; overloads by runtime types).
+  virtual Value callByName(std::string_view name, const Value* args, int nargs) = 0;
+  virtual void write(std::string_view text) = 0;  // the program's stdout
+  virtual std::string scriptPath() const = 0;     // "" in the REPL
+  virtual int threadCount() const = 0;            // 1 in wasm
+  // Run body(ctx, begin, end) over [0, n) split into threadCount() fixed, contiguous
+  // chunks (chunk k gets indices [k*n/T, (k+1)*n/T)); each chunk gets its own context
+  // so that callbacks run on a worker VM. Results must be written to per-index slots,
+  // never appended, so output is identical for any thread count.
+  virtual void parallelFor(int64_t n,
+                           const std::function<void(NativeContext&, int64_t, int64_t)>& body) = 0;
+};
+
+using NativeFn = Value (*)(NativeContext& ctx, Value* args, int nargs);
+
+}  // namespace tg

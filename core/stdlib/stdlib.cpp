@@ -1,0 +1,26 @@
+// The whole standard library, registered in a fixed order (registry indices are stable for a
+// given build; .tgb files name natives by key, not index).
+#include "stdlib/stdlib.h"
+
+namespace tg {
+
+void registerStandardLibrary(Registry& r) {
+  registerGlobals(r);
+  registerMathModule(r);
+  registerMathConstants(r);
+  registerTestingModule(r);
+  registerTimeModule(r);
+  registerOsModule(r);
+  registerScalarMethods(r);
+  registerStringMethods(r);
+  registerCollectionMethods(r);
+  registerTableMethods(r);
+  registerErrorMethods(r);
+
+  registerArrayModule(r);
+  registerArrayMethods(r);
+  registerLinalgModule(r);
+  registerParallelModule(r);
+}
+
+}  // namespace tg

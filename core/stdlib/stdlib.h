@@ -1,0 +1,27 @@
+// Registration entry points of the standard library, one per module / receiver type.
+// registerStandardLibrary (runtime/registry.h) calls all of them; see stdlib/stdlib.cpp.
+#pragma once
+#include "runtime/registry.h"
+
+namespace tg {
+
+// ---- core runtime library (stdlib/*.cpp)
+void registerGlobals(Registry& r);            // max, min, abs (module "")
+void registerMathModule(Registry& r);         // "math" scalar functions, cross, crossInPlace
+void registerMathConstants(Registry& r);      // "math/constants"
+void registerTestingModule(Registry& r);      // "testing"
+void registerTimeModule(Registry& r);         // "utils/time"
+void registerOsModule(Registry& r);           // "utils/os"
+void registerScalarMethods(Registry& r);      // int.*, double.*, bool.*
+void registerStringMethods(Registry& r);      // string.*
+void registerCollectionMethods(Registry& r);  // collection.*
+void registerTableMethods(Registry& r);       // table.*
+void registerErrorMethods(Registry& r);       // error.*
+
+// ---- arrays, linear algebra and parallel combinators (written separately)
+void registerArrayModule(Registry& r);   // "data/array" (+ elementwise math overloads)
+void registerArrayMethods(Registry& r);  // array.*
+void registerLinalgModule(Registry& r);
+void registerParallelModule(Registry& r);  // "parallel"
+
+}  // namespace tg

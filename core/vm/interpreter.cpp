@@ -1,0 +1,997 @@
+// The instruction loop. Dispatch is a computed goto natively (one indirect jump per
+// instruction, better branch prediction) and a plain switch under Emscripten, where it is
+// faster. Typed opcodes work on raw scalar slots; only generic opcodes touch refcounts.
+#include <cmath>
+#include <cstring>
+
+#include "runtime/array_ops.h"
+#include "runtime/compare.h"
+#include "runtime/errors.h"
+#include "runtime/format.h"
+#include "vm/vm.h"
+
+#if defined(__GNUC__) && !defined(__clang__) && !defined(__EMSCRIPTEN__)
+#define TG_COMPUTED_GOTO 1
+#else
+#define TG_COMPUTED_GOTO 0
+#endif
+
+#define TG_LIKELY(x) __builtin_expect(!!(x), 1)
+#define TG_UNLIKELY(x) __builtin_expect(!!(x), 0)
+
+namespace tg {
+namespace {
+
+inline int64_t wrapAdd(int64_t a, int64_t b) { return static_cast<int64_t>(static_cast<uint64_t>(a) + static_cast<uint64_t>(b)); }
+inline int64_t wrapSub(int64_t a, int64_t b) { return static_cast<int64_t>(static_cast<uint64_t>(a) - static_cast<uint64_t>(b)); }
+inline int64_t wrapMul(int64_t a, int64_t b) { return static_cast<int64_t>(static_cast<uint64_t>(a) * static_cast<uint64_t>(b)); }
+
+int64_t intDiv(int64_t a, int64_t b) {
+  if (b == 0) throwError(errc::Value, "integer division by zero");
+  if (a == INT64_MIN && b == -1) return INT64_MIN;
+  return a / b;
+}
+int64_t intMod(int64_t a, int64_t b) {
+  if (b == 0) throwError(errc::Value, "integer division by zero");
+  if (b == -1) return 0;
+  return a % b;
+}
+int64_t intPow(int64_t a, int64_t b) {
+  if (b < 0) throwError(errc::Value, "negative exponent " + std::to_string(b) + " in integer power (use a double base)");
+  int64_t r = 1;
+  while (b) {
+    if (b & 1) r = wrapMul(r, a);
+    a = wrapMul(a, a);
+    b >>= 1;
+  }
+  return r;
+}
+
+const char* binOpSymbol(BinOp op) {
+  switch (op) {
+    case BinOp::Add: return "+";
+    case BinOp::Sub: return "-";
+    case BinOp::Mul: return "*";
+    case BinOp::Div: return "/";
+    case BinOp::Mod: return "%";
+    case BinOp::Pow: return "**";
+    case BinOp::Eq: return "==";
+    case BinOp::Ne: return "!=";
+    case BinOp::Lt: return "<";
+    case BinOp::Le: return "<=";
+    case BinOp::Gt: return ">";
+    case BinOp::Ge: return ">=";
+    case BinOp::And: return "&&";
+    case BinOp::Or: return "||";
+  }
+  return "?";
+}
+
+// Binary operator on runtime-typed operands (strings, arrays, values from collections).
+Value genericBinary(BinOp op, Value&& a, Value&& b) {
+  if (a.isKind(ObjKind::Array) || b.isKind(ObjKind::Array)) {
+    if (op == BinOp::Eq || op == BinOp::Ne) {
+      if (!(a.isKind(ObjKind::Array) || a.isNumber() || a.isBool()) || !(b.isKind(ObjKind::Array) || b.isNumber() || b.isBool())) {
+        bool eq = valuesEqual(a, b);
+        return Value::boolean(op == BinOp::Eq ? eq : !eq);
+      }
+    }
+    return arrayBinaryConsume(op, std::move(a), std::move(b));
+  }
+  if (a.isNumber() && b.isNumber()) {
+    if (a.isInt() && b.isInt()) {
+      int64_t x = a.asInt(), y = b.asInt();
+      switch (op) {
+        case BinOp::Add: return Value::integer(wrapAdd(x, y));
+        case BinOp::Sub: return Value::integer(wrapSub(x, y));
+        case BinOp::Mul: return Value::integer(wrapMul(x, y));
+        case BinOp::Div: return Value::integer(intDiv(x, y));
+        case BinOp::Mod: return Value::integer(intMod(x, y));
+        case BinOp::Pow: return Value::integer(intPow(x, y));
+        case BinOp::Eq: return Value::boolean(x == y);
+        case BinOp::Ne: return Value::boolean(x != y);
+        case BinOp::Lt: return Value::boolean(x < y);
+        case BinOp::Le: return Value::boolean(x <= y);
+        case BinOp::Gt: return Value::boolean(x > y);
+        case BinOp::Ge: return Value::boolean(x >= y);
+        default: break;
+      }
+    } else {
+      double x = a.toDouble(), y = b.toDouble();
+      switch (op) {
+        case BinOp::Add: return Value::number(x + y);
+        case BinOp::Sub: return Value::number(x - y);
+        case BinOp::Mul: return Value::number(x * y);
+        case BinOp::Div: return Value::number(x / y);
+        case BinOp::Mod: return Value::number(std::fmod(x, y));
+        case BinOp::Pow: return Value::number(std::pow(x, y));
+        case BinOp::Eq: return Value::boolean(x == y);
+        case BinOp::Ne: return Value::boolean(x != y);
+        case BinOp::Lt: return Value::boolean(x < y);
+        case BinOp::Le: return Value::boolean(x <= y);
+        case BinOp::Gt: return Value::boolean(x > y);
+        case BinOp::Ge: return Value::boolean(x >= y);
+        default: break;
+      }
+    }
+  }
+  if (a.isBool() && b.isBool()) {
+    bool x = a.asBool(), y = b.asBool();
+    switch (op) {
+      case BinOp::And: return Value::boolean(x && y);
+      case BinOp::Or: return Value::boolean(x || y);
+      case BinOp::Eq: return Value::boolean(x == y);
+      case BinOp::Ne: return Value::boolean(x != y);
+      default: break;
+    }
+  }
+  bool as = a.isKind(ObjKind::String), bs = b.isKind(ObjKind::String);
+  if (op == BinOp::Add && (as || bs)) return makeString(formatValue(a) + formatValue(b));
+  if (as && bs) {
+    int c = stringOf(a).compare(stringOf(b));
+    switch (op) {
+      case BinOp::Eq: return Value::boolean(c == 0);
+      case BinOp::Ne: return Value::boolean(c != 0);
+      case BinOp::Lt: return Value::boolean(c < 0);
+      case BinOp::Le: return Value::boolean(c <= 0);
+      case BinOp::Gt: return Value::boolean(c > 0);
+      case BinOp::Ge: return Value::boolean(c >= 0);
+      default: break;
+    }
+  }
+  if (op == BinOp::Eq || op == BinOp::Ne) {
+    bool eq = valuesEqual(a, b);
+    return Value::boolean(op == BinOp::Eq ? eq : !eq);
+  }
+  throwError(errc::Type, std::string("unsupported operand types for ") + binOpSymbol(op) + ": " +
+                             runtimeTypeName(a) + " and " + runtimeTypeName(b));
+}
+
+Value genericUnary(UnOp op, Value&& a) {
+  if (a.isKind(ObjKind::Array)) return arrayUnary(op, a);
+  if (op == UnOp::Neg) {
+    if (a.isInt()) return Value::integer(wrapSub(0, a.asInt()));
+    if (a.isDouble()) return Value::number(-a.asDouble());
+    throwError(errc::Type, "unary '-' needs a number, got " + runtimeTypeName(a));
+  }
+  if (a.isBool()) return Value::boolean(!a.asBool());
+  throwError(errc::Type, "'!' needs a bool, got " + runtimeTypeName(a));
+}
+
+int64_t indexArg(const Value& v) {
+  if (!v.isInt()) throwError(errc::Type, "index must be int, got " + runtimeTypeName(v));
+  return v.asInt();
+}
+
+int64_t arrayOffset(const ArrayObject& a, const Value* idx, int n) {
+  int64_t buf[8];
+  if (n > 8) throwError(errc::Bounds, "too many indices");
+  for (int i = 0; i < n; ++i) buf[i] = indexArg(idx[i]);
+  return a.offset(buf, n);
+}
+
+int64_t checkedIndex(int64_t i, size_t size, const char* what) {
+  if (i < 0 || static_cast<size_t>(i) >= size)
+    throwError(errc::Bounds, "index " + std::to_string(i) + " out of bounds for " + what + " of size " + std::to_string(size));
+  return i;
+}
+
+Value indexGet(const Value& obj, const Value* idx, int n) {
+  if (obj.isKind(ObjKind::Array)) {
+    const ArrayObject& a = *obj.as<ArrayObject>();
+    return a.get(arrayOffset(a, idx, n));
+  }
+  if (obj.isKind(ObjKind::Collection)) {
+    const CollectionObject& c = *obj.as<CollectionObject>();
+    if (n != 1) throwError(errc::Bounds, "a collection takes one index");
+    return c.items[checkedIndex(indexArg(idx[0]), c.items.size(), "collection")];
+  }
+  if (obj.isKind(ObjKind::Table)) {
+    if (n != 1) throwError(errc::Bounds, "a table takes one key");
+    return obj.as<TableObject>()->at(idx[0]);
+  }
+  if (obj.isKind(ObjKind::String)) {
+    if (n != 1) throwError(errc::Bounds, "a string takes one index");
+    const std::string& s = stringOf(obj);
+    return makeString(std::string(1, s[checkedIndex(indexArg(idx[0]), s.size(), "string")]));
+  }
+  if (obj.isNone()) throwError(errc::Type, "cannot index none");
+  throwError(errc::Type, "values of type " + runtimeTypeName(obj) + " cannot be indexed");
+}
+
+void indexSet(const Value& obj, const Value* idx, int n, Value&& v) {
+  if (obj.isKind(ObjKind::Array)) {
+    ArrayObject& a = *obj.as<ArrayObject>();
+    a.set(arrayOffset(a, idx, n), v);
+    return;
+  }
+  if (obj.isKind(ObjKind::Collection)) {
+    CollectionObject& c = *obj.as<CollectionObject>();
+    if (n != 1) throwError(errc::Bounds, "a collection takes one index");
+    c.items[checkedIndex(indexArg(idx[0]), c.items.size(), "collection")] = std::move(v);
+    return;
+  }
+  if (obj.isKind(ObjKind::Table)) {
+    if (n != 1) throwError(errc::Bounds, "a table takes one key");
+    obj.as<TableObject>()->put(idx[0], std::move(v));
+    return;
+  }
+  if (obj.isNone()) throwError(errc::Type, "cannot index none");
+  throwError(errc::Type, "cannot assign into an element of " + runtimeTypeName(obj));
+}
+
+ArrayObject* typedArray(const Value& v, DType dt) {
+  if (TG_LIKELY(v.isKind(ObjKind::Array))) {
+    ArrayObject* a = v.as<ArrayObject>();
+    if (TG_LIKELY(a->dtype == dt)) return a;
+  }
+  return nullptr;
+}
+
+Value iterView(Value&& v) {
+  if (v.isKind(ObjKind::Table)) {
+    TableObject& t = *v.as<TableObject>();
+    auto keys = makeCollection();
+    for (const TableObject::Entry& e : t.entries)
+      if (e.live) keys->items.push_back(e.key);
+    return keys.value();
+  }
+  if (v.isKind(ObjKind::Array) || v.isKind(ObjKind::Collection) || v.isKind(ObjKind::String)) return std::move(v);
+  if (v.isKind(ObjKind::Native) && v.as<NativeObject>()->iterLength() >= 0) return std::move(v);
+  if (v.isNone()) throwError(errc::Type, "cannot iterate over none");
+  throwError(errc::Type, "cannot iterate over " + runtimeTypeName(v));
+}
+
+int64_t iterLength(const Value& v) {
+  if (v.isKind(ObjKind::Array)) {
+    const ArrayObject& a = *v.as<ArrayObject>();
+    return a.rank() <= 1 ? a.size() : a.shape[0];
+  }
+  if (v.isKind(ObjKind::Collection)) return static_cast<int64_t>(v.as<CollectionObject>()->items.size());
+  if (v.isKind(ObjKind::String)) return static_cast<int64_t>(stringOf(v).size());
+  if (v.isKind(ObjKind::Native)) return v.as<NativeObject>()->iterLength();
+  return 0;
+}
+
+Value iterItem(const Value& v, int64_t i) {
+  if (v.isKind(ObjKind::Array)) {
+    const ArrayObject& a = *v.as<ArrayObject>();
+    if (a.rank() <= 1) return a.get(i);
+    std::vector<int64_t> sub(a.shape.begin() + 1, a.shape.end());
+    auto row = makeArray(a.dtype, sub);
+    int64_t per = row->size();
+    switch (a.dtype) {
+      case DType::Double: std::memcpy(row->d.data(), a.d.data() + i * per, per * sizeof(double)); break;
+      case DType::Int: std::memcpy(row->i.data(), a.i.data() + i * per, per * sizeof(int64_t)); break;
+      case DType::Bool: std::memcpy(row->b.data(), a.b.data() + i * per, per); break;
+    }
+    return row.value();
+  }
+  if (v.isKind(ObjKind::Collection)) return v.as<CollectionObject>()->items[i];
+  if (v.isKind(ObjKind::String)) return makeString(std::string(1, stringOf(v)[i]));
+  return v.as<NativeObject>()->iterItem(i);
+}
+
+Value buildArrayDyn(Value* items, int n) {
+  bool allBool = true, allInt = true, allNum = true;
+  for (int i = 0; i < n; ++i) {
+    if (!items[i].isBool()) allBool = false;
+    if (!items[i].isInt()) allInt = false;
+    if (!items[i].isNumber()) allNum = false;
+  }
+  if (n > 0 && !allBool && !allNum)
+    throwError(errc::Type, "array elements must be numbers or bools, got " + runtimeTypeName(items[allNum ? 0 : [&] {
+                             for (int i = 0; i < n; ++i)
+                               if (!items[i].isNumber() && !items[i].isBool()) return i;
+                             return 0;
+                           }()]));
+  DType dt = n > 0 && allBool ? DType::Bool : allInt && n > 0 ? DType::Int : DType::Double;
+  auto a = makeArray(dt, {n});
+  for (int i = 0; i < n; ++i) {
+    if (dt == DType::Double) a->d[i] = items[i].toDouble();
+    else if (dt == DType::Int) a->i[i] = items[i].asInt();
+    else a->b[i] = items[i].asBool();
+  }
+  return a.value();
+}
+
+Value stackRows(Value* rows, int n) {
+  int64_t len = -1;
+  DType dt = DType::Bool;
+  for (int r = 0; r < n; ++r) {
+    if (!rows[r].isKind(ObjKind::Array) || rows[r].as<ArrayObject>()->rank() != 1)
+      throwError(errc::Type, "matrix rows must be rank-1 arrays");
+    const ArrayObject& a = *rows[r].as<ArrayObject>();
+    if (len >= 0 && a.size() != len)
+      throwError(errc::Value, "matrix rows have different lengths (" + std::to_string(len) + " and " + std::to_string(a.size()) + ")");
+    len = a.size();
+    if (a.dtype == DType::Double) dt = DType::Double;
+    else if (a.dtype == DType::Int && dt == DType::Bool) dt = DType::Int;
+  }
+  auto m = makeArray(dt, {n, std::max<int64_t>(len, 0)});
+  for (int r = 0; r < n; ++r) {
+    const ArrayObject& a = *rows[r].as<ArrayObject>();
+    for (int64_t k = 0; k < len; ++k) m->set(r * len + k, a.get(k));
+  }
+  return m.value();
+}
+
+}  // namespace
+
+bool VM::execute(size_t entryDepth, int64_t* budget) {
+#if TG_COMPUTED_GOTO
+  static void* const kLabels[] = {
+#define TG_LABEL(name, operands, doc) &&L_##name,
+      TG_OPCODES(TG_LABEL)
+#undef TG_LABEL
+  };
+#define DISPATCH() goto* kLabels[*ip++]
+#define CASE(name) L_##name:
+#define NEXT DISPATCH()
+#else
+#define CASE(name) case Op::name:
+#define NEXT break
+#endif
+
+  Value* sp = sp_;
+  Frame* f = nullptr;
+  const int32_t* ip = nullptr;
+  const int32_t* code = nullptr;
+  Value* base = nullptr;
+  int tick = 4096;
+  Value retVal;
+
+#define LOAD_FRAME()     \
+  do {                   \
+    f = &frames_.back(); \
+    ip = f->ip;          \
+    code = f->code;      \
+    base = f->base;      \
+  } while (0)
+
+#define SAVE_IP() (f->ip = ip)
+#define SYNC() (sp_ = sp, f->ip = ip)
+
+  // Polls the interrupt flag and the slice budget at back-edges and calls.
+#define TICK()                                                                          \
+  do {                                                                                  \
+    if (TG_UNLIKELY(--tick <= 0)) {                                                     \
+      tick = 4096;                                                                      \
+      if (opts_.interrupt && opts_.interrupt->load(std::memory_order_relaxed))          \
+        throwError(errc::Interrupt, "interrupted");                                     \
+      if (budget && (*budget -= 4096) <= 0) {                                           \
+        SYNC();                                                                         \
+        return false;                                                                   \
+      }                                                                                 \
+    }                                                                                   \
+  } while (0)
+
+  const Program& P = prog_->program;
+  std::vector<Value>& G = *globals_;
+
+  for (;;) {
+    try {
+      if (frames_.size() <= entryDepth) {
+        sp_ = sp;
+        return true;
+      }
+      LOAD_FRAME();
+#if TG_COMPUTED_GOTO
+      DISPATCH();
+#else
+      for (;;) {
+        switch (static_cast<Op>(*ip++)) {
+#endif
+
+      CASE(NOP) NEXT;
+      CASE(PUSH_NONE) { *sp++ = Value(); NEXT; }
+      CASE(PUSH_TRUE) { sp->setBoolRaw(true); ++sp; NEXT; }
+      CASE(PUSH_FALSE) { sp->setBoolRaw(false); ++sp; NEXT; }
+      CASE(PUSH_INT) { sp->setIntRaw(*ip++); ++sp; NEXT; }
+      CASE(PUSH_CONST) {
+        *sp++ = prog_->constValues[*ip++];
+        NEXT;
+      }
+      CASE(PUSH_DEFAULT) { *sp++ = defaultValue(prog_->types[*ip++]); NEXT; }
+      CASE(POP) { *--sp = Value(); NEXT; }
+      CASE(DUP) { *sp = sp[-1]; ++sp; NEXT; }
+      CASE(LOAD_LOCAL) { *sp++ = base[*ip++]; NEXT; }
+      CASE(STORE_LOCAL) { base[*ip++] = std::move(*--sp); NEXT; }
+      CASE(LOAD_GLOBAL) { *sp++ = G[*ip++]; NEXT; }
+      CASE(STORE_GLOBAL) {
+        int g = *ip++;
+        if (TG_UNLIKELY(worker_)) {
+          SYNC();
+          throwError(errc::Runtime, "cannot assign the global '" + P.globals[g].name + "' inside a parallel iteration");
+        }
+        G[g] = std::move(*--sp);
+        NEXT;
+      }
+      CASE(IMPORT_MODULE) {
+        int m = *ip++;
+        ip++;
+        if (!prog_->registry->hasModule(P.strings[m])) {
+          SYNC();
+          throwError(errc::Runtime, "module '" + P.strings[m] + "' is not available in this runtime");
+        }
+        NEXT;
+      }
+
+      // ---- typed int
+      CASE(ADD_I) { sp[-2].intRef() = wrapAdd(sp[-2].asInt(), sp[-1].asInt()); --sp; NEXT; }
+      CASE(SUB_I) { sp[-2].intRef() = wrapSub(sp[-2].asInt(), sp[-1].asInt()); --sp; NEXT; }
+      CASE(MUL_I) { sp[-2].intRef() = wrapMul(sp[-2].asInt(), sp[-1].asInt()); --sp; NEXT; }
+      CASE(DIV_I) { SYNC(); sp[-2].intRef() = intDiv(sp[-2].asInt(), sp[-1].asInt()); --sp; NEXT; }
+      CASE(MOD_I) { SYNC(); sp[-2].intRef() = intMod(sp[-2].asInt(), sp[-1].asInt()); --sp; NEXT; }
+      CASE(POW_I) { SYNC(); sp[-2].intRef() = intPow(sp[-2].asInt(), sp[-1].asInt()); --sp; NEXT; }
+      CASE(NEG_I) { sp[-1].intRef() = wrapSub(0, sp[-1].asInt()); NEXT; }
+      // ---- typed double
+      CASE(ADD_D) { sp[-2].doubleRef() = sp[-2].asDouble() + sp[-1].asDouble(); --sp; NEXT; }
+      CASE(SUB_D) { sp[-2].doubleRef() = sp[-2].asDouble() - sp[-1].asDouble(); --sp; NEXT; }
+      CASE(MUL_D) { sp[-2].doubleRef() = sp[-2].asDouble() * sp[-1].asDouble(); --sp; NEXT; }
+      CASE(DIV_D) { sp[-2].doubleRef() = sp[-2].asDouble() / sp[-1].asDouble(); --sp; NEXT; }
+      CASE(MOD_D) { sp[-2].doubleRef() = std::fmod(sp[-2].asDouble(), sp[-1].asDouble()); --sp; NEXT; }
+      CASE(POW_D) {
+        double y = sp[-1].asDouble();
+        double x = sp[-2].asDouble();
+        sp[-2].doubleRef() = y == 2.0 ? x * x : std::pow(x, y);
+        --sp;
+        NEXT;
+      }
+      CASE(NEG_D) { sp[-1].doubleRef() = -sp[-1].asDouble(); NEXT; }
+      CASE(I2D) { sp[-1].setDoubleRaw(static_cast<double>(sp[-1].asInt())); NEXT; }
+#define CMP(name, T, op)                                                    \
+  CASE(name) {                                                              \
+    bool r = sp[-2].as##T() op sp[-1].as##T();                              \
+    sp[-2].setBoolRaw(r);                                                   \
+    --sp;                                                                   \
+    NEXT;                                                                   \
+  }
+      CMP(LT_I, Int, <) CMP(LE_I, Int, <=) CMP(GT_I, Int, >) CMP(GE_I, Int, >=) CMP(EQ_I, Int, ==) CMP(NE_I, Int, !=)
+      CMP(LT_D, Double, <) CMP(LE_D, Double, <=) CMP(GT_D, Double, >) CMP(GE_D, Double, >=)
+      CMP(EQ_D, Double, ==) CMP(NE_D, Double, !=) CMP(EQ_B, Bool, ==) CMP(NE_B, Bool, !=)
+#undef CMP
+      CASE(NOT) { sp[-1].setBoolRaw(!sp[-1].asBool()); NEXT; }
+
+      // ---- fused
+      CASE(ADD_LL_I) { sp->setIntRaw(wrapAdd(base[ip[0]].asInt(), base[ip[1]].asInt())); ++sp; ip += 2; NEXT; }
+      CASE(SUB_LL_I) { sp->setIntRaw(wrapSub(base[ip[0]].asInt(), base[ip[1]].asInt())); ++sp; ip += 2; NEXT; }
+      CASE(MUL_LL_I) { sp->setIntRaw(wrapMul(base[ip[0]].asInt(), base[ip[1]].asInt())); ++sp; ip += 2; NEXT; }
+      CASE(ADD_LK_I) { sp->setIntRaw(wrapAdd(base[ip[0]].asInt(), ip[1])); ++sp; ip += 2; NEXT; }
+      CASE(SUB_LK_I) { sp->setIntRaw(wrapSub(base[ip[0]].asInt(), ip[1])); ++sp; ip += 2; NEXT; }
+      CASE(ADD_LL_D) { sp->setDoubleRaw(base[ip[0]].asDouble() + base[ip[1]].asDouble()); ++sp; ip += 2; NEXT; }
+      CASE(SUB_LL_D) { sp->setDoubleRaw(base[ip[0]].asDouble() - base[ip[1]].asDouble()); ++sp; ip += 2; NEXT; }
+      CASE(MUL_LL_D) { sp->setDoubleRaw(base[ip[0]].asDouble() * base[ip[1]].asDouble()); ++sp; ip += 2; NEXT; }
+      CASE(INC_LOCAL_I) { base[ip[0]].intRef() = wrapAdd(base[ip[0]].asInt(), ip[1]); ip += 2; NEXT; }
+      CASE(ADD_TO_LOCAL_I) { --sp; base[*ip].intRef() = wrapAdd(base[*ip].asInt(), sp->asInt()); ++ip; NEXT; }
+      CASE(ADD_TO_LOCAL_D) { --sp; base[*ip].doubleRef() = base[*ip].asDouble() + sp->asDouble(); ++ip; NEXT; }
+#define JCMP(name, op)                                            \
+  CASE(name) {                                                    \
+    if (!(base[ip[0]].asInt() op ip[1])) ip = code + ip[2];       \
+    else ip += 3;                                                 \
+    NEXT;                                                         \
+  }
+      JCMP(JUMP_IF_NOT_LT_LK_I, <) JCMP(JUMP_IF_NOT_LE_LK_I, <=) JCMP(JUMP_IF_NOT_GT_LK_I, >)
+      JCMP(JUMP_IF_NOT_GE_LK_I, >=) JCMP(JUMP_IF_NOT_EQ_LK_I, ==) JCMP(JUMP_IF_NOT_NE_LK_I, !=)
+#undef JCMP
+      CASE(JUMP_IF_NOT_LT_LL_I) {
+        if (!(base[ip[0]].asInt() < base[ip[1]].asInt())) ip = code + ip[2];
+        else ip += 3;
+        NEXT;
+      }
+
+      // ---- generic
+      CASE(BINARY) {
+        BinOp op = static_cast<BinOp>(*ip++);
+        SYNC();
+        Value b = std::move(sp[-1]);
+        Value a = std::move(sp[-2]);
+        --sp;
+        sp[-1] = genericBinary(op, std::move(a), std::move(b));
+        NEXT;
+      }
+      CASE(UNARY) {
+        UnOp op = static_cast<UnOp>(*ip++);
+        SYNC();
+        Value a = std::move(sp[-1]);
+        sp[-1] = genericUnary(op, std::move(a));
+        NEXT;
+      }
+      CASE(CONCAT) {
+        SYNC();
+        std::string s = formatValue(sp[-2]);
+        s += formatValue(sp[-1]);
+        sp[-1] = Value();
+        --sp;
+        sp[-1] = makeString(std::move(s));
+        NEXT;
+      }
+      CASE(TRUTH) {
+        if (!sp[-1].isBool()) {
+          SYNC();
+          throwError(errc::Type, "condition must be bool, got " + runtimeTypeName(sp[-1]));
+        }
+        NEXT;
+      }
+
+      // ---- control flow
+      CASE(JUMP) {
+        const int32_t* target = code + *ip;
+        bool back = target < ip;
+        ip = target;
+        if (back) TICK();
+        NEXT;
+      }
+      CASE(JUMP_IF_FALSE) {
+        --sp;
+        if (!sp->asBool()) ip = code + *ip;
+        else ++ip;
+        NEXT;
+      }
+      CASE(JUMP_IF_TRUE) {
+        --sp;
+        if (sp->asBool()) ip = code + *ip;
+        else ++ip;
+        NEXT;
+      }
+#define FOR_PREP_BODY(T, LT, GT)                                                        \
+  {                                                                                     \
+    Value* v = base + ip[0];                                                            \
+    auto step = v[2].as##T();                                                           \
+    if (TG_UNLIKELY(step == 0)) {                                                       \
+      SYNC();                                                                           \
+      throwError(errc::Value, "for step must not be zero");                            \
+    }                                                                                   \
+    bool run = step > 0 ? (v[0].as##T() LT v[1].as##T()) : (v[0].as##T() GT v[1].as##T()); \
+    ip = run ? ip + 2 : code + ip[1];                                                   \
+    NEXT;                                                                               \
+  }
+#define FOR_LOOP_BODY(T, REF, LT, GT)                                                   \
+  {                                                                                     \
+    Value* v = base + ip[0];                                                            \
+    auto step = v[2].as##T();                                                           \
+    v[0].REF() += step;                                                                 \
+    bool run = step > 0 ? (v[0].as##T() LT v[1].as##T()) : (v[0].as##T() GT v[1].as##T()); \
+    if (run) {                                                                          \
+      ip = code + ip[1];                                                                \
+      TICK();                                                                           \
+    } else {                                                                            \
+      ip += 2;                                                                          \
+    }                                                                                   \
+    NEXT;                                                                               \
+  }
+      CASE(FOR_PREP) FOR_PREP_BODY(Int, <, >)
+      CASE(FOR_LOOP) FOR_LOOP_BODY(Int, intRef, <, >)
+      CASE(FOR_PREP_INCL) FOR_PREP_BODY(Int, <=, >=)
+      CASE(FOR_LOOP_INCL) FOR_LOOP_BODY(Int, intRef, <=, >=)
+      CASE(FOR_PREP_D) FOR_PREP_BODY(Double, <, >)
+      CASE(FOR_LOOP_D) FOR_LOOP_BODY(Double, doubleRef, <, >)
+      CASE(FOR_PREP_INCL_D) FOR_PREP_BODY(Double, <=, >=)
+      CASE(FOR_LOOP_INCL_D) FOR_LOOP_BODY(Double, doubleRef, <=, >=)
+#undef FOR_PREP_BODY
+#undef FOR_LOOP_BODY
+      CASE(ITER_PREP) {
+        SYNC();
+        Value v = std::move(sp[-1]);
+        sp[-1] = iterView(std::move(v));
+        NEXT;
+      }
+      CASE(ITER_LEN) { sp->setIntRaw(iterLength(base[*ip++])); ++sp; NEXT; }
+      CASE(ITER_GET) {
+        SYNC();
+        *sp = iterItem(base[ip[0]], base[ip[1]].asInt());
+        ++sp;
+        ip += 2;
+        NEXT;
+      }
+      CASE(PARFOR) {
+        int fn = ip[0], ncap = ip[1];
+        ip += 2;
+        Value* args = sp - ncap - 3;
+        SYNC();
+        runParfor(fn, args[0].asInt(), args[1].asInt(), args[2].asInt(), args + 3, ncap);
+        for (Value* p = args; p < sp; ++p) *p = Value();
+        sp = args;
+        NEXT;
+      }
+
+      // ---- calls
+      CASE(CALL) {
+        int fn = ip[0], n = ip[1];
+        ip += 2;
+        const FunctionProto& fp = P.functions[fn];
+        Value* nb = sp - n;
+        if (TG_UNLIKELY(fp.cached)) {
+          std::string key = cacheKeyOf(nb, n);
+          auto& cache = caches_[fn];
+          auto hit = cache.find(key);
+          if (hit != cache.end()) {
+            for (Value* p = nb; p < sp; ++p) *p = Value();
+            sp = nb;
+            *sp++ = hit->second;
+            NEXT;
+          }
+          SYNC();
+          pushFrame(fn, nb, n);
+          frames_.back().cacheKey = new std::string(std::move(key));
+        } else {
+          SAVE_IP();
+          if (TG_UNLIKELY(static_cast<int>(frames_.size()) >= opts_.maxFrames ||
+                          nb + fp.numLocals + fp.maxStack + 8 > stackEnd_)) {
+            sp_ = sp;
+            throwError(errc::Runtime, "stack overflow (" + std::to_string(frames_.size()) + " nested calls)");
+          }
+          frames_.push_back(Frame{&fp, fp.code.data(), fp.code.data(), nb, fn, nullptr});
+        }
+        f = &frames_.back();
+        ip = f->ip;
+        code = f->code;
+        base = nb;
+        sp = nb + fp.numLocals;
+        TICK();
+        NEXT;
+      }
+      CASE(CALL_NATIVE) {
+        int k = ip[0], n = ip[1];
+        ip += 2;
+        Value* args = sp - n;
+        SYNC();
+        Value r = prog_->natives[k](*this, args, n);
+        for (Value* p = args; p < sp; ++p) *p = Value();
+        sp = args;
+        *sp++ = std::move(r);
+        NEXT;
+      }
+      CASE(CALL_METHOD) {
+        int name = ip[0], n = ip[1];
+        ip += 2;
+        Value* args = sp - n - 1;
+        SYNC();
+        Value r = callMethodDynamic(P.strings[name], args, n + 1);
+        for (Value* p = args; p < sp; ++p) *p = Value();
+        sp = args;
+        *sp++ = std::move(r);
+        NEXT;
+      }
+      CASE(CALL_BY_NAME) {
+        int name = ip[0], n = ip[1];
+        ip += 2;
+        Value* args = sp - n;
+        SYNC();
+        Value r = callByName(P.strings[name], args, n);
+        for (Value* p = args; p < sp; ++p) *p = Value();
+        sp = args;
+        *sp++ = std::move(r);
+        NEXT;
+      }
+      CASE(RETURN) {
+        retVal = std::move(sp[-1]);
+        --sp;
+        goto do_return;
+      }
+      CASE(RETURN_NONE) {
+        retVal = Value();
+        goto do_return;
+      }
+      CASE(MISSING_RETURN) {
+        SYNC();
+        throwError(errc::Runtime, "function '" + f->proto->name + "' ended without returning a value");
+      }
+
+      // ---- objects
+      CASE(NEW_SPECIAL) {
+        int s = *ip++;
+        auto obj = make<SpecialObject>(prog_->layouts[s]);
+        const std::vector<Type>& ft = prog_->specialFieldTypes[s];
+        for (size_t i = 0; i < ft.size(); ++i) obj->fields[i] = defaultValue(ft[i]);
+        *sp++ = obj.value();
+        NEXT;
+      }
+      CASE(FIELD_GET) {
+        int i = *ip++;
+        if (TG_UNLIKELY(!sp[-1].isKind(ObjKind::Special))) {
+          SYNC();
+          throwError(errc::Type, "cannot read a field of " + runtimeTypeName(sp[-1]));
+        }
+        Value v = sp[-1].as<SpecialObject>()->fields[i];
+        sp[-1] = std::move(v);
+        NEXT;
+      }
+      CASE(FIELD_SET) {
+        int i = *ip++;
+        if (TG_UNLIKELY(!sp[-2].isKind(ObjKind::Special))) {
+          SYNC();
+          throwError(errc::Type, "cannot set a field of " + runtimeTypeName(sp[-2]));
+        }
+        sp[-2].as<SpecialObject>()->fields[i] = std::move(sp[-1]);
+        sp[-2] = Value();
+        sp -= 2;
+        NEXT;
+      }
+      CASE(FIELD_GET_DYN) {
+        const std::string& name = P.strings[*ip++];
+        SYNC();
+        if (!sp[-1].isKind(ObjKind::Special)) throwError(errc::Type, "values of type " + runtimeTypeName(sp[-1]) + " have no field '" + name + "'");
+        SpecialObject* so = sp[-1].as<SpecialObject>();
+        const auto& names = so->layout->fieldNames;
+        auto it = std::find(names.begin(), names.end(), name);
+        if (it == names.end()) throwError(errc::Type, "special '" + so->layout->name + "' has no field '" + name + "'");
+        Value v = so->fields[it - names.begin()];
+        sp[-1] = std::move(v);
+        NEXT;
+      }
+      CASE(FIELD_SET_DYN) {
+        const std::string& name = P.strings[*ip++];
+        SYNC();
+        if (!sp[-2].isKind(ObjKind::Special)) throwError(errc::Type, "values of type " + runtimeTypeName(sp[-2]) + " have no field '" + name + "'");
+        SpecialObject* so = sp[-2].as<SpecialObject>();
+        const auto& names = so->layout->fieldNames;
+        auto it = std::find(names.begin(), names.end(), name);
+        if (it == names.end()) throwError(errc::Type, "special '" + so->layout->name + "' has no field '" + name + "'");
+        so->fields[it - names.begin()] = std::move(sp[-1]);
+        sp[-2] = Value();
+        sp -= 2;
+        NEXT;
+      }
+      CASE(BUILD_ARRAY) {
+        DType dt = static_cast<DType>(ip[0]);
+        int n = ip[1];
+        ip += 2;
+        Value* items = sp - n;
+        SYNC();
+        auto a = makeArray(dt, {n});
+        for (int i = 0; i < n; ++i) a->set(i, items[i]);
+        for (Value* p = items; p < sp; ++p) *p = Value();
+        sp = items;
+        *sp++ = a.value();
+        NEXT;
+      }
+      CASE(BUILD_ARRAY_DYN) {
+        int n = *ip++;
+        Value* items = sp - n;
+        SYNC();
+        Value a = buildArrayDyn(items, n);
+        for (Value* p = items; p < sp; ++p) *p = Value();
+        sp = items;
+        *sp++ = std::move(a);
+        NEXT;
+      }
+      CASE(BUILD_VECTOR) {
+        int n = *ip++;
+        Value* items = sp - n;
+        auto c = makeCollection();
+        c->items.reserve(n);
+        for (Value* p = items; p < sp; ++p) c->items.push_back(std::move(*p));
+        sp = items;
+        *sp++ = c.value();
+        NEXT;
+      }
+      CASE(BUILD_TABLE) {
+        int n = *ip++;
+        Value* items = sp - 2 * n;
+        SYNC();
+        auto t = makeTable();
+        for (int i = 0; i < n; ++i) t->put(items[2 * i], std::move(items[2 * i + 1]));
+        for (Value* p = items; p < sp; ++p) *p = Value();
+        sp = items;
+        *sp++ = t.value();
+        NEXT;
+      }
+      CASE(RESHAPE) {
+        int n = *ip++;
+        Value* dims = sp - n;
+        ArrayObject* a = dims[-1].as<ArrayObject>();
+        std::vector<int64_t> shape;
+        int64_t total = 1;
+        for (int i = 0; i < n; ++i) {
+          shape.push_back(dims[i].asInt());
+          total *= dims[i].asInt();
+        }
+        if (total != a->size()) {
+          SYNC();
+          throwError(errc::Value, "cannot reshape " + std::to_string(a->size()) + " elements into " + std::to_string(total));
+        }
+        a->shape = std::move(shape);
+        sp = dims;
+        NEXT;
+      }
+      CASE(STACK_ROWS) {
+        int n = *ip++;
+        Value* rows = sp - n;
+        SYNC();
+        Value m = stackRows(rows, n);
+        for (Value* p = rows; p < sp; ++p) *p = Value();
+        sp = rows;
+        *sp++ = std::move(m);
+        NEXT;
+      }
+      CASE(INDEX_GET) {
+        int n = *ip++;
+        Value* obj = sp - n - 1;
+        SYNC();
+        Value r = indexGet(*obj, obj + 1, n);
+        for (Value* p = obj; p < sp; ++p) *p = Value();
+        sp = obj;
+        *sp++ = std::move(r);
+        NEXT;
+      }
+      CASE(INDEX_SET) {
+        int n = *ip++;
+        Value* obj = sp - n - 2;
+        SYNC();
+        indexSet(*obj, obj + 1, n, std::move(sp[-1]));
+        for (Value* p = obj; p < sp; ++p) *p = Value();
+        sp = obj;
+        NEXT;
+      }
+#define ALOAD(name, DT, buf, setter)                                                     \
+  CASE(name) {                                                                           \
+    int n = *ip++;                                                                       \
+    Value* obj = sp - n - 1;                                                             \
+    ArrayObject* a = typedArray(*obj, DT);                                               \
+    if (TG_LIKELY(a && n == 1 && a->rank() == 1 && obj[1].isInt() &&                     \
+                  static_cast<uint64_t>(obj[1].asInt()) < static_cast<uint64_t>(a->shape[0]))) { \
+      auto v = a->buf[obj[1].asInt()];                                                   \
+      *obj = Value();                                                                    \
+      obj->setter(v);                                                                    \
+      sp = obj + 1;                                                                      \
+      NEXT;                                                                              \
+    }                                                                                    \
+    if (TG_LIKELY(a && n == 2 && a->rank() == 2 && obj[1].isInt() && obj[2].isInt() &&   \
+                  static_cast<uint64_t>(obj[1].asInt()) < static_cast<uint64_t>(a->shape[0]) && \
+                  static_cast<uint64_t>(obj[2].asInt()) < static_cast<uint64_t>(a->shape[1]))) { \
+      auto v = a->buf[obj[1].asInt() * a->shape[1] + obj[2].asInt()];                    \
+      *obj = Value();                                                                    \
+      obj->setter(v);                                                                    \
+      sp = obj + 1;                                                                      \
+      NEXT;                                                                              \
+    }                                                                                    \
+    SYNC();                                                                              \
+    Value r = indexGet(*obj, obj + 1, n);                                                \
+    for (Value* p = obj; p < sp; ++p) *p = Value();                                      \
+    sp = obj;                                                                            \
+    *sp++ = std::move(r);                                                                \
+    NEXT;                                                                                \
+  }
+      ALOAD(ALOAD_D, DType::Double, d, setDoubleRaw)
+      ALOAD(ALOAD_I, DType::Int, i, setIntRaw)
+      ALOAD(ALOAD_B, DType::Bool, b, setBoolRaw)
+#undef ALOAD
+#define ASTORE(name, DT, buf, CHECK, GET)                                                \
+  CASE(name) {                                                                           \
+    int n = *ip++;                                                                       \
+    Value* obj = sp - n - 2;                                                             \
+    ArrayObject* a = typedArray(*obj, DT);                                               \
+    if (TG_LIKELY(a && n == 1 && a->rank() == 1 && obj[1].isInt() && sp[-1].CHECK() &&   \
+                  static_cast<uint64_t>(obj[1].asInt()) < static_cast<uint64_t>(a->shape[0]))) { \
+      a->buf[obj[1].asInt()] = sp[-1].GET();                                             \
+      *obj = Value();                                                                    \
+      sp = obj;                                                                          \
+      NEXT;                                                                              \
+    }                                                                                    \
+    if (TG_LIKELY(a && n == 2 && a->rank() == 2 && obj[1].isInt() && obj[2].isInt() && sp[-1].CHECK() && \
+                  static_cast<uint64_t>(obj[1].asInt()) < static_cast<uint64_t>(a->shape[0]) && \
+                  static_cast<uint64_t>(obj[2].asInt()) < static_cast<uint64_t>(a->shape[1]))) { \
+      a->buf[obj[1].asInt() * a->shape[1] + obj[2].asInt()] = sp[-1].GET();              \
+      *obj = Value();                                                                    \
+      sp = obj;                                                                          \
+      NEXT;                                                                              \
+    }                                                                                    \
+    SYNC();                                                                              \
+    indexSet(*obj, obj + 1, n, std::move(sp[-1]));                                       \
+    for (Value* p = obj; p < sp; ++p) *p = Value();                                      \
+    sp = obj;                                                                            \
+    NEXT;                                                                                \
+  }
+      ASTORE(ASTORE_D, DType::Double, d, isDouble, asDouble)
+      ASTORE(ASTORE_I, DType::Int, i, isInt, asInt)
+      ASTORE(ASTORE_B, DType::Bool, b, isBool, asBool)
+#undef ASTORE
+      CASE(CHECK_TYPE) {
+        const Type& t = prog_->types[*ip++];
+        SYNC();
+        Value v = std::move(sp[-1]);
+        sp[-1] = checkType(std::move(v), t);
+        NEXT;
+      }
+
+      // ---- errors
+      CASE(TRY) {
+        handlers_.push_back(Handler{frames_.size() - 1, sp, code + *ip++});
+        NEXT;
+      }
+      CASE(END_TRY) {
+        handlers_.pop_back();
+        NEXT;
+      }
+      CASE(THROW) {
+        const std::string& cat = P.strings[*ip++];
+        SYNC();
+        std::string msg = sp[-1].isKind(ObjKind::String) ? stringOf(sp[-1]) : formatValue(sp[-1]);
+        *--sp = Value();
+        sp_ = sp;
+        throw ThrownError(make<ErrorObject>(cat, std::move(msg)));
+      }
+      CASE(RETHROW) {
+        SYNC();
+        Value e = std::move(*--sp);
+        sp_ = sp;
+        if (!e.isKind(ObjKind::Error)) throwError(errc::Type, "throw needs an error value, got " + runtimeTypeName(e));
+        throw ThrownError(Ref<ErrorObject>(e.as<ErrorObject>()));
+      }
+      CASE(ERROR_MATCH) {
+        const std::string& cat = P.strings[*ip++];
+        bool m = sp[-1].isKind(ObjKind::Error) && sp[-1].as<ErrorObject>()->category == cat;
+        sp->setBoolRaw(m);
+        ++sp;
+        NEXT;
+      }
+
+      // ---- output
+      CASE(PRINT) {
+        int n = *ip++;
+        Value* items = sp - n;
+        SYNC();
+        std::string line;
+        for (int i = 0; i < n; ++i) {
+          if (i) line += ' ';
+          line += formatValue(items[i]);
+        }
+        line += '\n';
+        for (Value* p = items; p < sp; ++p) *p = Value();
+        sp = items;
+        write(line);
+        NEXT;
+      }
+
+      do_return: {
+        for (Value* p = base; p < sp; ++p) *p = Value();
+        if (TG_UNLIKELY(f->cacheKey != nullptr)) {
+          caches_[f->function][*f->cacheKey] = retVal;
+          delete f->cacheKey;
+        }
+        while (!handlers_.empty() && handlers_.back().frame >= frames_.size() - 1) handlers_.pop_back();
+        frames_.pop_back();
+        *base = std::move(retVal);
+        sp = base + 1;
+        if (frames_.size() <= entryDepth) {
+          sp_ = sp;
+          return true;
+        }
+        f = &frames_.back();
+        ip = f->ip;
+        code = f->code;
+        base = f->base;
+        NEXT;
+      }
+      CASE(COUNT_) {
+        SYNC();
+        throwError(errc::Runtime, "invalid opcode");
+      }
+
+#if !TG_COMPUTED_GOTO
+          default:
+            SYNC();
+            throwError(errc::Runtime, "invalid opcode");
+        }
+      }
+#endif
+    } catch (ThrownError& e) {
+      if (f) f->ip = ip;
+      if (!handleError(e, entryDepth, sp)) throw;
+    } catch (std::bad_alloc&) {
+      if (f) f->ip = ip;
+      ThrownError e(make<ErrorObject>(errc::Runtime, "out of memory"));
+      if (!handleError(e, entryDepth, sp)) throw e;
+    } catch (std::length_error&) {
+      if (f) f->ip = ip;
+      ThrownError e(make<ErrorObject>(errc::Runtime, "out of memory (allocation too large)"));
+      if (!handleError(e, entryDepth, sp)) throw e;
+    }
+  }
+#undef CASE
+#undef NEXT
+#undef DISPATCH
+}
+
+}  // namespace tg

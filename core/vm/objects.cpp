@@ -1,0 +1,281 @@
+// Heap object implementations: arrays (offsets, typed element access), tables (insertion-
+// ordered int/string maps with lazy tombstone compaction) and runtime type names.
+#include "vm/objects.h"
+
+#include <cmath>
+#include <string>
+
+#include "runtime/errors.h"
+#include "runtime/format.h"
+
+namespace tg {
+
+const char* dtypeName(DType t) {
+  switch (t) {
+    case DType::Double: return "double";
+    case DType::Int: return "int";
+    case DType::Bool: return "bool";
+  }
+  return "double";
+}
+
+// ---------------------------------------------------------------------------- arrays
+
+namespace {
+
+int64_t productOf(const std::vector<int64_t>& dims) {
+  int64_t n = 1;
+  for (int64_t x : dims) n *= x;
+  return n;
+}
+
+std::string shapeText(const std::vector<int64_t>& dims) {
+  std::string s = "[";
+  for (size_t k = 0; k < dims.size(); ++k) {
+    if (k) s += ",";
+    s += std::to_string(dims[k]);
+  }
+  return s + "]";
+}
+
+}  // namespace
+
+ArrayObject::ArrayObject(DType t, std::vector<int64_t> dims)
+    : Object(ObjKind::Array), dtype(t), shape(std::move(dims)) {
+  for (int64_t x : shape) {
+    if (x < 0) {
+      throwError(errc::Value, "negative array dimension " + std::to_string(x) + " in shape " +
+                                  shapeText(shape));
+    }
+  }
+  const auto n = static_cast<size_t>(productOf(shape));
+  switch (dtype) {
+    case DType::Double: d.assign(n, 0.0); break;
+    case DType::Int: i.assign(n, 0); break;
+    case DType::Bool: b.assign(n, 0); break;
+  }
+}
+
+int64_t ArrayObject::size() const {
+  switch (dtype) {
+    case DType::Double: return static_cast<int64_t>(d.size());
+    case DType::Int: return static_cast<int64_t>(i.size());
+    case DType::Bool: return static_cast<int64_t>(b.size());
+  }
+  return 0;
+}
+
+int64_t ArrayObject::offset(const int64_t* idx, int n) const {
+  const int r = rank();
+  if (n != r) {
+    throwError(errc::Bounds, "array of rank " + std::to_string(r) + " indexed with " +
+                                 std::to_string(n) + " index(es)");
+  }
+  int64_t off = 0;
+  for (int k = 0; k < r; ++k) {
+    const int64_t x = idx[k];
+    const int64_t dim = shape[static_cast<size_t>(k)];
+    if (x < 0 || x >= dim) {
+      throwError(errc::Bounds, "index " + std::to_string(x) + " out of bounds for axis " +
+                                   std::to_string(k) + " with size " + std::to_string(dim));
+    }
+    off = off * dim + x;
+  }
+  return off;
+}
+
+namespace {
+
+[[noreturn]] void flatOutOfRange(int64_t flat, int64_t size) {
+  throwError(errc::Bounds, "index " + std::to_string(flat) +
+                               " out of bounds for array of size " + std::to_string(size));
+}
+
+}  // namespace
+
+Value ArrayObject::get(int64_t flat) const {
+  if (flat < 0 || flat >= size()) flatOutOfRange(flat, size());
+  const auto k = static_cast<size_t>(flat);
+  switch (dtype) {
+    case DType::Double: return Value::number(d[k]);
+    case DType::Int: return Value::integer(i[k]);
+    case DType::Bool: return Value::boolean(b[k] != 0);
+  }
+  return Value();
+}
+
+void ArrayObject::set(int64_t flat, const Value& v) {
+  if (flat < 0 || flat >= size()) flatOutOfRange(flat, size());
+  const auto k = static_cast<size_t>(flat);
+  switch (dtype) {
+    case DType::Double:
+      if (v.isDouble()) { d[k] = v.asDouble(); return; }
+      if (v.isInt()) { d[k] = static_cast<double>(v.asInt()); return; }
+      break;
+    case DType::Int:
+      if (v.isInt()) { i[k] = v.asInt(); return; }
+      break;
+    case DType::Bool:
+      if (v.isBool()) { b[k] = v.asBool() ? 1 : 0; return; }
+      break;
+  }
+  throwError(errc::Type, "cannot store " + runtimeTypeName(v) + " in array<" +
+                             dtypeName(dtype) + ">");
+}
+
+double ArrayObject::getDouble(int64_t flat) const {
+  if (flat < 0 || flat >= size()) flatOutOfRange(flat, size());
+  const auto k = static_cast<size_t>(flat);
+  switch (dtype) {
+    case DType::Double: return d[k];
+    case DType::Int: return static_cast<double>(i[k]);
+    case DType::Bool: return b[k] ? 1.0 : 0.0;
+  }
+  return 0.0;
+}
+
+void ArrayObject::resizeFlat(int64_t n) {
+  if (n < 0) throwError(errc::Value, "cannot resize an array to " + std::to_string(n) + " elements");
+  const auto un = static_cast<size_t>(n);
+  switch (dtype) {
+    case DType::Double: d.resize(un, 0.0); break;
+    case DType::Int: i.resize(un, 0); break;
+    case DType::Bool: b.resize(un, 0); break;
+  }
+  if (shape.size() <= 1) {
+    shape.assign(1, n);
+    return;
+  }
+  // Higher rank: grow/shrink along axis 0 when the trailing block divides n, else flatten.
+  int64_t trailing = 1;
+  for (size_t k = 1; k < shape.size(); ++k) trailing *= shape[k];
+  if (trailing > 0 && n % trailing == 0) {
+    shape[0] = n / trailing;
+  } else {
+    shape.assign(1, n);
+  }
+}
+
+Ref<ArrayObject> makeArray(DType t, std::vector<int64_t> dims) {
+  return make<ArrayObject>(t, std::move(dims));
+}
+
+Ref<CollectionObject> makeCollection(std::vector<Value> items) {
+  auto c = make<CollectionObject>();
+  c->items = std::move(items);
+  return c;
+}
+
+// ---------------------------------------------------------------------------- tables
+
+namespace {
+
+[[noreturn]] void badKey(const Value& key) {
+  throwError(errc::Type, "table keys must be int or string, got " + runtimeTypeName(key));
+}
+
+}  // namespace
+
+Value* TableObject::find(const Value& key) {
+  if (key.isInt()) {
+    auto it = intIndex.find(key.asInt());
+    if (it == intIndex.end()) return nullptr;
+    return &entries[it->second].value;
+  }
+  if (key.isKind(ObjKind::String)) {
+    auto it = strIndex.find(stringOf(key));
+    if (it == strIndex.end()) return nullptr;
+    return &entries[it->second].value;
+  }
+  badKey(key);
+}
+
+const Value& TableObject::at(const Value& key) {
+  if (Value* v = find(key)) return *v;
+  throwError(errc::Bounds, "key not found: " + formatNested(key));
+}
+
+void TableObject::put(const Value& key, Value value) {
+  if (Value* v = find(key)) {  // validates the key
+    *v = std::move(value);
+    return;
+  }
+  const auto pos = static_cast<uint32_t>(entries.size());
+  if (key.isInt()) {
+    intIndex.emplace(key.asInt(), pos);
+  } else {
+    strIndex.emplace(stringOf(key), pos);
+  }
+  entries.push_back(Entry{key, std::move(value), true});
+  ++liveCount;
+}
+
+bool TableObject::remove(const Value& key) {
+  uint32_t pos = 0;
+  if (key.isInt()) {
+    auto it = intIndex.find(key.asInt());
+    if (it == intIndex.end()) return false;
+    pos = it->second;
+    intIndex.erase(it);
+  } else if (key.isKind(ObjKind::String)) {
+    auto it = strIndex.find(stringOf(key));
+    if (it == strIndex.end()) return false;
+    pos = it->second;
+    strIndex.erase(it);
+  } else {
+    badKey(key);
+  }
+  Entry& e = entries[pos];
+  e.live = false;
+  e.key = Value();
+  e.value = Value();
+  --liveCount;
+  // Compact once tombstones dominate, so removal stays amortised O(1).
+  const size_t dead = entries.size() - liveCount;
+  if (dead >= 16 && dead * 2 >= entries.size()) compact();
+  else if (liveCount == 0) compact();
+  return true;
+}
+
+void TableObject::compact() {
+  std::vector<Entry> kept;
+  kept.reserve(liveCount);
+  for (auto& e : entries) {
+    if (e.live) kept.push_back(std::move(e));
+  }
+  entries = std::move(kept);
+  intIndex.clear();
+  strIndex.clear();
+  for (size_t k = 0; k < entries.size(); ++k) {
+    const Value& key = entries[k].key;
+    if (key.isInt()) intIndex.emplace(key.asInt(), static_cast<uint32_t>(k));
+    else strIndex.emplace(stringOf(key), static_cast<uint32_t>(k));
+  }
+}
+
+Ref<TableObject> makeTable() { return make<TableObject>(); }
+
+// ---------------------------------------------------------------------------- type names
+
+std::string runtimeTypeName(const Value& v) {
+  switch (v.type()) {
+    case ValueType::None: return "none";
+    case ValueType::Bool: return "bool";
+    case ValueType::Int: return "int";
+    case ValueType::Double: return "double";
+    case ValueType::Object: break;
+  }
+  Object* o = v.asObject();
+  switch (o->kind) {
+    case ObjKind::String: return "string";
+    case ObjKind::Array: return "array";
+    case ObjKind::Collection: return "collection";
+    case ObjKind::Table: return "table";
+    case ObjKind::Special: return static_cast<SpecialObject*>(o)->layout->name;
+    case ObjKind::Error: return "error";
+    case ObjKind::Native: return static_cast<NativeObject*>(o)->typeName();
+  }
+  return "none";
+}
+
+}  // namespace tg

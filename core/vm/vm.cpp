@@ -1,0 +1,634 @@
+// VM set-up, linking, calls from C++, errors, parfor. The instruction loop itself lives in
+// vm/interpreter.cpp.
+#include "vm/vm.h"
+
+#include <algorithm>
+#include <cstring>
+#include <iostream>
+#include <stdexcept>
+#include <thread>
+
+#include "runtime/errors.h"
+#include "runtime/format.h"
+
+namespace tg {
+
+std::shared_ptr<const LinkedProgram> linkProgram(Program p, const Registry& r) {
+  auto lp = std::make_shared<LinkedProgram>();
+  lp->registry = &r;
+  for (const std::string& key : p.natives) {
+    int i = r.indexOfKey(key);
+    if (i < 0) throw std::runtime_error("this runtime does not provide the native '" + key + "'");
+    lp->natives.push_back(r.functions()[i].fn);
+  }
+  for (const Constant& k : p.constants) {
+    switch (k.kind) {
+      case Constant::Kind::Int: lp->constValues.push_back(Value::integer(k.i)); break;
+      case Constant::Kind::Double: lp->constValues.push_back(Value::number(k.d)); break;
+      case Constant::Kind::String: lp->constValues.push_back(makeString(k.s)); break;
+    }
+  }
+  for (const std::string& d : p.types) {
+    Type t;
+    if (!parseTypeString(d, t)) throw std::runtime_error("malformed type descriptor '" + d + "'");
+    lp->types.push_back(t);
+  }
+  for (const SpecialProto& s : p.specials) {
+    auto l = std::make_shared<SpecialLayout>();
+    l->name = s.name;
+    l->fieldNames = s.fields;
+    lp->layouts.push_back(l);
+    std::vector<Type> ft;
+    for (const std::string& d : s.fieldTypes) {
+      Type t;
+      if (!parseTypeString(d, t)) t = Type::of(TypeKind::Any);
+      ft.push_back(t);
+    }
+    lp->specialFieldTypes.push_back(std::move(ft));
+  }
+  for (const GlobalSlot& g : p.globals) {
+    Type t;
+    if (!parseTypeString(g.type, t)) t = Type::of(TypeKind::Any);
+    lp->globalTypes.push_back(t);
+  }
+  for (size_t i = 0; i < p.functions.size(); ++i) lp->functionsByName[p.functions[i].name].push_back(static_cast<int>(i));
+  const auto& fns = r.functions();
+  lp->registryParams.resize(fns.size());
+  lp->registryVariadic.resize(fns.size());
+  for (size_t i = 0; i < fns.size(); ++i) {
+    Signature sig;
+    if (parseSignature(fns[i].signature, sig)) {
+      lp->registryParams[i] = sig.params;
+      lp->registryVariadic[i] = sig.variadic;
+    }
+    if (!fns[i].receiver.empty()) lp->methodsByKey[fns[i].receiver + "." + fns[i].name].push_back(static_cast<int>(i));
+  }
+  lp->program = std::move(p);
+  return lp;
+}
+
+VM::VM(std::shared_ptr<const LinkedProgram> prog, VMOptions opts)
+    : VM(std::move(prog), std::move(opts), nullptr, false) {}
+
+VM::VM(std::shared_ptr<const LinkedProgram> prog, VMOptions opts,
+       std::shared_ptr<std::vector<Value>> sharedGlobals, bool worker)
+    : prog_(std::move(prog)), opts_(std::move(opts)), worker_(worker) {
+  if (opts_.threads < 1) opts_.threads = 1;
+  stack_.reset(new Value[opts_.stackSlots]);
+  stackEnd_ = stack_.get() + opts_.stackSlots;
+  sp_ = stack_.get();
+  frames_.reserve(static_cast<size_t>(opts_.maxFrames) + 2);
+  if (sharedGlobals) {
+    globals_ = std::move(sharedGlobals);
+  } else {
+    globals_ = std::make_shared<std::vector<Value>>();
+    initGlobals();
+  }
+  caches_.resize(prog_->program.functions.size());
+}
+
+VM::~VM() { flushOutput(); }
+
+void VM::initGlobals() {
+  std::vector<Value>& g = *globals_;
+  for (size_t i = g.size(); i < prog_->globalTypes.size(); ++i) g.push_back(defaultValue(prog_->globalTypes[i]));
+}
+
+void VM::replaceProgram(std::shared_ptr<const LinkedProgram> prog) {
+  prog_ = std::move(prog);
+  std::vector<Value>& g = *globals_;
+  // a global whose type changed (REPL redeclaration) starts from its new default
+  initGlobals();
+  caches_.clear();
+  caches_.resize(prog_->program.functions.size());
+  (void)g;
+}
+
+Value VM::defaultValue(const Type& t) const {
+  switch (t.kind) {
+    case TypeKind::Int: return Value::integer(0);
+    case TypeKind::Double: return Value::number(0.0);
+    case TypeKind::Bool: return Value::boolean(false);
+    case TypeKind::String: return makeString("");
+    case TypeKind::Collection: return makeCollection().value();
+    case TypeKind::Table: return makeTable().value();
+    case TypeKind::Array: {
+      DType dt = t.elem == ElemType::Int ? DType::Int : t.elem == ElemType::Bool ? DType::Bool : DType::Double;
+      std::vector<int64_t> dims;
+      bool known = !t.shape.empty();
+      for (int64_t d : t.shape)
+        if (d < 0) known = false;
+      if (known) dims = t.shape;
+      else dims = {0};
+      return makeArray(dt, dims).value();
+    }
+    default: return Value::none();
+  }
+}
+
+// ---------------------------------------------------------------- output
+
+void VM::write(std::string_view text) {
+  outBuf_.append(text);
+  if (outBuf_.size() > (1 << 14) && !worker_) flushOutput();
+}
+
+void VM::flushOutput() {
+  if (outBuf_.empty() || worker_) return;
+  if (opts_.out) opts_.out(outBuf_);
+  else {
+    std::cout << outBuf_;
+    std::cout.flush();
+  }
+  outBuf_.clear();
+}
+
+// ---------------------------------------------------------------- calls from C++
+
+void VM::pushFrame(int function, Value* base, int nargs) {
+  const FunctionProto& fp = prog_->program.functions[function];
+  if (static_cast<int>(frames_.size()) >= opts_.maxFrames || base + fp.numLocals + fp.maxStack + 8 > stackEnd_)
+    throwError(errc::Runtime, "stack overflow (" + std::to_string(frames_.size()) + " nested calls)");
+  if (nargs != fp.numParams)
+    throwError(errc::Runtime, "function '" + fp.name + "' takes " + std::to_string(fp.numParams) +
+                                  " arguments, got " + std::to_string(nargs));
+  frames_.push_back(Frame{&fp, fp.code.data(), fp.code.data(), base, function, nullptr});
+  sp_ = base + fp.numLocals;  // the operand stack starts above the locals
+}
+
+Value VM::call(int function, std::vector<Value> args) {
+  Value* base = sp_;
+  if (base + args.size() + 16 > stackEnd_) throwError(errc::Runtime, "stack overflow");
+  for (Value& a : args) *sp_++ = std::move(a);
+  size_t entry = frames_.size();
+  try {
+    pushFrame(function, base, static_cast<int>(args.size()));
+  } catch (...) {
+    for (Value* p = base; p < sp_; ++p) *p = Value();
+    sp_ = base;
+    throw;
+  }
+  execute(entry, nullptr);
+  Value r = std::move(*base);
+  sp_ = base;
+  return r;
+}
+
+Value VM::invokeFromNative(int function, const Value* args, int nargs) {
+  Value* base = sp_;
+  if (base + nargs + 16 > stackEnd_) throwError(errc::Runtime, "stack overflow");
+  for (int i = 0; i < nargs; ++i) *sp_++ = args[i];
+  size_t entry = frames_.size();
+  try {
+    pushFrame(function, base, nargs);
+  } catch (...) {
+    for (Value* p = base; p < sp_; ++p) *p = Value();
+    sp_ = base;
+    throw;
+  }
+  execute(entry, nullptr);
+  Value r = std::move(*base);
+  sp_ = base;
+  return r;
+}
+
+void VM::start(int function, std::vector<Value> args) {
+  error_ = Ref<ErrorObject>();
+  result_ = Value();
+  Value* base = sp_;
+  for (Value& a : args) *sp_++ = std::move(a);
+  sliceDepth_ = frames_.size();
+  pushFrame(function, base, static_cast<int>(args.size()));
+}
+
+RunState VM::resume(int64_t budget) {
+  try {
+    int64_t b = budget;
+    bool done = execute(sliceDepth_, budget > 0 ? &b : nullptr);
+    if (!done) {
+      flushOutput();
+      return RunState::Suspended;
+    }
+    Value* base = sp_ - 1;
+    result_ = std::move(*base);
+    sp_ = base;
+    flushOutput();
+    return RunState::Finished;
+  } catch (ThrownError& e) {
+    error_ = e.error;
+    flushOutput();
+    return RunState::Failed;
+  }
+}
+
+int VM::resolveByName(std::string_view name, const Value* args, int nargs) const {
+  auto it = prog_->functionsByName.find(std::string(name));
+  if (it == prog_->functionsByName.end()) throwError(errc::Value, "no function named '" + std::string(name) + "'");
+  int best = -1;
+  for (int f : it->second) {
+    const FunctionProto& fp = prog_->program.functions[f];
+    if (fp.numParams != nargs) continue;
+    bool ok = true;
+    for (int i = 0; i < nargs && ok; ++i) {
+      Type t;
+      if (i < static_cast<int>(fp.paramTypes.size()) && parseTypeString(fp.paramTypes[i], t)) {
+        const Value& a = args[i];
+        switch (t.kind) {
+          case TypeKind::Int: ok = a.isInt(); break;
+          case TypeKind::Double: ok = a.isNumber(); break;
+          case TypeKind::Bool: ok = a.isBool(); break;
+          case TypeKind::String: ok = a.isKind(ObjKind::String); break;
+          case TypeKind::Array: ok = a.isKind(ObjKind::Array) || a.isKind(ObjKind::Collection); break;
+          case TypeKind::Collection: ok = a.isKind(ObjKind::Collection) || a.isKind(ObjKind::Array); break;
+          case TypeKind::Table: ok = a.isKind(ObjKind::Table); break;
+          default: break;
+        }
+      }
+    }
+    if (ok) {
+      best = f;
+      break;
+    }
+  }
+  if (best < 0)
+    throwError(errc::Type, "function '" + std::string(name) + "' does not take " + std::to_string(nargs) +
+                               " argument(s) of these types");
+  return best;
+}
+
+Value VM::callByName(std::string_view name, const Value* args, int nargs) {
+  int f = resolveByName(name, args, nargs);
+  const FunctionProto& fp = prog_->program.functions[f];
+  // convert arguments to the declared parameter types (int -> double, collection -> array)
+  std::vector<Value> conv(args, args + nargs);
+  for (int i = 0; i < nargs; ++i) {
+    Type t;
+    if (i < static_cast<int>(fp.paramTypes.size()) && parseTypeString(fp.paramTypes[i], t))
+      conv[i] = checkType(std::move(conv[i]), t);
+  }
+  Value r = invokeFromNative(f, conv.data(), nargs);
+  return r;
+}
+
+Value VM::callMethodDynamic(const std::string& name, Value* args, int nargs) {
+  const Value& recv = args[0];
+  if (recv.isKind(ObjKind::Special)) {
+    const SpecialObject* so = recv.as<SpecialObject>();
+    auto it = prog_->functionsByName.find(so->layout->name + "." + name);
+    if (it != prog_->functionsByName.end()) {
+      for (int f : it->second)
+        if (prog_->program.functions[f].numParams == nargs) {
+          std::vector<Value> conv(args, args + nargs);
+          const FunctionProto& fp = prog_->program.functions[f];
+          for (int i = 1; i < nargs; ++i) {
+            Type t;
+            if (i < static_cast<int>(fp.paramTypes.size()) && parseTypeString(fp.paramTypes[i], t))
+              conv[i] = checkType(std::move(conv[i]), t);
+          }
+          return invokeFromNative(f, conv.data(), nargs);
+        }
+    }
+    throwError(errc::Type, "special '" + so->layout->name + "' has no method '" + name + "' taking " +
+                               std::to_string(nargs - 1) + " argument(s)");
+  }
+  std::string recvName = runtimeTypeName(recv);
+  if (recvName == "none") throwError(errc::Type, "cannot call method '" + name + "' on none");
+  size_t lt = recvName.find('<');
+  if (lt != std::string::npos) recvName.resize(lt);
+  auto it = prog_->methodsByKey.find(recvName + "." + name);
+  if (it == prog_->methodsByKey.end())
+    throwError(errc::Type, "values of type " + recvName + " have no method '" + name + "'");
+  const auto& fns = prog_->registry->functions();
+  for (int idx : it->second) {
+    const std::vector<Type>& ps = prog_->registryParams[idx];
+    bool variadic = prog_->registryVariadic[idx];
+    int given = nargs - 1;
+    size_t fixed = variadic ? ps.size() - 1 : ps.size();
+    if (variadic ? given < static_cast<int>(fixed) : given != static_cast<int>(ps.size())) continue;
+    bool ok = true;
+    for (int i = 0; i < given && ok; ++i) {
+      const Type& t = static_cast<size_t>(i) < fixed ? ps[i] : ps.back();
+      const Value& a = args[i + 1];
+      switch (t.kind) {
+        case TypeKind::Int: ok = a.isInt(); break;
+        case TypeKind::Double: case TypeKind::Number: ok = a.isNumber(); break;
+        case TypeKind::Bool: ok = a.isBool(); break;
+        case TypeKind::String: ok = a.isKind(ObjKind::String); break;
+        case TypeKind::Array: ok = a.isKind(ObjKind::Array); break;
+        case TypeKind::Collection: ok = a.isKind(ObjKind::Collection); break;
+        case TypeKind::Table: ok = a.isKind(ObjKind::Table); break;
+        default: break;
+      }
+    }
+    if (!ok) continue;
+    std::vector<Value> conv(args, args + nargs);
+    for (int i = 0; i < given; ++i) {
+      const Type& t = static_cast<size_t>(i) < fixed ? ps[i] : ps.back();
+      if (t.is(TypeKind::Double) && conv[i + 1].isInt()) conv[i + 1] = Value::number(static_cast<double>(conv[i + 1].asInt()));
+    }
+    sp_ += 0;
+    return fns[idx].fn(*this, conv.data(), nargs);
+  }
+  throwError(errc::Type, "method '" + recvName + "." + name + "' does not take these " +
+                             std::to_string(nargs - 1) + " argument(s)");
+}
+
+std::string VM::cacheKeyOf(const Value* args, int n) const {
+  std::string k;
+  for (int i = 0; i < n; ++i) {
+    const Value& a = args[i];
+    char tag = static_cast<char>('0' + static_cast<int>(a.type()));
+    k += tag;
+    switch (a.type()) {
+      case ValueType::Int: {
+        int64_t v = a.asInt();
+        k.append(reinterpret_cast<const char*>(&v), sizeof v);
+        break;
+      }
+      case ValueType::Double: {
+        double v = a.asDouble();
+        k.append(reinterpret_cast<const char*>(&v), sizeof v);
+        break;
+      }
+      case ValueType::Bool: k += a.asBool() ? '1' : '0'; break;
+      case ValueType::Object:
+        if (a.isKind(ObjKind::String)) {
+          const std::string& s = stringOf(a);
+          uint64_t len = s.size();
+          k.append(reinterpret_cast<const char*>(&len), sizeof len);
+          k += s;
+        } else {
+          // other objects are memoised by identity
+          const Object* p = a.asObject();
+          k.append(reinterpret_cast<const char*>(&p), sizeof p);
+        }
+        break;
+      default: break;
+    }
+  }
+  return k;
+}
+
+// ---------------------------------------------------------------- runtime type checks
+
+static std::string describeValueType(const Value& v) {
+  if (v.isKind(ObjKind::Array)) {
+    const ArrayObject* a = v.as<ArrayObject>();
+    std::string s = std::string("array<") + dtypeName(a->dtype) + ",{";
+    for (size_t i = 0; i < a->shape.size(); ++i) s += (i ? "," : "") + std::to_string(a->shape[i]);
+    return s + "}>";
+  }
+  return runtimeTypeName(v);
+}
+
+static Value collectionToArray(const CollectionObject& c, ElemType want) {
+  bool allInt = true, allBool = true, allNum = true;
+  for (const Value& v : c.items) {
+    if (!v.isInt()) allInt = false;
+    if (!v.isBool()) allBool = false;
+    if (!v.isNumber()) allNum = false;
+  }
+  DType dt;
+  if (want == ElemType::Double) dt = DType::Double;
+  else if (want == ElemType::Int) dt = DType::Int;
+  else if (want == ElemType::Bool) dt = DType::Bool;
+  else if (c.items.empty()) dt = DType::Double;
+  else if (allBool) dt = DType::Bool;
+  else if (allInt) dt = DType::Int;
+  else if (allNum) dt = DType::Double;
+  else throwError(errc::Type, "cannot convert a collection with non-numeric elements to an array");
+  auto arr = makeArray(dt, {static_cast<int64_t>(c.items.size())});
+  for (size_t i = 0; i < c.items.size(); ++i) {
+    const Value& v = c.items[i];
+    if (dt == DType::Double) {
+      if (!v.isNumber()) throwError(errc::Type, "cannot convert " + runtimeTypeName(v) + " element to double");
+      arr->d[i] = v.toDouble();
+    } else if (dt == DType::Int) {
+      if (!v.isInt()) throwError(errc::Type, "cannot convert " + runtimeTypeName(v) + " element to int");
+      arr->i[i] = v.asInt();
+    } else {
+      if (!v.isBool()) throwError(errc::Type, "cannot convert " + runtimeTypeName(v) + " element to bool");
+      arr->b[i] = v.asBool();
+    }
+  }
+  return arr.value();
+}
+
+Value VM::checkType(Value v, const Type& t) const {
+  auto fail = [&]() -> Value {
+    throwError(errc::Type, "cannot convert " + describeValueType(v) + " to " + typeToString(t));
+  };
+  switch (t.kind) {
+    case TypeKind::Any: case TypeKind::Invalid: return v;
+    case TypeKind::Int: return v.isInt() ? v : fail();
+    case TypeKind::Double:
+      if (v.isDouble()) return v;
+      if (v.isInt()) return Value::number(static_cast<double>(v.asInt()));
+      return fail();
+    case TypeKind::Number: return v.isNumber() ? v : fail();
+    case TypeKind::Bool: return v.isBool() ? v : fail();
+    case TypeKind::None: return v.isNone() ? v : fail();
+    case TypeKind::String: return v.isKind(ObjKind::String) || v.isNone() ? v : fail();
+    case TypeKind::Table: return v.isKind(ObjKind::Table) || v.isNone() ? v : fail();
+    case TypeKind::Error: return v.isKind(ObjKind::Error) || v.isNone() ? v : fail();
+    case TypeKind::Collection:
+      if (v.isKind(ObjKind::Collection) || v.isNone()) return v;
+      if (v.isKind(ObjKind::Array)) {
+        const ArrayObject* a = v.as<ArrayObject>();
+        auto c = makeCollection();
+        if (a->rank() == 1) {
+          for (int64_t i = 0; i < a->size(); ++i) c->items.push_back(a->get(i));
+        } else {
+          int64_t rows = a->shape[0], per = a->size() / std::max<int64_t>(rows, 1);
+          for (int64_t r = 0; r < rows; ++r) {
+            std::vector<int64_t> sub(a->shape.begin() + 1, a->shape.end());
+            auto row = makeArray(a->dtype, sub);
+            for (int64_t k = 0; k < per; ++k) row->set(k, a->get(r * per + k));
+            c->items.push_back(row.value());
+          }
+        }
+        return c.value();
+      }
+      return fail();
+    case TypeKind::Array: {
+      if (v.isNone()) return v;
+      Value arr = v;
+      if (v.isKind(ObjKind::Collection)) arr = collectionToArray(*v.as<CollectionObject>(), t.elem);
+      if (!arr.isKind(ObjKind::Array)) return fail();
+      const ArrayObject* a = arr.as<ArrayObject>();
+      ElemType have = a->dtype == DType::Double ? ElemType::Double : a->dtype == DType::Int ? ElemType::Int : ElemType::Bool;
+      if (t.elem != ElemType::Unknown && t.elem != have) {
+        // an empty collection/array converts to any element type
+        if (a->size() == 0) return makeArray(t.elem == ElemType::Int ? DType::Int : t.elem == ElemType::Bool ? DType::Bool : DType::Double, {0}).value();
+        v = arr;
+        return fail();
+      }
+      if (t.rank >= 0 && a->rank() != t.rank) {
+        v = arr;
+        return fail();
+      }
+      for (size_t i = 0; i < t.shape.size() && i < a->shape.size(); ++i)
+        if (t.shape[i] >= 0 && t.shape[i] != a->shape[i]) {
+          throwError(errc::Value, "shape mismatch: expected " + typeToString(t) + ", got " + describeValueType(arr));
+        }
+      return arr;
+    }
+    case TypeKind::Special:
+      if (v.isNone()) return v;
+      if (v.isKind(ObjKind::Special) && v.as<SpecialObject>()->layout->name == t.name) return v;
+      return fail();
+    case TypeKind::Native: {
+      if (v.isNone()) return v;
+      if (!v.isKind(ObjKind::Native)) return fail();
+      std::string want = t.name;
+      size_t lt = want.find('<');
+      if (lt != std::string::npos) want.resize(lt);
+      std::string have = v.as<NativeObject>()->typeName();
+      lt = have.find('<');
+      if (lt != std::string::npos) have.resize(lt);
+      return have == want ? v : fail();
+    }
+    default: return v;
+  }
+}
+
+// ---------------------------------------------------------------- errors
+
+void VM::captureTrace(ErrorObject& e) {
+  if (!e.trace.empty()) return;
+  const Program& p = prog_->program;
+  for (size_t i = frames_.size(); i-- > 0;) {
+    const Frame& f = frames_[i];
+    TraceFrame tf;
+    tf.function = f.proto->name;
+    int pc = static_cast<int>(f.ip - f.code) - 1;
+    const SourceLoc* best = nullptr;
+    for (const SourceLoc& l : f.proto->locs) {
+      if (l.pc > pc) break;
+      best = &l;
+    }
+    if (best) {
+      if (best->file >= 0 && best->file < static_cast<int>(p.files.size())) tf.file = p.files[best->file].path;
+      tf.line = best->line;
+      tf.col = best->col;
+    }
+    e.trace.push_back(std::move(tf));
+  }
+}
+
+std::string VM::formatError(const ErrorObject& e, const Program& p) {
+  std::string out;
+  if (!e.trace.empty() && e.trace[0].line > 0)
+    out += e.trace[0].file + ":" + std::to_string(e.trace[0].line) + ":" + std::to_string(e.trace[0].col) + ": ";
+  out += e.category + ": " + e.message + "\n";
+  for (const TraceFrame& f : e.trace) {
+    out += "  at " + f.function;
+    if (f.line > 0) out += " (" + f.file + ":" + std::to_string(f.line) + ":" + std::to_string(f.col) + ")";
+    out += "\n";
+    if (f.line > 0) {
+      for (const SourceFile& sf : p.files) {
+        if (sf.path != f.file) continue;
+        size_t pos = 0;
+        for (int l = 1; l < f.line && pos != std::string::npos; ++l) {
+          pos = sf.text.find('\n', pos);
+          if (pos != std::string::npos) ++pos;
+        }
+        if (pos == std::string::npos) break;
+        size_t end = sf.text.find('\n', pos);
+        std::string line = sf.text.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
+        size_t first = line.find_first_not_of(" \t");
+        if (first != std::string::npos) out += "    " + std::to_string(f.line) + " | " + line.substr(first) + "\n";
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+bool VM::handleError(ThrownError& ex, size_t entryDepth, Value*& sp) {
+  ErrorObject& e = *ex.error;
+  captureTrace(e);
+  bool catchable = e.category != errc::Interrupt;
+  if (catchable && !handlers_.empty() && handlers_.back().frame >= entryDepth) {
+    Handler h = handlers_.back();
+    handlers_.pop_back();
+    for (Value* p = h.sp; p < sp; ++p) *p = Value();
+    for (size_t i = frames_.size(); i-- > h.frame + 1;) delete frames_[i].cacheKey;
+    frames_.resize(h.frame + 1);
+    sp = h.sp;
+    *sp++ = ex.error.value();
+    frames_.back().ip = h.target;
+    return true;
+  }
+  // not ours: unwind this execute's frames and let the caller see it
+  Value* base = frames_.size() > entryDepth ? frames_[entryDepth].base : sp;
+  for (Value* p = base; p < sp; ++p) *p = Value();
+  while (!handlers_.empty() && handlers_.back().frame >= entryDepth) handlers_.pop_back();
+  for (size_t i = frames_.size(); i-- > entryDepth;) delete frames_[i].cacheKey;
+  frames_.resize(entryDepth);
+  sp = base;
+  sp_ = base;
+  return false;
+}
+
+// ---------------------------------------------------------------- parallelism
+
+void VM::parallelFor(int64_t n, const std::function<void(NativeContext&, int64_t, int64_t)>& body) {
+  flushOutput();
+  int T = opts_.threads;
+  if (T <= 1 || n < 2) {
+    body(*this, 0, n);
+    return;
+  }
+  if (T > n) T = static_cast<int>(n);
+  std::vector<std::unique_ptr<VM>> workers;
+  for (int k = 0; k < T; ++k) {
+    VMOptions wo;
+    wo.threads = 1;
+    wo.maxFrames = opts_.maxFrames;
+    wo.stackSlots = std::max<size_t>(opts_.stackSlots / 8, 1 << 14);
+    wo.scriptPath = opts_.scriptPath;
+    wo.interrupt = opts_.interrupt;
+    workers.push_back(std::unique_ptr<VM>(new VM(prog_, wo, globals_, true)));
+  }
+  std::vector<std::exception_ptr> errors(T);
+  auto runChunk = [&](int k) {
+    int64_t b = n * k / T, e = n * (k + 1) / T;
+    try {
+      body(*workers[k], b, e);
+    } catch (...) {
+      errors[k] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int k = 1; k < T; ++k) threads.emplace_back(runChunk, k);
+  runChunk(0);
+  for (std::thread& t : threads) t.join();
+  // output of each chunk in chunk order, then the error of the lowest failing chunk
+  for (int k = 0; k < T; ++k) {
+    outBuf_ += workers[k]->outBuf_;
+    workers[k]->outBuf_.clear();
+  }
+  for (int k = 0; k < T; ++k)
+    if (errors[k]) std::rethrow_exception(errors[k]);
+}
+
+void VM::runParfor(int function, int64_t lo, int64_t hi, int64_t step, const Value* caps, int ncap) {
+  if (step == 0) throwError(errc::Value, "for step must not be zero");
+  int64_t count = 0;
+  if (step > 0 && hi > lo) count = (hi - lo + step - 1) / step;
+  if (step < 0 && hi < lo) count = (lo - hi + (-step) - 1) / (-step);
+  if (count <= 0) return;
+  std::vector<Value> capture(caps, caps + ncap);
+  parallelFor(count, [&](NativeContext& ctx, int64_t b, int64_t e) {
+    VM& vm = static_cast<VM&>(ctx);
+    std::vector<Value> args(1 + ncap);
+    for (int i = 0; i < ncap; ++i) args[1 + i] = capture[i];
+    for (int64_t k = b; k < e; ++k) {
+      args[0] = Value::integer(lo + k * step);
+      vm.invokeFromNative(function, args.data(), 1 + ncap);
+    }
+  });
+}
+
+}  // namespace tg

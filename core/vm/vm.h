@@ -1,0 +1,138 @@
+// tgVM: links a Program against the runtime registry and runs it.
+//
+// The VM is a stack machine with a fixed locals window per call frame (locals first, the
+// operand stack above them) in one contiguous Value array. It can run to completion or in
+// slices (resume(budget)) and polls an interrupt flag, so a host (the browser worker) can
+// keep responding and stop a runaway script.
+#pragma once
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "compiler/bytecode.h"
+#include "lang/types.h"
+#include "runtime/native.h"
+#include "runtime/errors.h"
+#include "runtime/registry.h"
+#include "vm/objects.h"
+
+namespace tg {
+
+// A Program bound to one registry: natives resolved to function pointers, type descriptors
+// parsed, special layouts built. Immutable once linked and shared by worker VMs.
+struct LinkedProgram {
+  Program program;
+  const Registry* registry = nullptr;
+  std::vector<NativeFn> natives;
+  std::vector<Value> constValues;  // the constant pool as Values (strings made once)
+  std::vector<Type> types;
+  std::vector<std::shared_ptr<const SpecialLayout>> layouts;
+  std::vector<Type> globalTypes;
+  std::vector<std::vector<Type>> specialFieldTypes;
+  std::unordered_map<std::string, std::vector<int>> functionsByName;   // proto name -> indices
+  std::unordered_map<std::string, std::vector<int>> methodsByKey;      // "recv.name" -> registry idx
+  std::vector<std::vector<Type>> registryParams;                       // per registry function
+  std::vector<bool> registryVariadic;
+};
+
+// Throws std::runtime_error naming the first native the registry lacks.
+std::shared_ptr<const LinkedProgram> linkProgram(Program p, const Registry& r);
+
+enum class RunState { Suspended, Finished, Failed };
+
+struct VMOptions {
+  int threads = 1;                 // parfor / parallel:: worker count
+  int maxFrames = 10000;           // deeper recursion raises "stack overflow"
+  size_t stackSlots = 1 << 20;     // Values in the stack (locals + operands)
+  std::function<void(std::string_view)> out;  // program stdout (default: std::cout)
+  std::string scriptPath;
+  std::atomic<bool>* interrupt = nullptr;     // host-owned stop flag, polled at back-edges
+};
+
+class VM final : public NativeContext {
+ public:
+  VM(std::shared_ptr<const LinkedProgram> prog, VMOptions opts);
+  ~VM() override;
+
+  // Run a function to completion (used for the script, main, tests). Throws ThrownError
+  // for an uncaught tgLang error.
+  Value call(int function, std::vector<Value> args);
+
+  // Sliced execution of one function: start(), then resume() until it is not Suspended.
+  void start(int function, std::vector<Value> args);
+  RunState resume(int64_t budget);
+  Value result() const { return result_; }
+  const Ref<ErrorObject>& error() const { return error_; }
+
+  // REPL: swap in a re-compiled program; globals are kept by slot (new ones appended).
+  void replaceProgram(std::shared_ptr<const LinkedProgram> prog);
+  const LinkedProgram& linked() const { return *prog_; }
+  std::vector<Value>& globals() { return *globals_; }
+
+  void flushOutput();
+
+  // NativeContext
+  Value callByName(std::string_view name, const Value* args, int nargs) override;
+  void write(std::string_view text) override;
+  std::string scriptPath() const override { return opts_.scriptPath; }
+  int threadCount() const override { return opts_.threads; }
+  void parallelFor(int64_t n,
+                   const std::function<void(NativeContext&, int64_t, int64_t)>& body) override;
+
+  // Source location "file:line:col" of a trace frame, and a printable stack trace.
+  static std::string formatError(const ErrorObject& e, const Program& p);
+
+ private:
+  struct Frame {
+    const FunctionProto* proto;
+    const int32_t* code;
+    const int32_t* ip;
+    Value* base;
+    int function;
+    std::string* cacheKey;  // cached functions: key to store the result under (owned)
+  };
+  struct Handler {
+    size_t frame;
+    Value* sp;
+    const int32_t* target;
+  };
+
+  VM(std::shared_ptr<const LinkedProgram> prog, VMOptions opts,
+     std::shared_ptr<std::vector<Value>> sharedGlobals, bool worker);
+
+  void initGlobals();
+  void pushFrame(int function, Value* base, int nargs);
+  // Runs until the frame count drops to `entryDepth` (returns true) or the budget runs
+  // out (returns false; only when budgeted).
+  bool execute(size_t entryDepth, int64_t* budget);
+  bool handleError(ThrownError& e, size_t entryDepth, Value*& sp);
+  void captureTrace(ErrorObject& e);
+  Value invokeFromNative(int function, const Value* args, int nargs);
+  int resolveByName(std::string_view name, const Value* args, int nargs) const;
+  void runParfor(int function, int64_t lo, int64_t hi, int64_t step, const Value* caps, int ncap);
+  Value defaultValue(const Type& t) const;
+  Value checkType(Value v, const Type& t) const;
+  Value callMethodDynamic(const std::string& name, Value* args, int nargs);
+  std::string cacheKeyOf(const Value* args, int n) const;
+
+  std::shared_ptr<const LinkedProgram> prog_;
+  VMOptions opts_;
+  std::unique_ptr<Value[]> stack_;
+  Value* stackEnd_;
+  Value* sp_;  // synced with the interpreter's register at calls into natives
+  std::vector<Frame> frames_;
+  std::vector<Handler> handlers_;
+  std::shared_ptr<std::vector<Value>> globals_;
+  std::vector<std::unordered_map<std::string, Value>> caches_;
+  std::string outBuf_;
+  bool worker_ = false;
+  Value result_;
+  Ref<ErrorObject> error_;
+  size_t sliceDepth_ = 0;
+};
+
+}  // namespace tg

@@ -1,0 +1,122 @@
+#!/usr/bin/env bash
+# THE test command: set-up, native + wasm builds, ctest (unit, conformance, listings),
+# the conformance suite again under Node on the wasm build, and a 60 s fuzz run.
+# Every stage runs even if an earlier one failed; exit status is non-zero if any failed.
+# Environment: TG_FUZZ_SECONDS (per fuzz target, default 60).
+set -uo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+ROOT=$PWD
+LOGDIR=build/logs
+mkdir -p "$LOGDIR"
+FUZZ_SECONDS=${TG_FUZZ_SECONDS:-60}
+export NODE_PATH=/usr/share/nodejs
+command -v ninja >/dev/null 2>&1 && export CMAKE_GENERATOR="${CMAKE_GENERATOR:-Ninja}"
+
+names=() results=() times=() notes=()
+overall=0
+
+# stage NAME COMMAND...   runs COMMAND, output teed to build/logs/NAME.log; exit 77 = SKIP
+stage() {
+  local name=$1; shift
+  local log="$LOGDIR/$name.log" t0=$SECONDS rc
+  echo
+  echo "==================== $name"
+  "$@" 2>&1 | tee "$log"
+  rc=${PIPESTATUS[0]}
+  local status=PASS
+  if ((rc == 77)); then status=SKIP
+  elif ((rc != 0)); then status=FAIL; overall=1; fi
+  names+=("$name") results+=("$status") times+=("$((SECONDS - t0))s") notes+=("")
+}
+# note PATTERN: the last line of the last stage's log matching PATTERN goes to the summary
+note() { notes[${#notes[@]}-1]=$(grep -E "$1" "$LOGDIR/${names[${#names[@]}-1]}.log" | tail -1); }
+
+run_ctest() {
+  [[ -x build/native/tglang ]] || { echo "build/native/tglang missing"; return 1; }
+  ctest --test-dir build/native --output-on-failure -j2
+}
+
+run_wasm_conformance() {
+  [[ -f build/wasm/tglang.js ]] || { echo "build/wasm/tglang.js missing"; return 1; }
+  python3 tests/run_tg_test.py --exe "node build/wasm/tglang.js" --all tests/conformance
+}
+
+run_fuzz() {
+  if ! command -v clang++ >/dev/null 2>&1; then echo "clang++ not found: fuzzing skipped"; return 77; fi
+  cmake -S . -B build/fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTG_FUZZ=ON \
+    || return 1
+  local targets
+  targets=$(cat build/fuzz/fuzz_targets.txt 2>/dev/null)
+  if [[ -z "$targets" ]]; then echo "no fuzz targets yet: fuzzing skipped"; return 77; fi
+  local failed=0 t summary=""
+  for t in $targets; do
+    echo "---- $t: build"
+    if ! cmake --build build/fuzz -j2 --target "$t"; then
+      echo "fuzzer failed: $t does not build"; summary+="$t BUILD-FAIL; "; failed=1; continue
+    fi
+    local corpus=build/fuzz/corpus/$t art=build/fuzz/artifacts/$t
+    rm -rf "$art"; mkdir -p "$corpus" "$art"
+    seed_corpus "$t" "$corpus"
+    local dict=()
+    [[ -f tests/fuzz/$t.dict ]] && dict=(-dict="tests/fuzz/$t.dict")
+    echo "---- $t: ${FUZZ_SECONDS}s on $(ls "$corpus" | wc -l) corpus files"
+    build/fuzz/"$t" -max_total_time="$FUZZ_SECONDS" -timeout=10 -rss_limit_mb=2048 -max_len=16384 \
+      -print_final_stats=1 "${dict[@]}" -artifact_prefix="$art/" "$corpus" 2>&1 | tee "$LOGDIR/fuzz_$t.log"
+    local rc=${PIPESTATUS[0]}
+    local execs
+    execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$LOGDIR/fuzz_$t.log" | tail -1)
+    if ((rc != 0)); then
+      echo "fuzzer failed: $t exit $rc; reproducer(s) in $art: $(ls "$art" | tr '\n' ' ')"
+      echo "reproduce: build/fuzz/$t $art/<file>"
+      summary+="$t FAIL; "
+      failed=1
+    else
+      summary+="$t ok (${execs:-?} execs); "
+    fi
+  done
+  echo "fuzz summary: $summary"
+  return $failed
+}
+
+# seed_corpus TARGET DIR: copies seed inputs (libFuzzer adds new ones to DIR over runs).
+seed_corpus() {
+  local t=$1 dir=$2 f
+  if [[ -d tests/fuzz/corpus/$t ]]; then cp -r tests/fuzz/corpus/"$t"/. "$dir"/; fi
+  case "$t" in
+    fuzz_frontend)
+      while IFS= read -r -d '' f; do cp "$f" "$dir/seed_$(echo "$f" | tr '/' '_')"; done \
+        < <(find tests/conformance -name '*.tg' -print0)
+      if [[ -d ../shared/seed/listings ]]; then
+        for f in ../shared/seed/listings/*.tg; do install -m 644 "$f" "$dir/listing_$(basename "$f")"; done
+      fi ;;
+    fuzz_tgb)
+      # Bytecode of the conformance tests, if the native CLI can compile them.
+      if [[ -x build/native/tglang ]]; then
+        while IFS= read -r -d '' f; do
+          build/native/tglang compile "$f" -o "$dir/seed_$(echo "${f%.tg}" | tr '/' '_').tgb" \
+            >/dev/null 2>&1 || true
+        done < <(find tests/conformance -name '*.tg' -print0)
+      fi ;;
+  esac
+  return 0
+}
+
+stage setup bash scripts/setup.sh
+stage build-native bash scripts/build.sh --native
+stage build-wasm bash scripts/build.sh --wasm
+stage ctest run_ctest
+note 'tests passed|No tests were found|missing'
+stage wasm-conformance run_wasm_conformance
+note '^[0-9]+ passed, [0-9]+ failed$|missing'
+stage fuzz run_fuzz
+note '^fuzz summary:|skipped'
+
+echo
+echo "==================== summary"
+printf '%-18s %-5s %7s  %s\n' STAGE RESULT TIME NOTE
+for i in "${!names[@]}"; do
+  printf '%-18s %-5s %7s  %s\n' "${names[$i]}" "${results[$i]}" "${times[$i]}" "${notes[$i]}"
+done
+echo "logs: $LOGDIR/<stage>.log"
+if ((overall)); then echo "RESULT: FAIL"; else echo "RESULT: PASS"; fi
+exit $overall

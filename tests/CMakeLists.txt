@@ -1,0 +1,81 @@
+# Test registration (native builds only). Run: ctest --test-dir build/native --output-on-failure -j2
+# Prefer the system interpreter: a pyenv shim costs ~0.3 s of start-up per test.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(TG_DRIVER "${CMAKE_CURRENT_SOURCE_DIR}/run_tg_test.py")
+
+# ---------------------------------------------------------------- (a) unit tests
+file(GLOB TG_UNIT_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp")
+if(TG_UNIT_SOURCES)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_executable(tg_unit_tests ${TG_UNIT_SOURCES})
+  target_link_libraries(tg_unit_tests PRIVATE tgcore GTest::gtest_main)
+  # PRE_TEST: discovery happens when ctest runs, so a crashing test fails its test
+  # instead of the build.
+  gtest_discover_tests(tg_unit_tests
+    TEST_PREFIX "unit/"
+    DISCOVERY_MODE PRE_TEST
+    DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT 60)
+else()
+  message(STATUS "tests/unit has no .cpp files: no unit tests")
+endif()
+
+if(NOT TARGET tglang)
+  message(STATUS "no tglang target: conformance and listing tests not registered")
+  return()
+endif()
+
+# ---------------------------------------------------------------- (b) conformance
+file(GLOB_RECURSE TG_CONFORMANCE CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/conformance/*.tg")
+foreach(_tg ${TG_CONFORMANCE})
+  file(RELATIVE_PATH _rel "${CMAKE_CURRENT_SOURCE_DIR}/conformance" "${_tg}")
+  add_test(NAME "conf/${_rel}"
+           COMMAND Python3::Interpreter "${TG_DRIVER}" --exe "$<TARGET_FILE:tglang>" "${_tg}")
+  set_tests_properties("conf/${_rel}" PROPERTIES TIMEOUT 70 SKIP_RETURN_CODE 77 LABELS conformance)
+endforeach()
+list(LENGTH TG_CONFORMANCE _n)
+message(STATUS "conformance tests: ${_n}")
+
+# ---------------------------------------------------------------- (c) thesis listings
+# Listings live read-only in ../shared/seed/listings. A listing with an expectation file
+# tests/listings/<name>.out is run (driver run mode, stdout compared to that file;
+# optional tests/listings/<name>.args holds driver directives such as `mode: test`,
+# `args: ...`, `expect-exit: N`, `expect-stderr: ...`, one per line). Every other listing
+# must pass `tglang check` (exit 0, or exit 2 with only "is not available" diagnostics).
+# Listings run in build/native/listing-work/<name>/ so the files they save stay there.
+get_filename_component(TG_LISTINGS "${CMAKE_SOURCE_DIR}/../shared/seed/listings" ABSOLUTE)
+if(EXISTS "${TG_LISTINGS}")
+  file(GLOB TG_LISTING_FILES CONFIGURE_DEPENDS "${TG_LISTINGS}/*.tg")
+  file(GLOB _expectations CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/listings/*")
+  set(_nrun 0)
+  set(_ncheck 0)
+  foreach(_tg ${TG_LISTING_FILES})
+    get_filename_component(_name "${_tg}" NAME_WE)
+    set(_exp "${CMAKE_CURRENT_SOURCE_DIR}/listings/${_name}.out")
+    set(_args "${CMAKE_CURRENT_SOURCE_DIR}/listings/${_name}.args")
+    set(_work "${CMAKE_BINARY_DIR}/listing-work/${_name}")
+    if(EXISTS "${_exp}")
+      set(_extra "")
+      if(EXISTS "${_args}")
+        set(_extra --directives "${_args}")
+      endif()
+      add_test(NAME "listing/${_name}"
+               COMMAND Python3::Interpreter "${TG_DRIVER}" --exe "$<TARGET_FILE:tglang>"
+                       --expected "${_exp}" --cwd "${_work}" ${_extra} "${_tg}")
+      math(EXPR _nrun "${_nrun} + 1")
+    else()
+      add_test(NAME "listing/${_name}"
+               COMMAND Python3::Interpreter "${TG_DRIVER}" --exe "$<TARGET_FILE:tglang>"
+                       --check-listing --cwd "${_work}" "${_tg}")
+      math(EXPR _ncheck "${_ncheck} + 1")
+    endif()
+    set_tests_properties("listing/${_name}" PROPERTIES TIMEOUT 70 SKIP_RETURN_CODE 77 LABELS listing)
+  endforeach()
+  message(STATUS "listing tests: ${_nrun} run with expected output, ${_ncheck} check-only")
+else()
+  message(STATUS "SKIP listing tests: ${TG_LISTINGS} not found (no ../shared checkout)")
+endif()

@@ -1,0 +1,286 @@
+#!/usr/bin/env python3
+"""tgLang test driver (Python 3 standard library only).
+
+Runs one tgLang test file, or every test in a directory, with a tglang executable
+given as a command prefix, so the same driver runs the native and the wasm build:
+
+    python3 tests/run_tg_test.py --exe build/native/tglang tests/conformance/x/foo.tg
+    python3 tests/run_tg_test.py --exe "node build/wasm/tglang.js" --all tests/conformance
+
+Contract for a test file foo.tg (directives are whole lines, anywhere in the file):
+
+    // mode: run|test|check      subcommand to run (default: run)
+    // mode: module              helper imported by other tests: not run (skipped)
+    // args: a b c               extra arguments after the file name (shell-like quoting)
+    // expect-exit: N            expected exit code (default 0)
+    // expect-stderr: some text  stderr must contain this substring (repeatable)
+
+The driver cds to the file's directory and runs `<exe> <mode> foo.tg [args]`.
+Expected stdout is foo.out next to foo.tg (missing file = empty stdout); stdout is
+compared exactly after normalising CRLF to LF. A mismatch prints a unified diff.
+
+Options for the thesis listings (whose directory is read-only):
+    --expected FILE    expected stdout file instead of <basename>.out
+    --directives FILE  extra directives, one per line, `key: value` (the `//` is optional)
+    --cwd DIR          working directory (created if missing); the file is then passed
+                       by absolute path instead of by basename
+    --check-listing    run `<exe> check FILE`; pass if exit 0, or exit 2 with stderr
+                       containing "is not available"; fail on "Syntax error" in stderr
+
+Exit status: 0 pass, 1 fail, 77 skipped (ctest SKIP_RETURN_CODE).
+"""
+
+import argparse
+import concurrent.futures
+import difflib
+import os
+import re
+import shlex
+import signal
+import subprocess
+import sys
+import time
+
+SKIP = 77
+DIRECTIVE_RE = re.compile(r"^\s*(?://\s*)?(mode|args|expect-exit|expect-stderr)\s*:(.*)$")
+MODES = ("run", "test", "check", "module")
+
+
+class Spec:
+    def __init__(self):
+        self.mode = "run"
+        self.args = []
+        self.exit = 0
+        self.stderr = []
+
+
+def parse_directives(text, spec, require_comment=True):
+    for line in text.splitlines():
+        if require_comment and not line.lstrip().startswith("//"):
+            continue
+        m = DIRECTIVE_RE.match(line)
+        if not m:
+            continue
+        key, value = m.group(1), m.group(2).strip()
+        if key == "mode":
+            if value not in MODES:
+                raise ValueError("unknown mode %r (expected one of %s)" % (value, ", ".join(MODES)))
+            spec.mode = value
+        elif key == "args":
+            spec.args.extend(shlex.split(value))
+        elif key == "expect-exit":
+            spec.exit = int(value)
+        elif key == "expect-stderr":
+            if value:
+                spec.stderr.append(value)
+    return spec
+
+
+def read_text(path):
+    with open(path, "rb") as f:
+        return f.read().decode("utf-8", errors="replace")
+
+
+def norm(s):
+    return s.replace("\r\n", "\n")
+
+
+def run_cmd(cmd, cwd, timeout):
+    """Returns (exit_code or None on timeout, stdout, stderr, seconds)."""
+    t0 = time.monotonic()
+    try:
+        # Own process group, so a timeout kills the whole tree (e.g. node and children).
+        p = subprocess.Popen(cmd, cwd=cwd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, start_new_session=True)
+    except OSError as e:
+        return 127, "", "cannot run %s: %s\n" % (cmd[0], e), 0.0
+    try:
+        out, err = p.communicate(timeout=timeout)
+        code = p.returncode
+    except subprocess.TimeoutExpired:
+        try:
+            os.killpg(p.pid, signal.SIGKILL)
+        except OSError:
+            pass
+        out, err = p.communicate()
+        code = None
+    dec = lambda b: norm(b.decode("utf-8", errors="replace"))
+    return code, dec(out), dec(err), time.monotonic() - t0
+
+
+def show_stderr(err, limit=4000):
+    if not err:
+        return "  (stderr empty)\n"
+    if len(err) > limit:
+        err = err[:limit] + "\n... (%d more chars)" % (len(err) - limit)
+    return "".join("  | " + l + "\n" for l in err.splitlines())
+
+
+def shown(path):
+    rel = os.path.relpath(path)
+    return path if rel.startswith("..") else rel
+
+
+def run_one(exe, path, opts, log):
+    """Runs one test; returns 'pass', 'fail' or 'skip'. Writes a report to log."""
+    path = os.path.abspath(path)
+    directory, base = os.path.split(path)
+    stem = os.path.splitext(base)[0]
+    try:
+        source = read_text(path)
+    except OSError as e:
+        log.write("FAIL %s: cannot read: %s\n" % (shown(path), e))
+        return "fail"
+
+    if opts.check_listing:
+        return run_check_listing(exe, path, opts, log)
+
+    spec = Spec()
+    try:
+        parse_directives(source, spec)
+        if opts.directives:
+            parse_directives(read_text(opts.directives), spec, require_comment=False)
+    except (ValueError, OSError) as e:
+        log.write("FAIL %s: bad directive: %s\n" % (shown(path), e))
+        return "fail"
+    if spec.mode == "module":
+        log.write("SKIP %s (mode: module)\n" % shown(path))
+        return "skip"
+
+    if opts.cwd:
+        cwd = os.path.abspath(opts.cwd)
+        os.makedirs(cwd, exist_ok=True)
+        target = path
+    else:
+        cwd, target = directory, base
+    expected_file = opts.expected or os.path.join(directory, stem + ".out")
+    expected = norm(read_text(expected_file)) if os.path.exists(expected_file) else ""
+
+    cmd = exe + [spec.mode, target] + spec.args
+    code, out, err, secs = run_cmd(cmd, cwd, opts.timeout)
+    problems = []
+    if code is None:
+        problems.append("timed out after %g s" % opts.timeout)
+    elif code != spec.exit:
+        problems.append("exit code %d, expected %d" % (code, spec.exit))
+    for s in spec.stderr:
+        if s not in err:
+            problems.append("stderr lacks %r" % s)
+    diff = ""
+    if out != expected:
+        problems.append("stdout differs from %s" % os.path.relpath(expected_file))
+        diff = "".join(difflib.unified_diff(
+            expected.splitlines(True), out.splitlines(True),
+            fromfile="expected (%s)" % os.path.basename(expected_file), tofile="actual stdout"))
+        if diff and not diff.endswith("\n"):
+            diff += "\n"
+        if not diff:
+            diff = "(difference in trailing newline only)\n"
+
+    if not problems:
+        log.write("PASS %s (%.2fs)\n" % (shown(path), secs))
+        return "pass"
+    log.write("FAIL %s\n  command: %s\n  cwd: %s\n" % (shown(path), shlex.join(cmd), cwd))
+    for p in problems:
+        log.write("  - %s\n" % p)
+    if diff:
+        log.write(diff)
+    log.write("  stderr:\n" + show_stderr(err))
+    return "fail"
+
+
+def run_check_listing(exe, path, opts, log):
+    cwd = os.path.abspath(opts.cwd) if opts.cwd else os.path.dirname(path)
+    os.makedirs(cwd, exist_ok=True)
+    cmd = exe + ["check", path]
+    code, out, err, secs = run_cmd(cmd, cwd, opts.timeout)
+    problems = []
+    if code is None:
+        problems.append("timed out after %g s" % opts.timeout)
+    else:
+        if "Syntax error" in err:
+            problems.append("stderr reports a Syntax error")
+        if code not in (0, 2):
+            problems.append("exit code %d, expected 0 (ok) or 2 (library not available yet)" % code)
+        elif code == 2 and "is not available" not in err:
+            problems.append("exit 2 but stderr has no 'is not available' diagnostic")
+    if not problems:
+        log.write("PASS %s (check, exit %d, %.2fs)\n" % (shown(path), code, secs))
+        return "pass"
+    log.write("FAIL %s\n  command: %s\n  cwd: %s\n" % (shown(path), shlex.join(cmd), cwd))
+    for p in problems:
+        log.write("  - %s\n" % p)
+    log.write("  stderr:\n" + show_stderr(err))
+    return "fail"
+
+
+def run_all(exe, root, opts):
+    files = []
+    for d, dirs, names in os.walk(root):
+        dirs.sort()
+        files.extend(os.path.join(d, n) for n in sorted(names) if n.endswith(".tg"))
+    counts = {"pass": 0, "fail": 0, "skip": 0}
+
+    def one(f):
+        buf = _Buf()
+        return run_one(exe, f, opts, buf), buf.text
+
+    # Tests run in parallel (-j); reports are printed in file order.
+    with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, opts.jobs)) as pool:
+        for r, text in pool.map(one, files):
+            counts[r] += 1
+            if r == "fail" or opts.verbose:
+                sys.stdout.write(text)
+                sys.stdout.flush()
+    if counts["skip"]:
+        print("%d skipped" % counts["skip"])
+    print("%d passed, %d failed" % (counts["pass"], counts["fail"]))
+    return 1 if counts["fail"] else 0
+
+
+class _Buf:
+    def __init__(self):
+        self.text = ""
+
+    def write(self, s):
+        self.text += s
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--exe", required=True,
+                    help='tglang command prefix, e.g. build/native/tglang or "node build/wasm/tglang.js"')
+    ap.add_argument("--all", metavar="DIR", help="run every .tg test under DIR")
+    ap.add_argument("--expected", metavar="FILE", help="expected stdout file")
+    ap.add_argument("--directives", metavar="FILE", help="extra directives file")
+    ap.add_argument("--cwd", metavar="DIR", help="working directory (created if missing)")
+    ap.add_argument("--check-listing", action="store_true", help="listing check mode")
+    ap.add_argument("--timeout", type=float, default=60.0, help="seconds per test (default 60)")
+    ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1,
+                    help="with --all: tests run in parallel (default: number of CPUs)")
+    ap.add_argument("-v", "--verbose", action="store_true", help="with --all: also print passes")
+    ap.add_argument("file", nargs="?", help="the .tg test file")
+    opts = ap.parse_args(argv)
+
+    exe = shlex.split(opts.exe)
+    if not exe:
+        ap.error("--exe is empty")
+    # Tests run in their own directory: make path-like words of the prefix absolute
+    # ("node build/wasm/tglang.js" -> "node /abs/build/wasm/tglang.js"); bare words
+    # such as "node" stay PATH lookups.
+    exe = [os.path.abspath(w) if (os.sep in w and not w.startswith("-")) else w for w in exe]
+    if opts.all:
+        if opts.file or opts.expected or opts.directives or opts.cwd:
+            ap.error("--all takes no file, --expected, --directives or --cwd")
+        if not os.path.isdir(opts.all):
+            ap.error("not a directory: %s" % opts.all)
+        return run_all(exe, opts.all, opts)
+    if not opts.file:
+        ap.error("give a .tg file or --all DIR")
+    r = run_one(exe, opts.file, opts, sys.stdout)
+    return {"pass": 0, "fail": 1, "skip": SKIP}[r]
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

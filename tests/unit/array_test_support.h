@@ -1,0 +1,128 @@
+// Shared helpers of the array-library unit tests (test_array_ops.cpp, test_array_module.cpp):
+// a VM-less NativeContext and direct calls of registry natives by key prefix.
+#pragma once
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "runtime/array_ops.h"
+#include "runtime/errors.h"
+#include "runtime/registry.h"
+#include "stdlib/stdlib.h"
+#include "vm/objects.h"
+
+namespace tg::arraytest {
+
+// parallelFor runs serially, but split into `chunks` fixed chunks exactly as the VM does
+// (chunk k = [k*n/T, (k+1)*n/T)), so chunking bugs show up without threads.
+class ChunkedContext : public NativeContext {
+ public:
+  explicit ChunkedContext(int chunks = 1) : chunks_(chunks) {}
+  std::map<std::string, std::function<Value(const Value*, int)>> functions;
+  std::string out;
+  int calls = 0;
+
+  Value callByName(std::string_view name, const Value* args, int nargs) override {
+    auto it = functions.find(std::string(name));
+    if (it == functions.end()) throwError(errc::Runtime, "no function named " + std::string(name));
+    ++calls;
+    return it->second(args, nargs);
+  }
+  void write(std::string_view text) override { out += text; }
+  std::string scriptPath() const override { return ""; }
+  int threadCount() const override { return chunks_; }
+  void parallelFor(int64_t n, const std::function<void(NativeContext&, int64_t, int64_t)>& body) override {
+    const int T = n < chunks_ ? static_cast<int>(n < 1 ? 1 : n) : chunks_;
+    for (int k = 0; k < T; ++k) body(*this, n * k / T, n * (k + 1) / T);
+  }
+
+ private:
+  int chunks_;
+};
+
+inline const Registry& arrayRegistry() {
+  static const Registry r = [] {
+    Registry reg;
+    registerArrayModule(reg);
+    registerArrayMethods(reg);
+    registerLinalgModule(reg);
+    registerParallelModule(reg);
+    return reg;
+  }();
+  return r;
+}
+
+// The native whose key ("data/array::zeros(string, int) -> array", "array.sum() -> elem")
+// starts with `prefix`; the prefix must identify one overload.
+inline NativeFn lookup(std::string prefix) {
+  if (prefix.find('(') == std::string::npos) prefix += "(";  // "parallel::map" != "parallel::mapArray"
+  NativeFn found = nullptr;
+  int hits = 0;
+  for (const NativeFunction& f : arrayRegistry().functions()) {
+    const std::string key = Registry::keyOf(f);
+    if (key.rfind(prefix, 0) == 0) {
+      found = f.fn;
+      ++hits;
+    }
+  }
+  if (hits != 1) throw std::runtime_error("lookup(" + prefix + "): " + std::to_string(hits) + " matches");
+  return found;
+}
+
+inline Value call(NativeContext& ctx, const std::string& prefix, std::vector<Value> args) {
+  return lookup(prefix)(ctx, args.data(), static_cast<int>(args.size()));
+}
+inline Value call(const std::string& prefix, std::vector<Value> args) {
+  ChunkedContext ctx;
+  return call(ctx, prefix, std::move(args));
+}
+
+// ---- value builders
+inline Value D(double x) { return Value::number(x); }
+inline Value I(int64_t x) { return Value::integer(x); }
+inline Value B(bool x) { return Value::boolean(x); }
+inline Value S(const std::string& s) { return makeString(s); }
+
+inline Value darr(std::vector<int64_t> shape, std::vector<double> v) {
+  auto a = makeArray(DType::Double, std::move(shape));
+  if (static_cast<int64_t>(v.size()) != a->size()) throw std::runtime_error("darr: size mismatch");
+  a->d = std::move(v);
+  return a.value();
+}
+inline Value iarr(std::vector<int64_t> shape, std::vector<int64_t> v) {
+  auto a = makeArray(DType::Int, std::move(shape));
+  if (static_cast<int64_t>(v.size()) != a->size()) throw std::runtime_error("iarr: size mismatch");
+  a->i = std::move(v);
+  return a.value();
+}
+inline Value barr(std::vector<int64_t> shape, std::vector<uint8_t> v) {
+  auto a = makeArray(DType::Bool, std::move(shape));
+  if (static_cast<int64_t>(v.size()) != a->size()) throw std::runtime_error("barr: size mismatch");
+  a->b = std::move(v);
+  return a.value();
+}
+inline Value coll(std::vector<Value> items) { return makeCollection(std::move(items)).value(); }
+
+inline ArrayObject& A(const Value& v) {
+  if (!v.isKind(ObjKind::Array)) throw std::runtime_error("not an array: " + runtimeTypeName(v));
+  return *v.as<ArrayObject>();
+}
+
+// Runs f, expecting a ThrownError of `category`; returns its message ("" if none thrown).
+template <class F>
+std::string errorOf(F&& f, const char* category) {
+  try {
+    f();
+  } catch (const ThrownError& e) {
+    EXPECT_EQ(e.error->category, category) << e.error->message;
+    return e.error->message;
+  }
+  ADD_FAILURE() << "expected a " << category;
+  return "";
+}
+
+}  // namespace tg::arraytest
