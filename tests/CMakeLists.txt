@@ -58,7 +58,7 @@ if(EXISTS "${TG_LISTINGS}")
     set(_exp "${CMAKE_CURRENT_SOURCE_DIR}/listings/${_name}.out")
     set(_args "${CMAKE_CURRENT_SOURCE_DIR}/listings/${_name}.args")
     set(_work "${CMAKE_BINARY_DIR}/listing-work/${_name}")
-    if(EXISTS "${_exp}")
+    if(EXISTS "${_exp}" OR EXISTS "${_args}")
       set(_extra "")
       if(EXISTS "${_args}")
         set(_extra --directives "${_args}")
@@ -66,11 +66,13 @@ if(EXISTS "${TG_LISTINGS}")
       add_test(NAME "listing/${_name}"
                COMMAND Python3::Interpreter "${TG_DRIVER}" --exe "$<TARGET_FILE:tglang>"
                        --expected "${_exp}" --cwd "${_work}" ${_extra} "${_tg}")
+      # (an absent .out means: empty stdout, unless the .args file gives expect-stdout-re)
       math(EXPR _nrun "${_nrun} + 1")
     else()
       add_test(NAME "listing/${_name}"
                COMMAND Python3::Interpreter "${TG_DRIVER}" --exe "$<TARGET_FILE:tglang>"
-                       --check-listing --cwd "${_work}" "${_tg}")
+                       --check-listing --check-rules "${CMAKE_CURRENT_SOURCE_DIR}/listings/${_name}.check"
+                       --cwd "${_work}" "${_tg}")
       math(EXPR _ncheck "${_ncheck} + 1")
     endif()
     set_tests_properties("listing/${_name}" PROPERTIES TIMEOUT 70 SKIP_RETURN_CODE 77 LABELS listing)

@@ -24,8 +24,9 @@ Options for the thesis listings (whose directory is read-only):
     --directives FILE  extra directives, one per line, `key: value` (the `//` is optional)
     --cwd DIR          working directory (created if missing); the file is then passed
                        by absolute path instead of by basename
-    --check-listing    run `<exe> check FILE`; pass if exit 0, or exit 2 with stderr
-                       containing "is not available"; fail on "Syntax error" in stderr
+    --check-listing    run `<exe> check FILE`; pass if exit 0, or exit 2 where every
+                       diagnostic says "is not available" (or matches an `allow:` line of
+                       --check-rules FILE; `expect:` lines must appear in stderr)
 
 Exit status: 0 pass, 1 fail, 77 skipped (ctest SKIP_RETURN_CODE).
 """
@@ -42,7 +43,7 @@ import sys
 import time
 
 SKIP = 77
-DIRECTIVE_RE = re.compile(r"^\s*(?://\s*)?(mode|args|expect-exit|expect-stderr)\s*:(.*)$")
+DIRECTIVE_RE = re.compile(r"^\s*(?://\s*)?(mode|args|expect-exit|expect-stderr|expect-stdout-re)\s*:(.*)$")
 MODES = ("run", "test", "check", "module")
 
 
@@ -73,6 +74,9 @@ def parse_directives(text, spec, require_comment=True):
         elif key == "expect-stderr":
             if value:
                 spec.stderr.append(value)
+        elif key == "expect-stdout-re":
+            # for output with run-dependent parts (timings): stdout must match fully
+            spec.stdout_re = value
     return spec
 
 
@@ -167,7 +171,12 @@ def run_one(exe, path, opts, log):
         if s not in err:
             problems.append("stderr lacks %r" % s)
     diff = ""
-    if out != expected:
+    stdout_re = getattr(spec, "stdout_re", None)
+    if stdout_re is not None:
+        if not re.fullmatch(stdout_re, out, re.S):
+            problems.append("stdout does not match %r" % stdout_re)
+            diff = "actual stdout:\n" + out
+    elif out != expected:
         problems.append("stdout differs from %s" % os.path.relpath(expected_file))
         diff = "".join(difflib.unified_diff(
             expected.splitlines(True), out.splitlines(True),
@@ -189,21 +198,43 @@ def run_one(exe, path, opts, log):
     return "fail"
 
 
+def read_check_rules(path):
+    """tests/listings/NAME.check: `allow: TEXT` lines widen what a diagnostic may say
+    (default: only "is not available"); `expect: TEXT` lines must appear in stderr."""
+    allow, expect = ["is not available"], []
+    if path and os.path.exists(path):
+        with open(path, encoding="utf-8") as f:
+            for line in f:
+                line = line.strip()
+                if line.startswith("allow:"):
+                    allow.append(line[6:].strip())
+                elif line.startswith("expect:"):
+                    expect.append(line[7:].strip())
+    return allow, expect
+
+
 def run_check_listing(exe, path, opts, log):
     cwd = os.path.abspath(opts.cwd) if opts.cwd else os.path.dirname(path)
     os.makedirs(cwd, exist_ok=True)
     cmd = exe + ["check", path]
     code, out, err, secs = run_cmd(cmd, cwd, opts.timeout)
+    allow, expect = read_check_rules(opts.check_rules)
     problems = []
     if code is None:
         problems.append("timed out after %g s" % opts.timeout)
     else:
-        if "Syntax error" in err:
-            problems.append("stderr reports a Syntax error")
         if code not in (0, 2):
             problems.append("exit code %d, expected 0 (ok) or 2 (library not available yet)" % code)
-        elif code == 2 and "is not available" not in err:
-            problems.append("exit 2 but stderr has no 'is not available' diagnostic")
+        # every diagnostic must be one the rules allow: by default only missing library parts
+        diags = [l for l in err.splitlines() if re.search(r" error at line \d+, column \d+: ", l)]
+        if code == 2 and not diags:
+            problems.append("exit 2 without a diagnostic")
+        for d in diags:
+            if not any(a in d for a in allow):
+                problems.append("diagnostic not allowed for this listing: " + d)
+        for e in expect:
+            if e not in err:
+                problems.append("expected in stderr: " + e)
     if not problems:
         log.write("PASS %s (check, exit %d, %.2fs)\n" % (shown(path), code, secs))
         return "pass"
@@ -256,6 +287,7 @@ def main(argv):
     ap.add_argument("--directives", metavar="FILE", help="extra directives file")
     ap.add_argument("--cwd", metavar="DIR", help="working directory (created if missing)")
     ap.add_argument("--check-listing", action="store_true", help="listing check mode")
+    ap.add_argument("--check-rules", help="listing check rules file (allow:/expect: lines)")
     ap.add_argument("--timeout", type=float, default=60.0, help="seconds per test (default 60)")
     ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1,
                     help="with --all: tests run in parallel (default: number of CPUs)")

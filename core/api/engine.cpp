@@ -293,12 +293,9 @@ int runTests(const Program& program, const RunOptions& opts) {
       ++passed;
     } catch (ThrownError& e) {
       vm->flushOutput();
-      std::string msg = VM::formatError(*e.error, program);
-      std::string indented;
-      std::istringstream ss(msg);
-      std::string line;
-      while (std::getline(ss, line)) indented += "  " + line + "\n";
-      out("FAIL " + t.name + "\n" + indented);
+      // the one-line reason on stdout beside the verdict, the stack trace on stderr
+      out("FAIL " + t.name + "\n  " + e.error->category + ": " + e.error->message + "\n");
+      err(VM::formatError(*e.error, program));
       ++failed;
     }
   }

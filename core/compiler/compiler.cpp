@@ -668,7 +668,7 @@ class Compiler {
     if (s.when) parforWhen_[s.parforFunction] = s.when.get();
     int n = static_cast<int>(s.captureSlots.size());
     em.at(s.range.begin);
-    em.emit(Op::PARFOR, {s.parforFunction, n}, -(3 + n));
+    em.emit(Op::PARFOR, {s.parforFunction, n, s.inclusive ? 1 : 0}, -(3 + n));
     // the body function is compiled later from its own FunctionInfo; make sure its
     // `when` filter is known before that
     if (s.parforFunction < currentFunctionIndex()) {

@@ -100,7 +100,7 @@ namespace tg {
   X(ITER_PREP, "", "replace an iterable by its iteration view (tables: their keys)")       \
   X(ITER_LEN, "L", "push the length of the iteration view held in local L")              \
   X(ITER_GET, "LL", "push item #(second local) of the iteration view in the first local")  \
-  X(PARFOR, "FC", "deterministic parallel range loop: stack lo, hi, step, C captures")     \
+  X(PARFOR, "FCI", "deterministic parallel range loop: stack lo, hi, step, C captures; I=1 inclusive") \
   /* calls */                                                                              \
   X(CALL, "FC", "call a bytecode function with C arguments")                               \
   X(CALL_NATIVE, "NC", "call a registry function/method with C arguments")                 \

@@ -54,6 +54,14 @@ void sizeBuffer(std::vector<T>& v, size_t n) {
 
 }  // namespace
 
+void reserveArrayBuffer(ArrayObject& a, size_t n) {
+  switch (a.dtype) {
+    case DType::Double: reserveHuge(a.d, n); break;
+    case DType::Int: reserveHuge(a.i, n); break;
+    case DType::Bool: reserveHuge(a.b, n); break;
+  }
+}
+
 Ref<ArrayObject> newArray(DType t, const std::vector<int64_t>& shape) {
   auto a = makeArray(t, {0});
   for (int64_t x : shape) {
@@ -287,10 +295,10 @@ decltype(auto) withType(DType t, F&& f) {
   return f(double{});
 }
 
-template <class T> T* outPtr(ArrayObject& o);
-template <> double* outPtr<double>(ArrayObject& o) { return o.d.data(); }
-template <> int64_t* outPtr<int64_t>(ArrayObject& o) { return o.i.data(); }
-template <> uint8_t* outPtr<uint8_t>(ArrayObject& o) { return o.b.data(); }
+template <class T> std::vector<T>& arr_buf(ArrayObject& o);
+template <> std::vector<double>& arr_buf<double>(ArrayObject& o) { return o.d; }
+template <> std::vector<int64_t>& arr_buf<int64_t>(ArrayObject& o) { return o.i; }
+template <> std::vector<uint8_t>& arr_buf<uint8_t>(ArrayObject& o) { return o.b; }
 
 // Flat loop; sa/sb are 1 (walk) or 0 (repeat element 0).
 template <class TO, class TA, class TB, class F>
@@ -388,24 +396,43 @@ void stridedLoop(TO* o, const TA* a, const TB* b, const Plan& p, F f) {
   }
 }
 
-// Runs f over the broadcast of A and B into `out` (already shaped `shape`).
+// Runs f over the broadcast of A and B into `out`: shaped `shape`, and either sized (an
+// operand reused for the result) or `fresh` (empty, capacity reserved).
 template <class TO, class TA, class TB, class F>
-void runKernel(ArrayObject& out, const Side& A, const Side& B, const std::vector<int64_t>& shape,
-               F f) {
-  TO* o = outPtr<TO>(out);
+void runKernel(ArrayObject& out, bool fresh, const Side& A, const Side& B,
+               const std::vector<int64_t>& shape, F f) {
+  std::vector<TO>& buf = arr_buf<TO>(out);
   const TA* a = A.ptr<TA>();
   const TB* b = B.ptr<TB>();
-  const int64_t n = out.size();
+  const int64_t n = shapeProduct(shape);
   if (n == 0) return;
   const bool aFull = A.arr && *A.shape == shape;
   const bool bFull = B.arr && *B.shape == shape;
   const bool aOne = A.size() == 1;
   const bool bOne = B.size() == 1;
   if ((aFull || aOne) && (bFull || bOne)) {
-    flatLoop(o, a, aFull ? 1 : 0, b, bFull ? 1 : 0, n, f);
+    if (fresh) {  // write each element once, straight into the reserved buffer
+      if (aFull && bFull) {
+        auto g = [=](int64_t k) -> TO { return f(a[k], b[k]); };
+        buf.assign(GenIter<TO, decltype(g)>{&g, 0}, GenIter<TO, decltype(g)>{&g, n});
+      } else if (aFull) {
+        const TB y = *b;
+        auto g = [=](int64_t k) -> TO { return f(a[k], y); };
+        buf.assign(GenIter<TO, decltype(g)>{&g, 0}, GenIter<TO, decltype(g)>{&g, n});
+      } else if (bFull) {
+        const TA x = *a;
+        auto g = [=](int64_t k) -> TO { return f(x, b[k]); };
+        buf.assign(GenIter<TO, decltype(g)>{&g, 0}, GenIter<TO, decltype(g)>{&g, n});
+      } else {
+        buf.assign(static_cast<size_t>(n), f(*a, *b));
+      }
+      return;
+    }
+    flatLoop(buf.data(), a, aFull ? 1 : 0, b, bFull ? 1 : 0, n, f);
     return;
   }
-  stridedLoop(o, a, b, makePlan(shape, *A.shape, *B.shape), f);
+  if (fresh) buf.resize(static_cast<size_t>(n));
+  stridedLoop(buf.data(), a, b, makePlan(shape, *A.shape, *B.shape), f);
 }
 
 inline int64_t wrapAdd(int64_t x, int64_t y) {
@@ -476,45 +503,45 @@ template <class TA, class TB>
 using CmpT = std::conditional_t<std::is_same_v<TA, TB>, TA, double>;
 
 template <class TA, class TB>
-void compute(ArrayObject& out, BinOp op, const Side& A, const Side& B,
+void compute(ArrayObject& out, bool fresh, BinOp op, const Side& A, const Side& B,
              const std::vector<int64_t>& shape) {
   constexpr bool numeric = !std::is_same_v<TA, uint8_t> && !std::is_same_v<TB, uint8_t>;
   if (out.dtype == DType::Double) {
     if constexpr (numeric) {
       auto D = [](auto x) { return static_cast<double>(x); };
       switch (op) {
-        case BinOp::Add: return runKernel<double, TA, TB>(out, A, B, shape, [=](TA x, TB y) { return D(x) + D(y); });
-        case BinOp::Sub: return runKernel<double, TA, TB>(out, A, B, shape, [=](TA x, TB y) { return D(x) - D(y); });
-        case BinOp::Mul: return runKernel<double, TA, TB>(out, A, B, shape, [=](TA x, TB y) { return D(x) * D(y); });
-        case BinOp::Div: return runKernel<double, TA, TB>(out, A, B, shape, [=](TA x, TB y) { return D(x) / D(y); });
-        case BinOp::Mod: return runKernel<double, TA, TB>(out, A, B, shape, [=](TA x, TB y) { return std::fmod(D(x), D(y)); });
+        case BinOp::Add: return runKernel<double, TA, TB>(out, fresh, A, B, shape, [=](TA x, TB y) { return D(x) + D(y); });
+        case BinOp::Sub: return runKernel<double, TA, TB>(out, fresh, A, B, shape, [=](TA x, TB y) { return D(x) - D(y); });
+        case BinOp::Mul: return runKernel<double, TA, TB>(out, fresh, A, B, shape, [=](TA x, TB y) { return D(x) * D(y); });
+        case BinOp::Div: return runKernel<double, TA, TB>(out, fresh, A, B, shape, [=](TA x, TB y) { return D(x) / D(y); });
+        case BinOp::Mod: return runKernel<double, TA, TB>(out, fresh, A, B, shape, [=](TA x, TB y) { return std::fmod(D(x), D(y)); });
         case BinOp::Pow:
           if (!B.arr && D(*B.ptr<TB>()) == 2.0) {  // x ** 2.0 is x*x (pow(x,2) is exact too)
-            return runKernel<double, TA, TB>(out, A, B, shape, [=](TA x, TB) { return D(x) * D(x); });
+            return runKernel<double, TA, TB>(out, fresh, A, B, shape, [=](TA x, TB) { return D(x) * D(x); });
           }
-          return runKernel<double, TA, TB>(out, A, B, shape, [=](TA x, TB y) { return std::pow(D(x), D(y)); });
+          return runKernel<double, TA, TB>(out, fresh, A, B, shape, [=](TA x, TB y) { return std::pow(D(x), D(y)); });
         default: break;
       }
     }
   } else if (out.dtype == DType::Int) {
     if constexpr (std::is_same_v<TA, int64_t> && std::is_same_v<TB, int64_t>) {
       switch (op) {
-        case BinOp::Add: return runKernel<int64_t, TA, TB>(out, A, B, shape, wrapAdd);
-        case BinOp::Sub: return runKernel<int64_t, TA, TB>(out, A, B, shape, wrapSub);
-        case BinOp::Mul: return runKernel<int64_t, TA, TB>(out, A, B, shape, wrapMul);
+        case BinOp::Add: return runKernel<int64_t, TA, TB>(out, fresh, A, B, shape, wrapAdd);
+        case BinOp::Sub: return runKernel<int64_t, TA, TB>(out, fresh, A, B, shape, wrapSub);
+        case BinOp::Mul: return runKernel<int64_t, TA, TB>(out, fresh, A, B, shape, wrapMul);
         case BinOp::Div:
-          return runKernel<int64_t, TA, TB>(out, A, B, shape, [](int64_t x, int64_t y) {
+          return runKernel<int64_t, TA, TB>(out, fresh, A, B, shape, [](int64_t x, int64_t y) {
             return y == -1 ? wrapSub(0, x) : x / y;
           });
         case BinOp::Mod:
-          return runKernel<int64_t, TA, TB>(out, A, B, shape, [](int64_t x, int64_t y) {
+          return runKernel<int64_t, TA, TB>(out, fresh, A, B, shape, [](int64_t x, int64_t y) {
             return y == -1 ? int64_t{0} : x % y;
           });
         case BinOp::Pow:
           if (!B.arr && B.si == 2) {
-            return runKernel<int64_t, TA, TB>(out, A, B, shape, [](int64_t x, int64_t) { return wrapMul(x, x); });
+            return runKernel<int64_t, TA, TB>(out, fresh, A, B, shape, [](int64_t x, int64_t) { return wrapMul(x, x); });
           }
-          return runKernel<int64_t, TA, TB>(out, A, B, shape, intPow);
+          return runKernel<int64_t, TA, TB>(out, fresh, A, B, shape, intPow);
         default: break;
       }
     }
@@ -522,14 +549,14 @@ void compute(ArrayObject& out, BinOp op, const Side& A, const Side& B,
     using C = CmpT<TA, TB>;
     auto K = [](auto x) { return static_cast<C>(x); };
     switch (op) {
-      case BinOp::Eq: return runKernel<uint8_t, TA, TB>(out, A, B, shape, [=](TA x, TB y) -> uint8_t { return K(x) == K(y); });
-      case BinOp::Ne: return runKernel<uint8_t, TA, TB>(out, A, B, shape, [=](TA x, TB y) -> uint8_t { return K(x) != K(y); });
-      case BinOp::Lt: return runKernel<uint8_t, TA, TB>(out, A, B, shape, [=](TA x, TB y) -> uint8_t { return K(x) < K(y); });
-      case BinOp::Le: return runKernel<uint8_t, TA, TB>(out, A, B, shape, [=](TA x, TB y) -> uint8_t { return K(x) <= K(y); });
-      case BinOp::Gt: return runKernel<uint8_t, TA, TB>(out, A, B, shape, [=](TA x, TB y) -> uint8_t { return K(x) > K(y); });
-      case BinOp::Ge: return runKernel<uint8_t, TA, TB>(out, A, B, shape, [=](TA x, TB y) -> uint8_t { return K(x) >= K(y); });
-      case BinOp::And: return runKernel<uint8_t, TA, TB>(out, A, B, shape, [](TA x, TB y) -> uint8_t { return (x != 0) & (y != 0); });
-      case BinOp::Or: return runKernel<uint8_t, TA, TB>(out, A, B, shape, [](TA x, TB y) -> uint8_t { return (x != 0) | (y != 0); });
+      case BinOp::Eq: return runKernel<uint8_t, TA, TB>(out, fresh, A, B, shape, [=](TA x, TB y) -> uint8_t { return K(x) == K(y); });
+      case BinOp::Ne: return runKernel<uint8_t, TA, TB>(out, fresh, A, B, shape, [=](TA x, TB y) -> uint8_t { return K(x) != K(y); });
+      case BinOp::Lt: return runKernel<uint8_t, TA, TB>(out, fresh, A, B, shape, [=](TA x, TB y) -> uint8_t { return K(x) < K(y); });
+      case BinOp::Le: return runKernel<uint8_t, TA, TB>(out, fresh, A, B, shape, [=](TA x, TB y) -> uint8_t { return K(x) <= K(y); });
+      case BinOp::Gt: return runKernel<uint8_t, TA, TB>(out, fresh, A, B, shape, [=](TA x, TB y) -> uint8_t { return K(x) > K(y); });
+      case BinOp::Ge: return runKernel<uint8_t, TA, TB>(out, fresh, A, B, shape, [=](TA x, TB y) -> uint8_t { return K(x) >= K(y); });
+      case BinOp::And: return runKernel<uint8_t, TA, TB>(out, fresh, A, B, shape, [](TA x, TB y) -> uint8_t { return (x != 0) & (y != 0); });
+      case BinOp::Or: return runKernel<uint8_t, TA, TB>(out, fresh, A, B, shape, [](TA x, TB y) -> uint8_t { return (x != 0) | (y != 0); });
       default: break;
     }
   }
@@ -558,10 +585,15 @@ Value binaryImpl(BinOp op, const Value& a, const Value& b, Value* reuseA, Value*
       out = Ref<ArrayObject>(cand);
     }
   }
-  if (!out) out = newArray(rt, shape);
+  const bool fresh = !out;
+  if (fresh) {
+    out = makeArray(rt, {0});
+    out->shape = shape;
+    reserveArrayBuffer(*out, static_cast<size_t>(shapeProduct(shape)));
+  }
   withType(A.dt, [&](auto ta) {
     withType(B.dt, [&](auto tb) {
-      compute<decltype(ta), decltype(tb)>(*out, op, A, B, shape);
+      compute<decltype(ta), decltype(tb)>(*out, fresh, op, A, B, shape);
     });
   });
   return out.value();
@@ -580,32 +612,22 @@ Value arrayBinaryConsume(BinOp op, Value&& a, Value&& b) {
 
 Value arrayUnary(UnOp op, const Value& v) {
   ArrayObject& a = arrayArg(v, op == UnOp::Neg ? "unary -" : "unary !");
-  const int64_t n = a.size();
   if (op == UnOp::Neg) {
     if (a.dtype == DType::Double) {
-      auto out = newArray(DType::Double, a.shape);
       const double* x = a.d.data();
-      double* o = out->d.data();
-      for (int64_t k = 0; k < n; ++k) o[k] = -x[k];
-      return out.value();
+      return generateArray<double>(DType::Double, a.shape, [x](int64_t k) { return -x[k]; }).value();
     }
     if (a.dtype == DType::Int) {
-      auto out = newArray(DType::Int, a.shape);
       const int64_t* x = a.i.data();
-      int64_t* o = out->i.data();
-      for (int64_t k = 0; k < n; ++k) o[k] = wrapSub(0, x[k]);
-      return out.value();
+      return generateArray<int64_t>(DType::Int, a.shape, [x](int64_t k) { return wrapSub(0, x[k]); }).value();
     }
     throwError(errc::Type, "operator - not supported for array<bool> (use !)");
   }
   if (a.dtype != DType::Bool) {
     throwError(errc::Type, std::string("operator ! not supported for array<") + dtypeName(a.dtype) + ">");
   }
-  auto out = newArray(DType::Bool, a.shape);
   const uint8_t* x = a.b.data();
-  uint8_t* o = out->b.data();
-  for (int64_t k = 0; k < n; ++k) o[k] = x[k] ? 0 : 1;
-  return out.value();
+  return generateArray<uint8_t>(DType::Bool, a.shape, [x](int64_t k) -> uint8_t { return x[k] ? 0 : 1; }).value();
 }
 
 }  // namespace tg

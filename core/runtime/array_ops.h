@@ -15,8 +15,12 @@
 // NumPy (trailing axes aligned, sizes equal or 1); otherwise tgValueError
 // "operands could not be broadcast together with shapes [2,3] and [4]".
 #pragma once
+#include <compare>
+#include <cstddef>
 #include <cstdint>
+#include <iterator>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "compiler/opcodes.h"
@@ -43,6 +47,55 @@ Value arrayBinaryConsume(BinOp op, Value&& a, Value&& b);
 // fresh 40 MB buffer otherwise cost more than the arithmetic on it (~170 ms vs ~3 ms on
 // the reference VM). Every array the array library creates goes through this.
 Ref<ArrayObject> newArray(DType t, const std::vector<int64_t>& shape);
+// Reserves capacity for n elements in a's buffer (with the huge-page hint), size unchanged.
+void reserveArrayBuffer(ArrayObject& a, size_t n);
+
+// Random-access iterator yielding g(k): lets std::vector::assign write computed elements
+// straight into reserved storage (one pass, no zero-fill first).
+template <class T, class G>
+struct GenIter {
+  using iterator_category = std::random_access_iterator_tag;
+  using value_type = T;
+  using difference_type = std::ptrdiff_t;
+  using pointer = const T*;
+  using reference = T;
+  const G* g = nullptr;
+  difference_type k = 0;
+  T operator*() const { return (*g)(static_cast<int64_t>(k)); }
+  T operator[](difference_type n) const { return (*g)(static_cast<int64_t>(k + n)); }
+  GenIter& operator++() { ++k; return *this; }
+  GenIter operator++(int) { GenIter t = *this; ++k; return t; }
+  GenIter& operator--() { --k; return *this; }
+  GenIter operator--(int) { GenIter t = *this; --k; return t; }
+  GenIter& operator+=(difference_type n) { k += n; return *this; }
+  GenIter& operator-=(difference_type n) { k -= n; return *this; }
+  friend GenIter operator+(GenIter a, difference_type n) { a.k += n; return a; }
+  friend GenIter operator+(difference_type n, GenIter a) { a.k += n; return a; }
+  friend GenIter operator-(GenIter a, difference_type n) { a.k -= n; return a; }
+  friend difference_type operator-(const GenIter& a, const GenIter& b) { return a.k - b.k; }
+  friend bool operator==(const GenIter& a, const GenIter& b) { return a.k == b.k; }
+  friend auto operator<=>(const GenIter& a, const GenIter& b) { return a.k <=> b.k; }
+};
+
+// Fresh array of `shape` whose flat element k is g(k) (T = double, int64_t or uint8_t,
+// matching t), each element written once.
+template <class T, class G>
+Ref<ArrayObject> generateArray(DType t, const std::vector<int64_t>& shape, const G& g) {
+  for (int64_t x : shape) {
+    if (x < 0) return makeArray(t, shape);  // raises the standard negative-dimension error
+  }
+  auto a = makeArray(t, {0});
+  a->shape = shape;
+  int64_t n = 1;
+  for (int64_t x : shape) n *= x;
+  reserveArrayBuffer(*a, static_cast<size_t>(n));
+  std::vector<T>* v;
+  if constexpr (std::is_same_v<T, double>) v = &a->d;
+  else if constexpr (std::is_same_v<T, int64_t>) v = &a->i;
+  else v = &a->b;
+  v->assign(GenIter<T, G>{&g, 0}, GenIter<T, G>{&g, static_cast<std::ptrdiff_t>(n)});
+  return a;
+}
 
 bool isArray(const Value& v);
 // "[2,3]"

@@ -814,8 +814,13 @@ Value mAllClose(NativeContext&, Value* a, int n) {
 
 // Checks that `y` broadcasts to x's shape (x is updated in place).
 void requireBroadcastInto(const ArrayObject& x, const ArrayObject& y, const char* what) {
-  const std::vector<int64_t> s = broadcastShapes(x.shape, y.shape);
-  if (s != x.shape) {
+  bool ok = y.rank() <= x.rank();
+  for (int k = 0; ok && k < y.rank(); ++k) {
+    const int64_t dy = y.shape[static_cast<size_t>(y.rank() - 1 - k)];
+    const int64_t dx = x.shape[static_cast<size_t>(x.rank() - 1 - k)];
+    ok = dy == dx || dy == 1;
+  }
+  if (!ok) {
     fail(errc::Value, what, "cannot update an array of shape " + shapeString(x.shape) + " in place with shape " +
                                 shapeString(y.shape));
   }
@@ -941,27 +946,42 @@ Value mDivInPlace(NativeContext&, Value* a, int n) { return inPlace(a, n, BinOp:
 
 // ============================================================================ math overloads
 
+// Elementwise double -> double map. Large arrays are split over the context's workers
+// (each element is computed independently, so the result does not depend on the split).
 template <class F>
-Value mapToDouble(Value* a, int n, const char* what, F f) {
+Value mapToDouble(NativeContext& ctx, Value* a, int n, const char* what, F f) {
   Args g(a, n, what);
   const ArrayObject& x = *g.array(0);
   requireNumeric(x, what);
-  auto out = newArray(DType::Double, x.shape);
   const int64_t len = x.size();
-  double* o = out->d.data();
+  constexpr int64_t kBlock = 1 << 15;
+  if (len >= 4 * kBlock && ctx.threadCount() > 1) {
+    auto out = newArray(DType::Double, x.shape);
+    double* o = out->d.data();
+    const bool dbl = x.dtype == DType::Double;
+    const double* pd = x.d.data();
+    const int64_t* pi = x.i.data();
+    ctx.parallelFor((len + kBlock - 1) / kBlock, [&](NativeContext&, int64_t b, int64_t e) {
+      const int64_t hi = std::min(len, e * kBlock);
+      if (dbl) {
+        for (int64_t k = b * kBlock; k < hi; ++k) o[k] = f(pd[k]);
+      } else {
+        for (int64_t k = b * kBlock; k < hi; ++k) o[k] = f(static_cast<double>(pi[k]));
+      }
+    });
+    return out.value();
+  }
   if (x.dtype == DType::Double) {
     const double* p = x.d.data();
-    for (int64_t k = 0; k < len; ++k) o[k] = f(p[k]);
-  } else {
-    const int64_t* p = x.i.data();
-    for (int64_t k = 0; k < len; ++k) o[k] = f(static_cast<double>(p[k]));
+    return generateArray<double>(DType::Double, x.shape, [p, f](int64_t k) { return f(p[k]); }).value();
   }
-  return out.value();
+  const int64_t* p = x.i.data();
+  return generateArray<double>(DType::Double, x.shape, [p, f](int64_t k) { return f(static_cast<double>(p[k])); }).value();
 }
 
 #define TG_AMATH1(NAME, EXPR)                                                            \
-  Value am_##NAME(NativeContext&, Value* a, int n) {                                     \
-    return mapToDouble(a, n, "math::" #NAME, [](double x) { return EXPR; });             \
+  Value am_##NAME(NativeContext& ctx, Value* a, int n) {                                 \
+    return mapToDouble(ctx, a, n, "math::" #NAME, [](double x) { return EXPR; });        \
   }
 TG_AMATH1(sin, std::sin(x))
 TG_AMATH1(cos, std::cos(x))
@@ -986,18 +1006,12 @@ Value mapSameType(Value* a, int n, const char* what, FD fd, FI fi) {
   Args g(a, n, what);
   const ArrayObject& x = *g.array(0);
   requireNumeric(x, what);
-  auto out = newArray(x.dtype, x.shape);
-  const int64_t len = x.size();
   if (x.dtype == DType::Double) {
     const double* p = x.d.data();
-    double* o = out->d.data();
-    for (int64_t k = 0; k < len; ++k) o[k] = fd(p[k]);
-  } else {
-    const int64_t* p = x.i.data();
-    int64_t* o = out->i.data();
-    for (int64_t k = 0; k < len; ++k) o[k] = fi(p[k]);
+    return generateArray<double>(DType::Double, x.shape, [p, fd](int64_t k) { return fd(p[k]); }).value();
   }
-  return out.value();
+  const int64_t* p = x.i.data();
+  return generateArray<int64_t>(DType::Int, x.shape, [p, fi](int64_t k) { return fi(p[k]); }).value();
 }
 
 int64_t absI(int64_t v) { return v < 0 ? static_cast<int64_t>(0 - static_cast<uint64_t>(v)) : v; }
@@ -1111,9 +1125,11 @@ Value binaryDouble(Value* a, int n, const char* what, F f) {
   return binaryTyped<double>(g[0], g[1], what, f);
 }
 
-Value am_pow(NativeContext&, Value* a, int n) {
-  if (n >= 2 && isArray(a[0]) && !isArray(a[1]) && a[1].isNumber() && a[1].toDouble() == 2.0) {
-    return mapToDouble(a, n, "math::pow", [](double x) { return x * x; });
+Value am_pow(NativeContext& ctx, Value* a, int n) {
+  if (n >= 2 && isArray(a[0]) && !isArray(a[1]) && a[1].isNumber()) {
+    const double y = a[1].toDouble();
+    if (y == 2.0) return mapToDouble(ctx, a, n, "math::pow", [](double x) { return x * x; });
+    return mapToDouble(ctx, a, n, "math::pow", [y](double x) { return std::pow(x, y); });
   }
   return binaryDouble(a, n, "math::pow", [](double x, double y) { return std::pow(x, y); });
 }
@@ -1146,11 +1162,11 @@ Value minMax(Value* a, int n, const char* what) {
 Value am_min(NativeContext&, Value* a, int n) { return minMax<false>(a, n, "math::min"); }
 Value am_max(NativeContext&, Value* a, int n) { return minMax<true>(a, n, "math::max"); }
 
-Value am_clamp(NativeContext&, Value* a, int n) {
+Value am_clamp(NativeContext& ctx, Value* a, int n) {
   Args g(a, n, "math::clamp");
   const double lo = g.number(1), hi = g.number(2);
   if (lo > hi) g.fail(errc::Value, "lo " + formatDouble(lo) + " > hi " + formatDouble(hi));
-  return mapToDouble(a, n, "math::clamp", [lo, hi](double x) { return x < lo ? lo : (x > hi ? hi : x); });
+  return mapToDouble(ctx, a, n, "math::clamp", [lo, hi](double x) { return x < lo ? lo : (x > hi ? hi : x); });
 }
 
 }  // namespace

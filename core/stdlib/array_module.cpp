@@ -10,6 +10,13 @@
 #include <string>
 #include <vector>
 
+// No fused multiply-add in the generators: the same bits on every target.
+#if defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
+#elif defined(__GNUC__)
+#pragma GCC optimize("fp-contract=off")
+#endif
+
 #include "stdlib/array_internal.h"
 #include "stdlib/native_util.h"
 #include "stdlib/stdlib.h"

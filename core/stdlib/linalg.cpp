@@ -87,11 +87,11 @@ void requireSquare(const RowMat& a, const char* what) {
 }
 
 // LU with a singularity test: reciprocal condition estimate at or below machine epsilon.
-Eigen::PartialPivLU<Eigen::MatrixXd> luOf(const RowMat& a, const char* what) {
+Eigen::PartialPivLU<Eigen::MatrixXd> luOf(const RowMat& a) {
   Eigen::PartialPivLU<Eigen::MatrixXd> lu(a);
   if (a.rows() > 0) {
     const double rc = lu.rcond();
-    if (!(rc > std::numeric_limits<double>::epsilon())) fail(errc::Value, what, "matrix is singular");
+    if (!(rc > std::numeric_limits<double>::epsilon())) throwError(errc::Value, "matrix is singular");
   }
   return lu;
 }
@@ -105,7 +105,7 @@ Value lSolve(NativeContext&, Value* a, int n) {
   requireSquare(A, what);
   bool vec = false;
   const RowMat b = rhsArg(g[1], A.rows(), what, arrayArg(g[0], what).shape, vec);
-  const auto lu = luOf(A, what);
+  const auto lu = luOf(A);
   const Eigen::MatrixXd x = lu.solve(b);
   return toArray(x, vec);
 }
@@ -132,7 +132,7 @@ Value lInv(NativeContext&, Value* a, int n) {
   Args g(a, n, what);
   const RowMat A = matrixArg(g[0], what, "A");
   requireSquare(A, what);
-  const Eigen::MatrixXd x = luOf(A, what).inverse();
+  const Eigen::MatrixXd x = luOf(A).inverse();
   return toArray(x, false);
 }
 
@@ -298,9 +298,9 @@ Value lSparseSolve(NativeContext&, Value* a, int n) {
   Eigen::SparseLU<SpMat, Eigen::COLAMDOrdering<int>> lu;
   lu.analyzePattern(A);
   lu.factorize(A);
-  if (lu.info() != Eigen::Success) fail(errc::Value, what, "matrix is singular");
+  if (lu.info() != Eigen::Success) throwError(errc::Value, "matrix is singular");
   const Vec x = lu.solve(b);
-  if (lu.info() != Eigen::Success || !x.allFinite()) fail(errc::Value, what, "matrix is singular");
+  if (lu.info() != Eigen::Success || !x.allFinite()) throwError(errc::Value, "matrix is singular");
   return vecToArray(x);
 }
 

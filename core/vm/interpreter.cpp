@@ -586,10 +586,13 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
       }
       CASE(PARFOR) {
         int fn = ip[0], ncap = ip[1];
-        ip += 2;
+        bool inclusive = ip[2] != 0;
+        ip += 3;
         Value* args = sp - ncap - 3;
         SYNC();
-        runParfor(fn, args[0].asInt(), args[1].asInt(), args[2].asInt(), args + 3, ncap);
+        int64_t hi = args[1].asInt(), step = args[2].asInt();
+        if (inclusive) hi += step > 0 ? 1 : -1;  // `through`: the bound itself runs too
+        runParfor(fn, args[0].asInt(), hi, step, args + 3, ncap);
         for (Value* p = args; p < sp; ++p) *p = Value();
         sp = args;
         NEXT;

@@ -446,6 +446,17 @@ TEST(ArrayMath, ElementwiseFunctions) {
   errorOf([] { call("math::max(array, array)", {darr({2}, {1, 2}), darr({3}, {1, 2, 3})}); }, errc::Value);
 }
 
+TEST(ArrayMath, LargeArraysSplitOverWorkersGiveIdenticalResults) {
+  Value x = call("data/array::random", {dims({300001}), I(11)});
+  ChunkedContext serial(1), split(3);
+  Value a = call(serial, "math::sin(array)", {x});
+  Value b = call(split, "math::sin(array)", {x});
+  EXPECT_EQ(A(a).d, A(b).d);
+  EXPECT_EQ(A(b).d[300000], std::sin(A(x).d[300000]));
+  Value p = call(split, "math::pow(array, double)", {x, D(1.5)});
+  EXPECT_EQ(A(p).d[12345], std::pow(A(x).d[12345], 1.5));
+}
+
 // ============================================================================ linalg
 
 double residual(const Value& Am, const Value& x, const Value& b) {
@@ -476,8 +487,8 @@ TEST(Linalg, SolveInvDet) {
 
   Value sing = darr({2, 2}, {1, 2, 2, 4});
   EXPECT_EQ(errorOf([&] { call("math/linalg::solve", {sing, darr({2}, {1, 1})}); }, errc::Value),
-            "linalg::solve: matrix is singular");
-  EXPECT_EQ(errorOf([&] { call("math/linalg::inv", {sing}); }, errc::Value), "linalg::inv: matrix is singular");
+            "matrix is singular");
+  EXPECT_EQ(errorOf([&] { call("math/linalg::inv", {sing}); }, errc::Value), "matrix is singular");
   EXPECT_EQ(call("math/linalg::det", {sing}).asDouble(), 0.0);
   EXPECT_EQ(errorOf([&] { call("math/linalg::solve", {Am, darr({2}, {1, 1})}); }, errc::Value),
             "linalg::solve: matrix of shape [3,3] and right-hand side of shape [2] do not match");
