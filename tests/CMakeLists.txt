@@ -40,6 +40,21 @@ endforeach()
 list(LENGTH TG_CONFORMANCE _n)
 message(STATUS "conformance tests: ${_n}")
 
+# The whole corpus again through .tgb files (compile, then run the bytecode): a .tgb must
+# behave exactly like its source.
+add_test(NAME "conf-tgb/all"
+         COMMAND Python3::Interpreter "${TG_DRIVER}" --exe "$<TARGET_FILE:tglang>" --via-tgb -j 2
+                 --all "${CMAKE_CURRENT_SOURCE_DIR}/conformance")
+set_tests_properties("conf-tgb/all" PROPERTIES TIMEOUT 600 LABELS conformance)
+# parfor and parallel:: must print the same for any thread count.
+foreach(_t 1 3)
+  add_test(NAME "conf-threads${_t}/parallel"
+           COMMAND Python3::Interpreter "${TG_DRIVER}" --exe "$<TARGET_FILE:tglang>" -j 2
+                   --all "${CMAKE_CURRENT_SOURCE_DIR}/conformance/parfor")
+  set_tests_properties("conf-threads${_t}/parallel" PROPERTIES TIMEOUT 300 LABELS conformance
+                       ENVIRONMENT "TG_THREADS=${_t}")
+endforeach()
+
 # ---------------------------------------------------------------- (c) thesis listings
 # Listings live read-only in ../shared/seed/listings. A listing with an expectation file
 # tests/listings/<name>.out is run (driver run mode, stdout compared to that file;

@@ -35,6 +35,7 @@ import argparse
 import concurrent.futures
 import difflib
 import os
+import tempfile
 import re
 import shlex
 import signal
@@ -161,6 +162,21 @@ def run_one(exe, path, opts, log):
     expected = norm(read_text(expected_file)) if os.path.exists(expected_file) else ""
 
     cmd = exe + [spec.mode, target] + spec.args
+    if opts.via_tgb and spec.mode in ("run", "test"):
+        if spec.exit == 2:
+            log.write("SKIP %s (compile error test; nothing to serialise)\n" % shown(path))
+            return "skip"
+        if "main(collection" in source:
+            # args[0] names the file actually run, which differs by design
+            log.write("SKIP %s (prints args[0])\n" % shown(path))
+            return "skip"
+        # compile to a .tgb first: the bytecode file must behave exactly like the source
+        tgb = os.path.join(tempfile.mkdtemp(prefix="tgb-"), stem + ".tgb")
+        ccode, cout, cerr, _ = run_cmd(exe + ["compile", target, "-o", tgb], cwd, opts.timeout)
+        if ccode != 0:
+            log.write("FAIL %s\n  - compile to .tgb failed (exit %s)\n  stderr:\n%s" % (shown(path), ccode, show_stderr(cerr)))
+            return "fail"
+        cmd = exe + [spec.mode, tgb] + spec.args
     code, out, err, secs = run_cmd(cmd, cwd, opts.timeout)
     problems = []
     if code is None:
@@ -287,6 +303,8 @@ def main(argv):
     ap.add_argument("--directives", metavar="FILE", help="extra directives file")
     ap.add_argument("--cwd", metavar="DIR", help="working directory (created if missing)")
     ap.add_argument("--check-listing", action="store_true", help="listing check mode")
+    ap.add_argument("--via-tgb", action="store_true",
+                    help="compile each test to .tgb and run that instead of the source")
     ap.add_argument("--check-rules", help="listing check rules file (allow:/expect: lines)")
     ap.add_argument("--timeout", type=float, default=60.0, help="seconds per test (default 60)")
     ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1,

@@ -414,15 +414,15 @@ void runKernel(ArrayObject& out, bool fresh, const Side& A, const Side& B,
     if (fresh) {  // write each element once, straight into the reserved buffer
       if (aFull && bFull) {
         auto g = [=](int64_t k) -> TO { return f(a[k], b[k]); };
-        buf.assign(GenIter<TO, decltype(g)>{&g, 0}, GenIter<TO, decltype(g)>{&g, n});
+        buf.assign(GenIter<TO, decltype(g)>{&g, 0}, GenIter<TO, decltype(g)>{&g, static_cast<std::ptrdiff_t>(n)});
       } else if (aFull) {
         const TB y = *b;
         auto g = [=](int64_t k) -> TO { return f(a[k], y); };
-        buf.assign(GenIter<TO, decltype(g)>{&g, 0}, GenIter<TO, decltype(g)>{&g, n});
+        buf.assign(GenIter<TO, decltype(g)>{&g, 0}, GenIter<TO, decltype(g)>{&g, static_cast<std::ptrdiff_t>(n)});
       } else if (bFull) {
         const TA x = *a;
         auto g = [=](int64_t k) -> TO { return f(x, b[k]); };
-        buf.assign(GenIter<TO, decltype(g)>{&g, 0}, GenIter<TO, decltype(g)>{&g, n});
+        buf.assign(GenIter<TO, decltype(g)>{&g, 0}, GenIter<TO, decltype(g)>{&g, static_cast<std::ptrdiff_t>(n)});
       } else {
         buf.assign(static_cast<size_t>(n), f(*a, *b));
       }
