@@ -382,7 +382,9 @@ class Compiler {
           isLocalRef(*v.args[0], t.slot)) {
         const Expr& rhs = *v.args[1];
         if (t.type.is(TypeKind::Int) && v.type.is(TypeKind::Int)) {
-          if (rhs.kind == ExprKind::IntLit && fitsImm(rhs.ival)) {
+          if (intLocal(rhs)) {
+            em.emit(Op::ADD_LOCAL_TO_LOCAL_I, {t.slot, rhs.slot}, 0);
+          } else if (rhs.kind == ExprKind::IntLit && fitsImm(rhs.ival)) {
             em.emit(Op::INC_LOCAL_I, {t.slot, static_cast<int32_t>(rhs.ival)}, 0);
           } else {
             expr(rhs);
@@ -391,8 +393,13 @@ class Compiler {
           return;
         }
         if (t.type.is(TypeKind::Double) && v.type.is(TypeKind::Double)) {
-          expr(rhs);
-          em.emit(Op::ADD_TO_LOCAL_D, {t.slot}, -1);
+          if (rhs.kind == ExprKind::Name && rhs.res == Res::Local && rhs.conv == Conv::None &&
+              rhs.type.is(TypeKind::Double)) {
+            em.emit(Op::ADD_LOCAL_TO_LOCAL_D, {t.slot, rhs.slot}, 0);
+          } else {
+            expr(rhs);
+            em.emit(Op::ADD_TO_LOCAL_D, {t.slot}, -1);
+          }
           return;
         }
       }
@@ -979,6 +986,15 @@ class Compiler {
 
   void index(const Expr& e) {
     Emitter& em = *em_;
+    const Type& at = e.object->type;
+    // a[i] with a local array of known element type and an int local index
+    if (at.is(TypeKind::Array) && (at.elem == ElemType::Double || at.elem == ElemType::Int) &&
+        e.args.size() == 1 && e.object->kind == ExprKind::Name && e.object->res == Res::Local &&
+        e.object->conv == Conv::None && intLocal(*e.args[0])) {
+      em.at(e.range.begin);
+      em.emit(at.elem == ElemType::Double ? Op::ALOAD_LL_D : Op::ALOAD_LL_I, {e.object->slot, e.args[0]->slot}, 1);
+      return;
+    }
     expr(*e.object);
     for (const ExprPtr& a : e.args) expr(*a);
     int n = static_cast<int>(e.args.size());

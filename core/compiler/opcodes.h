@@ -72,6 +72,10 @@ namespace tg {
   X(MUL_LL_D, "LL", "push local * local (double)")                                         \
   X(INC_LOCAL_I, "LI", "local += immediate (int), no push")                                \
   X(ADD_TO_LOCAL_I, "L", "local += pop (int)")                                             \
+  X(ADD_LOCAL_TO_LOCAL_I, "LL", "first local += second local (int), no push")               \
+  X(ADD_LOCAL_TO_LOCAL_D, "LL", "first local += second local (double), no push")            \
+  X(ALOAD_LL_D, "LL", "push array local [int local] (double elements)")                    \
+  X(ALOAD_LL_I, "LL", "push array local [int local] (int elements)")                       \
   X(ADD_TO_LOCAL_D, "L", "local += pop (double)")                                          \
   X(JUMP_IF_NOT_LT_LL_I, "LLJ", "jump unless local < local (int)")                         \
   X(JUMP_IF_NOT_LT_LK_I, "LIJ", "jump unless local < immediate (int)")                     \

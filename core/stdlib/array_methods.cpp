@@ -425,12 +425,12 @@ Value mAppend(NativeContext&, Value* a, int n) {
 }
 
 Value mExtend(NativeContext&, Value* a, int n) {
-  M m(a, n, "array.extend");
+  M m(a, n, "array.appendAll");
   ArrayObject& x = m.self;
-  requireRank1(x, "array.extend");
-  const ArrayObject& y = arrayArg(m.g[1], "array.extend");
+  requireRank1(x, "array.appendAll");
+  const ArrayObject& y = arrayArg(m.g[1], "array.appendAll");
   const bool ok = x.dtype == y.dtype || (x.dtype == DType::Double && y.dtype == DType::Int);
-  if (!ok) fail(errc::Type, "array.extend", "cannot extend " + typeText(x) + " with " + typeText(y));
+  if (!ok) fail(errc::Type, "array.appendAll", "cannot append " + typeText(y) + " to " + typeText(x));
   Ref<ArrayObject> conv = convertArray(y, x.dtype);  // also guards x.extend(x)
   const int64_t k = x.size(), add = conv->size();
   x.resizeFlat(k + add);
@@ -1200,7 +1200,7 @@ void registerArrayMethods(Registry& r) {
       {"take", "(array<int>) -> array", mTake, "take(indices): elements at the given flat indices, shaped like indices."},
       // resizing
       {"append", "(any) -> none", mAppend, "append(value): adds one element at the end of a rank-1 array (value must fit the dtype)."},
-      {"extend", "(array) -> none", mExtend, "extend(values): appends all elements of values to a rank-1 array."},
+      {"appendAll", "(array) -> none", mExtend, "appendAll(values): appends all elements of values to a rank-1 array."},
       {"resize", "(int) -> none", mResize, "resize(n): grows (with zeros) or shrinks a rank-1 array to n elements."},
       {"fill", "(any) -> none", mFill, "fill(value): sets every element to value."},
       // reductions
@@ -1271,14 +1271,14 @@ void registerArrayMethods(Registry& r) {
       {"isinf", "(array) -> array<bool>", am_isinf, "Elementwise infinity test."},
       {"isfinite", "(array) -> array<bool>", am_isfinite, "Elementwise finiteness test."},
       {"pow", "(array, double) -> array<double>", am_pow, "pow(a, y): elementwise a ** y."},
-      {"pow", "(array, array) -> array<double>", am_pow, "pow(a, b): elementwise a ** b with broadcasting."},
-      {"atan2", "(array, array) -> array<double>", am_atan2, "atan2(y, x) elementwise with broadcasting."},
-      {"hypot", "(array, array) -> array<double>", am_hypot, "hypot(x, y) elementwise with broadcasting."},
-      {"min", "(array, array) -> array", am_min, "Elementwise minimum with broadcasting (int if both int)."},
-      {"min", "(array, number) -> array", am_min, "Elementwise minimum of an array and a number."},
+      {"pow", "(array, array) -> any", am_pow, "pow(a, b): elementwise a ** b with broadcasting."},
+      {"atan2", "(array, array) -> any", am_atan2, "atan2(y, x) elementwise with broadcasting."},
+      {"hypot", "(array, array) -> any", am_hypot, "hypot(x, y) elementwise with broadcasting."},
+      {"min", "(array, array) -> any", am_min, "Elementwise minimum with broadcasting (int if both int)."},
+      {"min", "(array, number) -> any", am_min, "Elementwise minimum of an array and a number."},
       {"min", "(number, array) -> array", am_min, "Elementwise minimum of a number and an array."},
-      {"max", "(array, array) -> array", am_max, "Elementwise maximum with broadcasting (int if both int)."},
-      {"max", "(array, number) -> array", am_max, "Elementwise maximum of an array and a number."},
+      {"max", "(array, array) -> any", am_max, "Elementwise maximum with broadcasting (int if both int)."},
+      {"max", "(array, number) -> any", am_max, "Elementwise maximum of an array and a number."},
       {"max", "(number, array) -> array", am_max, "Elementwise maximum of a number and an array."},
       {"clamp", "(array, double, double) -> array<double>", am_clamp, "clamp(a, lo, hi): elements limited to [lo, hi]."},
   });

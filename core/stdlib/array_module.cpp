@@ -317,7 +317,14 @@ Value concatImpl(const Args& g, const ArrayObject& x, const ArrayObject& y, int6
                               shapeString(y.shape) + " along axis " + std::to_string(axis));
     }
   }
-  const DType t = joinType({&x, &y}, g);
+  // The result has a's dtype (int values widen into a double array), so the static type of
+  // concat(a, b, axis) is a's.
+  const bool fits = x.dtype == y.dtype || (x.dtype == DType::Double && y.dtype == DType::Int);
+  if (!fits) {
+    g.fail(errc::Type, std::string("cannot concatenate array<") + dtypeName(y.dtype) + "> onto array<" +
+                           dtypeName(x.dtype) + "> (convert with astype)");
+  }
+  const DType t = x.dtype;
   std::vector<int64_t> shape = x.shape;
   shape[axis] = x.shape[axis] + y.shape[axis];
   auto out = newArray(t, shape);
@@ -413,10 +420,10 @@ void registerArrayModule(Registry& r) {
       {"arange", "(int) -> array<int,1>", aArangeI1, "arange(n): ints 0, 1, ..., n-1."},
       {"eye", "(int) -> array<double,2>", aEye, "eye(n): n x n identity matrix."},
       {"fromCollection", "(collection) -> array", aFromCollection, "Array from a (nested) collection of numbers or bools; dtype inferred, nesting gives the shape."},
-      {"random", "(array<int,1>, int) -> array<double>", aRandom, "random(dims, seed): uniform doubles in [0, 1), the same for a seed on every platform."},
-      {"randomNormal", "(array<int,1>, int) -> array<double>", aRandomNormal, "randomNormal(dims, seed): standard normal doubles (polar Box-Muller), reproducible per seed."},
-      {"randomInt", "(array<int,1>, int, int, int) -> array<int>", aRandomInt, "randomInt(dims, lo, hi, seed): uniform ints in [lo, hi), reproducible per seed."},
-      {"concat", "(array, array, int) -> array", aConcat, "concat(a, b, axis): a and b joined along axis (other sizes must agree; int+double -> double)."},
+      {"random", "(array<int,1>, int) -> any", aRandom, "random(dims, seed): uniform doubles in [0, 1), the same for a seed on every platform."},
+      {"randomNormal", "(array<int,1>, int) -> any", aRandomNormal, "randomNormal(dims, seed): standard normal doubles (polar Box-Muller), reproducible per seed."},
+      {"randomInt", "(array<int,1>, int, int, int) -> any", aRandomInt, "randomInt(dims, lo, hi, seed): uniform ints in [lo, hi), reproducible per seed."},
+      {"concat", "(array, array, int) -> array", aConcat, "concat(a, b, axis): a and b joined along axis (other sizes must agree; the result has a's dtype, int b may join a double a)."},
       {"concat", "(array, array) -> array", aConcat0, "concat(a, b): a and b joined along axis 0."},
       {"stack", "(collection, int) -> array", aStack, "stack(arrays, axis): equal-shaped arrays stacked along a new axis."},
       {"stack", "(collection) -> array", aStack0, "stack(arrays): equal-shaped arrays stacked along a new axis 0."},

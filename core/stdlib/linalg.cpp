@@ -355,13 +355,13 @@ void registerLinalgModule(Registry& r) {
   const char* m = "math/linalg";
   r.addModule(m, "Linear algebra (Eigen): dense solves, least squares, inverse, determinant, symmetric eigenproblems; sparse matrices with CG and Cholesky solves.");
   native::addFunctions(r, m, {
-      {"solve", "(array, array) -> array<double>", lSolve, "solve(A, b): x with A x = b (LU; b rank 1 or 2); tgValueError \"matrix is singular\"."},
-      {"lstsq", "(array, array) -> array<double>", lLstsq, "lstsq(A, b): least-squares x minimising |A x - b| (QR; minimum-norm SVD solution if A is rank-deficient)."},
+      {"solve", "(array, array) -> any", lSolve, "solve(A, b): x with A x = b (LU; b rank 1 or 2); tgValueError \"matrix is singular\"."},
+      {"lstsq", "(array, array) -> any", lLstsq, "lstsq(A, b): least-squares x minimising |A x - b| (QR; minimum-norm SVD solution if A is rank-deficient)."},
       {"inv", "(array) -> array<double,2>", lInv, "inv(A): inverse of a square matrix; tgValueError \"matrix is singular\"."},
       {"det", "(array) -> double", lDet, "det(A): determinant of a square matrix."},
       {"eigSym", "(array) -> collection", lEigSym, "eigSym(A): [eigenvalues ascending (array<double,1>), eigenvectors as columns (array<double,2>)] of a symmetric matrix."},
       {"eig", "(array) -> collection", lEigSym, "eig(A): as eigSym; A must be symmetric."},
-      {"matmul", "(array, array) -> array<double>", lMatmul, "matmul(A, B): dense matrix product (B a matrix or a vector)."},
+      {"matmul", "(array, array) -> any", lMatmul, "matmul(A, B): dense matrix product (B a matrix or a vector)."},
       {"sparse", "(int, int, array<int,1>, array<int,1>, array<double,1>) -> sparseMatrix", lSparse,
        "sparse(rows, cols, I, J, V): sparse matrix with entries V[k] at (I[k], J[k]); duplicates are summed."},
       {"cg", "(sparseMatrix, array, double, int) -> array<double,1>", lCg,

@@ -395,7 +395,14 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
       CASE(PUSH_DEFAULT) { *sp++ = defaultValue(prog_->types[*ip++]); NEXT; }
       CASE(POP) { *--sp = Value(); NEXT; }
       CASE(DUP) { *sp = sp[-1]; ++sp; NEXT; }
-      CASE(LOAD_LOCAL) { *sp++ = base[*ip++]; NEXT; }
+      CASE(LOAD_LOCAL) {
+        // the slot above sp holds no object (interpreter invariant): a raw copy suffices
+        const Value& v = base[*ip++];
+        if (v.isObject()) retain(v.asObject());
+        std::memcpy(static_cast<void*>(sp), &v, sizeof(Value));
+        ++sp;
+        NEXT;
+      }
       CASE(STORE_LOCAL) { base[*ip++] = std::move(*--sp); NEXT; }
       CASE(LOAD_GLOBAL) { *sp++ = G[*ip++]; NEXT; }
       CASE(STORE_GLOBAL) {
@@ -464,6 +471,29 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
       CASE(MUL_LL_D) { sp->setDoubleRaw(base[ip[0]].asDouble() * base[ip[1]].asDouble()); ++sp; ip += 2; NEXT; }
       CASE(INC_LOCAL_I) { base[ip[0]].intRef() = wrapAdd(base[ip[0]].asInt(), ip[1]); ip += 2; NEXT; }
       CASE(ADD_TO_LOCAL_I) { --sp; base[*ip].intRef() = wrapAdd(base[*ip].asInt(), sp->asInt()); ++ip; NEXT; }
+      CASE(ADD_LOCAL_TO_LOCAL_I) { base[ip[0]].intRef() = wrapAdd(base[ip[0]].asInt(), base[ip[1]].asInt()); ip += 2; NEXT; }
+      CASE(ADD_LOCAL_TO_LOCAL_D) { base[ip[0]].doubleRef() += base[ip[1]].asDouble(); ip += 2; NEXT; }
+#define ALOAD_LL(name, DT, buf, setter)                                                  \
+  CASE(name) {                                                                           \
+    const Value& arr = base[ip[0]];                                                      \
+    int64_t k = base[ip[1]].asInt();                                                     \
+    ArrayObject* a = typedArray(arr, DT);                                                \
+    if (TG_LIKELY(a && a->rank() == 1 && static_cast<uint64_t>(k) < static_cast<uint64_t>(a->shape[0]))) { \
+      sp->setter(a->buf[k]);                                                             \
+      ++sp;                                                                              \
+      ip += 2;                                                                           \
+      NEXT;                                                                              \
+    }                                                                                    \
+    SYNC();                                                                              \
+    Value idx = Value::integer(k);                                                       \
+    Value r = indexGet(arr, &idx, 1);                                                    \
+    ip += 2;                                                                             \
+    *sp++ = std::move(r);                                                                \
+    NEXT;                                                                                \
+  }
+      ALOAD_LL(ALOAD_LL_D, DType::Double, d, setDoubleRaw)
+      ALOAD_LL(ALOAD_LL_I, DType::Int, i, setIntRaw)
+#undef ALOAD_LL
       CASE(ADD_TO_LOCAL_D) { --sp; base[*ip].doubleRef() = base[*ip].asDouble() + sp->asDouble(); ++ip; NEXT; }
 #define JCMP(name, op)                                            \
   CASE(name) {                                                    \
@@ -980,16 +1010,26 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
       }
 #endif
     } catch (ThrownError& e) {
+      // handleError takes a copy: taking `sp`'s address would keep it out of a register
       if (f) f->ip = ip;
-      if (!handleError(e, entryDepth, sp)) throw;
+      Value* top = sp;
+      bool handled = handleError(e, entryDepth, top);
+      sp = top;
+      if (!handled) throw;
     } catch (std::bad_alloc&) {
       if (f) f->ip = ip;
       ThrownError e(make<ErrorObject>(errc::Runtime, "out of memory"));
-      if (!handleError(e, entryDepth, sp)) throw e;
+      Value* top = sp;
+      bool handled = handleError(e, entryDepth, top);
+      sp = top;
+      if (!handled) throw e;
     } catch (std::length_error&) {
       if (f) f->ip = ip;
       ThrownError e(make<ErrorObject>(errc::Runtime, "out of memory (allocation too large)"));
-      if (!handleError(e, entryDepth, sp)) throw e;
+      Value* top = sp;
+      bool handled = handleError(e, entryDepth, top);
+      sp = top;
+      if (!handled) throw e;
     }
   }
 #undef CASE

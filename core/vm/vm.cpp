@@ -3,6 +3,7 @@
 #include "vm/vm.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
 #include <stdexcept>
@@ -74,9 +75,13 @@ VM::VM(std::shared_ptr<const LinkedProgram> prog, VMOptions opts,
        std::shared_ptr<std::vector<Value>> sharedGlobals, bool worker)
     : prog_(std::move(prog)), opts_(std::move(opts)), worker_(worker) {
   if (opts_.threads < 1) opts_.threads = 1;
-  stack_.reset(new Value[opts_.stackSlots]);
-  stackEnd_ = stack_.get() + opts_.stackSlots;
-  sp_ = stack_.get();
+  // A zero-filled Value is `none` (ValueType::None == 0, payload 0), so calloc's lazily
+  // mapped zero pages are a valid stack without touching 16 MB up front.
+  static_assert(static_cast<int>(ValueType::None) == 0, "a zeroed Value must be none");
+  stack_ = static_cast<Value*>(std::calloc(opts_.stackSlots, sizeof(Value)));
+  if (!stack_) throw std::bad_alloc();
+  stackEnd_ = stack_ + opts_.stackSlots;
+  sp_ = stack_;
   frames_.reserve(static_cast<size_t>(opts_.maxFrames) + 2);
   if (sharedGlobals) {
     globals_ = std::move(sharedGlobals);
@@ -87,7 +92,12 @@ VM::VM(std::shared_ptr<const LinkedProgram> prog, VMOptions opts,
   caches_.resize(prog_->program.functions.size());
 }
 
-VM::~VM() { flushOutput(); }
+VM::~VM() {
+  flushOutput();
+  // release whatever objects are still referenced from the stack (after an error, say)
+  for (Value* p = stack_; p < stackEnd_ && p < sp_ + 64; ++p) *p = Value();
+  std::free(stack_);
+}
 
 void VM::initGlobals() {
   std::vector<Value>& g = *globals_;

@@ -121,7 +121,7 @@ class VM final : public NativeContext {
 
   std::shared_ptr<const LinkedProgram> prog_;
   VMOptions opts_;
-  std::unique_ptr<Value[]> stack_;
+  Value* stack_ = nullptr;  // calloc'd: all-zero bytes are `none` Values, and untouched pages cost nothing
   Value* stackEnd_;
   Value* sp_;  // synced with the interpreter's register at calls into natives
   std::vector<Frame> frames_;

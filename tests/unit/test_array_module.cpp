@@ -157,6 +157,9 @@ TEST(ArrayModule, ConcatAndStack) {
             "arrays::concat: cannot concatenate arrays of shapes [2,2] and [1,2] along axis 1");
   errorOf([&] { call("data/array::concat(array, array, int)", {a, b, I(2)}); }, errc::Bounds);
   errorOf([&] { call("data/array::concat(array, array, int)", {a, barr({1, 2}, {1, 0}), I(0)}); }, errc::Type);
+  // the result keeps the first operand's dtype: int onto double widens, double onto int fails
+  EXPECT_EQ(errorOf([&] { call("data/array::concat(array, array, int)", {b, a, I(0)}); }, errc::Type),
+            "arrays::concat: cannot concatenate array<double> onto array<int> (convert with astype)");
 
   Value s0 = call("data/array::stack(collection, int)", {coll({iarr({2}, {1, 2}), iarr({2}, {3, 4}), iarr({2}, {5, 6})}), I(0)});
   EXPECT_EQ(A(s0).shape, (std::vector<int64_t>{3, 2}));
@@ -269,9 +272,9 @@ TEST(ArrayMethods, AppendResizeFill) {
   EXPECT_EQ(A(d).shape, (std::vector<int64_t>{2}));
   call("array.fill", {d, I(3)});
   EXPECT_EQ(A(d).d, (std::vector<double>{3, 3}));
-  call("array.extend", {d, iarr({2}, {4, 5})});
+  call("array.appendAll", {d, iarr({2}, {4, 5})});
   EXPECT_EQ(A(d).d, (std::vector<double>{3, 3, 4, 5}));
-  call("array.extend", {d, d});
+  call("array.appendAll", {d, d});
   EXPECT_EQ(A(d).size(), 8);
 }
 
