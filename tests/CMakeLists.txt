@@ -96,3 +96,8 @@ if(EXISTS "${TG_LISTINGS}")
 else()
   message(STATUS "SKIP listing tests: ${TG_LISTINGS} not found (no ../shared checkout)")
 endif()
+
+# ---------------------------------------------------------------- (d) command line
+add_test(NAME "cli/all"
+         COMMAND Python3::Interpreter "${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.py" --exe "$<TARGET_FILE:tglang>")
+set_tests_properties("cli/all" PROPERTIES TIMEOUT 120 LABELS cli)
