@@ -7,10 +7,10 @@
 #include <cstring>
 #include <iostream>
 #include <stdexcept>
-#include <thread>
 
 #include "runtime/errors.h"
 #include "runtime/format.h"
+#include "vm/thread_pool.h"
 
 namespace tg {
 
@@ -610,10 +610,7 @@ void VM::parallelFor(int64_t n, const std::function<void(NativeContext&, int64_t
       errors[k] = std::current_exception();
     }
   };
-  std::vector<std::thread> threads;
-  for (int k = 1; k < T; ++k) threads.emplace_back(runChunk, k);
-  runChunk(0);
-  for (std::thread& t : threads) t.join();
+  runOnPool(T, runChunk);
   // output of each chunk in chunk order, then the error of the lowest failing chunk
   for (int k = 0; k < T; ++k) {
     outBuf_ += workers[k]->outBuf_;

@@ -1,0 +1,25 @@
+# array_expr: (a * b).sum() over n = 5e6 float64 elements with NumPy (array workload).
+import sys
+import time
+
+import numpy as np
+
+
+def kernel(a, b):
+    return (a * b).sum()
+
+
+def main():
+    n = int(sys.argv[1]) if len(sys.argv) > 1 else 5_000_000
+    i = np.arange(n)
+    a = (i % 7) * 0.5
+    b = (i % 5) * 0.25
+    r = kernel(a, b)  # warm-up (untimed)
+    t0 = time.perf_counter()
+    r = kernel(a, b)
+    t1 = time.perf_counter()
+    print(f"result={float(r)!r}")
+    print(f"time_ms={(t1 - t0) * 1e3:.3f}")
+
+
+main()

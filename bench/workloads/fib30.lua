@@ -1,0 +1,18 @@
+-- fib30: recursive fib(n), n = 30 by default (argument 1 overrides).
+-- Wall clock: bench/run builds bench/lua/monoclock.c (CLOCK_MONOTONIC, ms); without it
+-- fall back to os.clock (CPU time) and say so, so the runner can flag the numbers.
+local ok, now_ms = pcall(require, "monoclock")
+if not ok then now_ms = function() return os.clock() * 1000.0 end; print("clock=cpu") end
+
+local function fib(n)
+  if n < 2 then return n end
+  return fib(n - 1) + fib(n - 2)
+end
+
+local n = math.tointeger(tonumber(arg[1] or "30"))
+local r = fib(n)                        -- warm-up (untimed)
+local t0 = now_ms()
+r = fib(n)
+local t1 = now_ms()
+print("result=" .. r)
+print(string.format("time_ms=%.3f", t1 - t0))

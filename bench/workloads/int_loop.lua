@@ -1,0 +1,25 @@
+-- int_loop: nested integer loop summing n = 1e7 values (1000 x n/1000), s += i * j.
+-- Wall clock: bench/run builds bench/lua/monoclock.c (CLOCK_MONOTONIC, ms); without it
+-- fall back to os.clock (CPU time) and say so, so the runner can flag the numbers.
+local ok, now_ms = pcall(require, "monoclock")
+if not ok then now_ms = function() return os.clock() * 1000.0 end; print("clock=cpu") end
+
+local function kernel(outer, inner)
+  local s = 0
+  for i = 0, outer - 1 do
+    for j = 0, inner - 1 do
+      s = s + i * j
+    end
+  end
+  return s
+end
+
+local n = math.tointeger(tonumber(arg[1] or "10000000"))
+local outer = 1000
+local inner = n // outer
+local r = kernel(outer, inner)          -- warm-up (untimed)
+local t0 = now_ms()
+r = kernel(outer, inner)
+local t1 = now_ms()
+print("result=" .. r)
+print(string.format("time_ms=%.3f", t1 - t0))

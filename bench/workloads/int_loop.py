@@ -1,0 +1,27 @@
+# int_loop: nested integer loop summing n = 1e7 values (1000 x n/1000), s += i * j.
+# Plain Python.
+import sys
+import time
+
+
+def kernel(outer, inner):
+    s = 0
+    for i in range(outer):
+        for j in range(inner):
+            s = s + i * j
+    return s
+
+
+def main():
+    n = int(sys.argv[1]) if len(sys.argv) > 1 else 10_000_000
+    outer = 1000
+    inner = n // outer
+    r = kernel(outer, inner)  # warm-up (untimed)
+    t0 = time.perf_counter()
+    r = kernel(outer, inner)
+    t1 = time.perf_counter()
+    print(f"result={r}")
+    print(f"time_ms={(t1 - t0) * 1e3:.3f}")
+
+
+main()

@@ -1,0 +1,27 @@
+-- method_calls: n = 1e6 method calls on an object (table with a metatable), s += p:add(i).
+-- Wall clock: bench/run builds bench/lua/monoclock.c (CLOCK_MONOTONIC, ms); without it
+-- fall back to os.clock (CPU time) and say so, so the runner can flag the numbers.
+local ok, now_ms = pcall(require, "monoclock")
+if not ok then now_ms = function() return os.clock() * 1000.0 end; print("clock=cpu") end
+
+local P = {}
+P.__index = P
+function P.new(x) return setmetatable({ x = x }, P) end
+function P:add(k) return self.x + k end
+
+local function kernel(p, n)
+  local s = 0
+  for i = 0, n - 1 do
+    s = s + p:add(i)
+  end
+  return s
+end
+
+local n = math.tointeger(tonumber(arg[1] or "1000000"))
+local p = P.new(3)
+local r = kernel(p, n)                  -- warm-up (untimed)
+local t0 = now_ms()
+r = kernel(p, n)
+local t1 = now_ms()
+print("result=" .. r)
+print(string.format("time_ms=%.3f", t1 - t0))

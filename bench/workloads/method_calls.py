@@ -1,0 +1,32 @@
+# method_calls: n = 1e6 method calls on a class instance, s += p.add(i). Plain Python.
+import sys
+import time
+
+
+class P:
+    def __init__(self, x):
+        self.x = x
+
+    def add(self, k):
+        return self.x + k
+
+
+def kernel(p, n):
+    s = 0
+    for i in range(n):
+        s = s + p.add(i)
+    return s
+
+
+def main():
+    n = int(sys.argv[1]) if len(sys.argv) > 1 else 1_000_000
+    p = P(3)
+    r = kernel(p, n)  # warm-up (untimed)
+    t0 = time.perf_counter()
+    r = kernel(p, n)
+    t1 = time.perf_counter()
+    print(f"result={r}")
+    print(f"time_ms={(t1 - t0) * 1e3:.3f}")
+
+
+main()

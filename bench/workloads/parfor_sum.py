@@ -1,0 +1,25 @@
+# parfor_sum: a[i] = f(i) = (i % 1000) * 0.5 over n = 1e7 elements, then the sum, with
+# NumPy (array workload; NumPy runs it on one core).
+import sys
+import time
+
+import numpy as np
+
+
+def kernel(a, n):
+    np.multiply(np.arange(n) % 1000, 0.5, out=a)
+    return a.sum()
+
+
+def main():
+    n = int(sys.argv[1]) if len(sys.argv) > 1 else 10_000_000
+    a = np.zeros(n)
+    r = kernel(a, n)  # warm-up (untimed)
+    t0 = time.perf_counter()
+    r = kernel(a, n)
+    t1 = time.perf_counter()
+    print(f"result={float(r)!r}")
+    print(f"time_ms={(t1 - t0) * 1e3:.3f}")
+
+
+main()

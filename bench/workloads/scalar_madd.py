@@ -1,0 +1,26 @@
+# scalar_madd: a scalar loop of n = 5e6 double multiply-adds over two lists,
+# acc = acc + a[i] * b[i]. Plain Python (scalar workload).
+import sys
+import time
+
+
+def kernel(a, b, n):
+    acc = 0.0
+    for i in range(n):
+        acc = acc + a[i] * b[i]
+    return acc
+
+
+def main():
+    n = int(sys.argv[1]) if len(sys.argv) > 1 else 5_000_000
+    a = [(i % 7) * 0.5 for i in range(n)]
+    b = [(i % 5) * 0.25 for i in range(n)]
+    r = kernel(a, b, n)  # warm-up (untimed)
+    t0 = time.perf_counter()
+    r = kernel(a, b, n)
+    t1 = time.perf_counter()
+    print(f"result={r!r}")
+    print(f"time_ms={(t1 - t0) * 1e3:.3f}")
+
+
+main()

@@ -1,0 +1,24 @@
+-- table_insert: n = 1e6 inserts with int keys 0..n-1 into a fresh Lua table.
+-- Wall clock: bench/run builds bench/lua/monoclock.c (CLOCK_MONOTONIC, ms); without it
+-- fall back to os.clock (CPU time) and say so, so the runner can flag the numbers.
+local ok, now_ms = pcall(require, "monoclock")
+if not ok then now_ms = function() return os.clock() * 1000.0 end; print("clock=cpu") end
+
+local function kernel(n)
+  local t = {}
+  for i = 0, n - 1 do
+    t[i] = i
+  end
+  return t
+end
+
+local n = math.tointeger(tonumber(arg[1] or "1000000"))
+local w = kernel(n)                     -- warm-up (untimed)
+w = nil
+local t0 = now_ms()
+local t = kernel(n)
+local t1 = now_ms()
+local count = 0
+for _ in pairs(t) do count = count + 1 end
+print("result=" .. (count + t[n - 1]))
+print(string.format("time_ms=%.3f", t1 - t0))

@@ -1,0 +1,24 @@
+# table_insert: n = 1e6 inserts with int keys 0..n-1 into a fresh dict. Plain Python.
+import sys
+import time
+
+
+def kernel(n):
+    t = {}
+    for i in range(n):
+        t[i] = i
+    return t
+
+
+def main():
+    n = int(sys.argv[1]) if len(sys.argv) > 1 else 1_000_000
+    w = kernel(n)  # warm-up (untimed)
+    del w
+    t0 = time.perf_counter()
+    t = kernel(n)
+    t1 = time.perf_counter()
+    print(f"result={len(t) + t[n - 1]}")
+    print(f"time_ms={(t1 - t0) * 1e3:.3f}")
+
+
+main()
