@@ -101,3 +101,15 @@ endif()
 add_test(NAME "cli/all"
          COMMAND Python3::Interpreter "${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.py" --exe "$<TARGET_FILE:tglang>")
 set_tests_properties("cli/all" PROPERTIES TIMEOUT 120 LABELS cli)
+
+# ---------------------------------------------------------------- (e) examples
+# Every examples/NAME.tg with an expected NAME.out runs like a conformance test.
+file(GLOB TG_EXAMPLES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/examples/*.tg")
+foreach(_tg ${TG_EXAMPLES})
+  get_filename_component(_name "${_tg}" NAME_WE)
+  if(EXISTS "${CMAKE_SOURCE_DIR}/examples/${_name}.out")
+    add_test(NAME "example/${_name}"
+             COMMAND Python3::Interpreter "${TG_DRIVER}" --exe "$<TARGET_FILE:tglang>" "${_tg}")
+    set_tests_properties("example/${_name}" PROPERTIES TIMEOUT 120 LABELS example)
+  endif()
+endforeach()
