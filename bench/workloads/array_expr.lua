@@ -1,15 +1,14 @@
--- array_expr: (a * b).sum() over n = 5e6 doubles. Lua has no array expressions, so this
--- is the idiomatic Lua form: one loop building the product table, then a sum.
+-- array_expr: (a * b).sum() over n = 5e6 doubles. Lua has no array type or array
+-- expressions; the idiomatic Lua form is the fused loop over tables, the same code
+-- as scalar_madd (reported for reference: the target for this workload is NumPy).
 -- Wall clock: bench/run builds bench/lua/monoclock.c (CLOCK_MONOTONIC, ms); without it
 -- fall back to os.clock (CPU time) and say so, so the runner can flag the numbers.
 local ok, now_ms = pcall(require, "monoclock")
 if not ok then now_ms = function() return os.clock() * 1000.0 end; print("clock=cpu") end
 
 local function kernel(a, b, n)
-  local c = {}
-  for i = 1, n do c[i] = a[i] * b[i] end
   local s = 0.0
-  for i = 1, n do s = s + c[i] end
+  for i = 1, n do s = s + a[i] * b[i] end
   return s
 end
 

@@ -964,7 +964,7 @@ class Compiler {
     em.at(e.range.begin);
     switch (e.res) {
       case Res::UserFunction: case Res::Constructor: em.emit(Op::CALL, {e.slot, n}, 1 - n); break;
-      case Res::Native: em.emit(Op::CALL_NATIVE, {native(e.slot), n}, 1 - n); break;
+      case Res::Native: case Res::NativeCtor: em.emit(Op::CALL_NATIVE, {native(e.slot), n}, 1 - n); break;
       default:
         em.emit(Op::CALL_BY_NAME, {str(e.name), n}, 1 - n);
         break;

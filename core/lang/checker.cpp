@@ -69,7 +69,6 @@ struct FuncCtx {
   FuncCtx* parent = nullptr;  // parfor bodies see the enclosing function through captures
   std::map<int, int> captures;  // outer slot -> inner slot (parfor)
   std::set<int> capturedInner;  // inner slots that are captures (not assignable)
-  std::vector<std::string>* localNames = nullptr;
   std::string module;  // namespace for unqualified calls inside module functions
 };
 
@@ -380,10 +379,10 @@ class Checker {
     int s = ctx_->nextSlot++;
     FunctionInfo& fi = out_.functions[ctx_->function];
     if (ctx_->nextSlot > fi.numLocals) fi.numLocals = ctx_->nextSlot;
-    if (ctx_->localNames) {
-      if (static_cast<int>(ctx_->localNames->size()) <= s) ctx_->localNames->resize(s + 1);
-      (*ctx_->localNames)[s] = debugName;
-    }
+    // by index, never by pointer: parfor bodies add functions while this one is checked
+    std::vector<std::string>& names = out_.functions[ctx_->function].localNames;
+    if (static_cast<int>(names.size()) <= s) names.resize(s + 1);
+    names[s] = debugName;
     return s;
   }
   int newTemps(int n) {
@@ -438,7 +437,6 @@ class Checker {
     c.function = idx;
     c.isScript = true;
     c.ret = T(TypeKind::None);
-    c.localNames = &out_.functions[idx].localNames;
     ctx_ = &c;
     pushScope();
     for (int f : in_.fileOrder) {
@@ -460,7 +458,6 @@ class Checker {
     c.function = idx;
     c.ret = fi.ret;
     c.isInit = fd.isInit;
-    c.localNames = &fi.localNames;
     if (fi.special < 0 && !fd.qualifier.empty()) c.module = resolveNamespace(fd.qualifier);
     ctx_ = &c;
     pushScope();
@@ -481,7 +478,6 @@ class Checker {
     c.function = idx;
     c.ret = fi.ret;
     c.nextSlot = fi.numLocals;  // params + self
-    c.localNames = &fi.localNames;
     fi.localNames.assign(fi.numLocals, "");
     fi.localNames[fi.selfSlot] = "self";
     ctx_ = &c;
@@ -511,7 +507,6 @@ class Checker {
     FuncCtx c;
     c.function = idx;
     c.ret = T(TypeKind::None);
-    c.localNames = &out_.functions[idx].localNames;
     ctx_ = &c;
     pushScope();
     for (StmtPtr& s : t.body) {
@@ -962,7 +957,7 @@ class Checker {
           s.varSlots.push_back(slot);
           if (ctx_->scopes.back().count(s.vars[i])) err(kName, s.varRanges[i], "'" + s.vars[i] + "' is already declared in this scope");
           ctx_->scopes.back()[s.vars[i]] = Local{slot, T(TypeKind::Int)};
-          if (ctx_->localNames) (*ctx_->localNames)[slot] = s.vars[i];
+          out_.functions[ctx_->function].localNames[slot] = s.vars[i];
         }
         break;
       }
@@ -981,7 +976,7 @@ class Checker {
   void bindLoopVar(Stmt& s, int i, const Type& t) {
     int slot = s.varSlots[i];
     ctx_->scopes.back()[s.vars[i]] = Local{slot, t};
-    if (ctx_->localNames) (*ctx_->localNames)[slot] = s.vars[i];
+    out_.functions[ctx_->function].localNames[slot] = s.vars[i];
   }
 
   // parfor: the body becomes its own function (loop variable + captured outer locals as
@@ -1017,7 +1012,6 @@ class Checker {
     c.isParfor = true;
     c.loopDepth = 1;  // `continue` ends the iteration
     c.module = ctx_->module;
-    c.localNames = &out_.functions[idx].localNames;
     FuncCtx* outer = ctx_;
     ctx_ = &c;
     pushScope();
@@ -1443,6 +1437,16 @@ class Checker {
     }
     int sp = findSpecial(e.name);
     if (sp >= 0) return constructorCall(e, sp, args);
+    if (isNativeTypeName(e.name)) {  // ifile("data.txt"), plot("title"): library constructors
+      if (anyInvalid(args)) return T(TypeKind::Invalid);
+      Type t = Type::named(TypeKind::Native, e.name);
+      int n = resolveNative(nativeMethods_[receiverName(t) + ".init"], args, e.range,
+                            "constructor of type '" + e.name + "'", nullptr, true);
+      if (n < 0) return T(TypeKind::Invalid);
+      e.res = Res::NativeCtor;
+      e.slot = n;
+      return t;
+    }
     auto nf = nativeFns_.find("::" + e.name);
     if (nf != nativeFns_.end()) {
       if (anyInvalid(args)) return T(TypeKind::Invalid);

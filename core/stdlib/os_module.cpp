@@ -1,8 +1,10 @@
-// Module "utils/os": paths and directories (std::filesystem). Failures raise tgIOError.
+// Module "utils/os": paths, directories (std::filesystem) and whole-file text (readText,
+// writeText; stdlib/file_types.h). Failures raise tgIOError.
 #include <algorithm>
 #include <filesystem>
 #include <system_error>
 
+#include "stdlib/file_types.h"
 #include "stdlib/native_util.h"
 #include "stdlib/stdlib.h"
 
@@ -27,6 +29,14 @@ Value osCwd(NativeContext&, Value*, int) {
   fs::path p = fs::current_path(ec);
   if (ec) throwError(errc::IO, "os::cwd: " + ec.message());
   return makeString(p.string());
+}
+
+Value osRemove(NativeContext&, Value* a, int n) {
+  Args g(a, n, "os::remove");
+  std::error_code ec;
+  bool removed = fs::remove(fs::path(g.str(0)), ec);
+  if (ec) throwError(errc::IO, "os::remove: cannot remove \"" + g.str(0) + "\": " + ec.message());
+  return Value::boolean(removed);
 }
 
 Value osJoin(NativeContext&, Value* a, int n) {
@@ -78,20 +88,33 @@ Value osDirname(NativeContext&, Value* a, int n) {
   return makeString(fs::path(Args(a, n, "os::dirname").str(0)).parent_path().string());
 }
 
+Value osReadText(NativeContext&, Value* a, int n) {
+  return makeString(fileio::readText(Args(a, n, "os::readText").str(0), "os::readText"));
+}
+
+Value osWriteText(NativeContext&, Value* a, int n) {
+  Args g(a, n, "os::writeText");
+  fileio::writeText(g.str(0), g.str(1), "os::writeText");
+  return Value();
+}
+
 }  // namespace
 
 void registerOsModule(Registry& r) {
-  r.addModule("utils/os", "Paths, the working directory and directory listings.");
+  r.addModule("utils/os", "Paths, the working directory, directory listings and whole-file text.");
   native::addFunctions(r, "utils/os", {
       {"scriptDir", "() -> string", osScriptDir, "Directory of the running script (\"\" in the REPL)."},
       {"cwd", "() -> string", osCwd, "The current working directory."},
       {"join", "(string, string) -> string", osJoin, "join(a, b): the path b inside directory a."},
       {"exists", "(string) -> bool", osExists, "Whether a file or directory exists at the path."},
+      {"remove", "(string) -> bool", osRemove, "Deletes a file or empty directory; false if nothing was there (tgIOError otherwise)."},
       {"isFile", "(string) -> bool", osIsFile, "Whether the path names a regular file."},
       {"isDir", "(string) -> bool", osIsDir, "Whether the path names a directory."},
       {"listDir", "(string) -> collection", osListDir, "Sorted names of the entries of a directory."},
       {"basename", "(string) -> string", osBasename, "Last component of a path (\"a/b.stl\" -> \"b.stl\")."},
       {"dirname", "(string) -> string", osDirname, "Path without its last component (\"a/b.stl\" -> \"a\")."},
+      {"readText", "(string) -> string", osReadText, "readText(path): the whole file as a string (tgIOError if unreadable)."},
+      {"writeText", "(string, string) -> none", osWriteText, "writeText(path, text): create or overwrite the file with text."},
   });
 }
 

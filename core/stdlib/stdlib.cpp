@@ -11,6 +11,7 @@ void registerStandardLibrary(Registry& r) {
   registerTestingModule(r);
   registerTimeModule(r);
   registerOsModule(r);
+  registerFileTypes(r);
   registerScalarMethods(r);
   registerStringMethods(r);
   registerCollectionMethods(r);

@@ -12,6 +12,7 @@ void registerMathConstants(Registry& r);      // "math/constants"
 void registerTestingModule(Registry& r);      // "testing"
 void registerTimeModule(Registry& r);         // "utils/time"
 void registerOsModule(Registry& r);           // "utils/os"
+void registerFileTypes(Registry& r);          // ifile.*, ofile.* (stdlib/file_types.cpp)
 void registerScalarMethods(Registry& r);      // int.*, double.*, bool.*
 void registerStringMethods(Registry& r);      // string.*
 void registerCollectionMethods(Registry& r);  // collection.*

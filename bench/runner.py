@@ -1,0 +1,494 @@
+#!/usr/bin/env python3
+"""tgLang benchmark runner (Python 3 standard library only).
+
+For every workload in bench/workloads/ it runs the tgLang program on the native tgVM,
+the Lua 5.4 program and the Python program (plain Python for scalar workloads, NumPy
+for array workloads), plus the same .tg on the wasm build under Node, R times each,
+interleaved. Every program times its own kernel after one untimed warm-up run and
+prints
+
+    result=<checksum>
+    time_ms=<float>
+
+so interpreter start-up, compilation and set-up are excluded. The runner checks that
+all implementations (and all repetitions) print the same checksum, takes the median
+time_ms and prints a table. `--write` also stores it in bench/RESULTS.md.
+
+Usually started through bench/run, which installs Lua/NumPy, builds what is missing and
+compiles the Lua wall-clock helper; see bench/README.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import os
+import platform
+import resource
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass
+
+BENCH = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(BENCH)
+WORKLOADS_DIR = os.path.join(BENCH, "workloads")
+
+
+@dataclass
+class Workload:
+    name: str
+    kind: str  # "scalar": target is Lua 5.4; "array": target is NumPy
+    size: int
+    quick_size: int
+    what: str
+    threads: tuple = (None,)  # tgVM thread counts to time (None: CLI default)
+
+
+WORKLOADS = [
+    Workload("fib30", "scalar", 30, 25, "recursive fib(30)"),
+    Workload("int_loop", "scalar", 10_000_000, 1_000_000, "nested int loop, 1e7 adds"),
+    Workload("scalar_madd", "scalar", 5_000_000, 500_000, "5e6 scalar a[i]*b[i] madds"),
+    Workload("array_expr", "array", 5_000_000, 500_000, "(a * b).sum(), 5e6"),
+    Workload("table_insert", "scalar", 1_000_000, 100_000, "1e6 int-key inserts"),
+    Workload("string_build", "scalar", 1_000_000, 100_000, "1e6-part string (join)"),
+    Workload("method_calls", "scalar", 1_000_000, 100_000, "1e6 method calls"),
+    Workload("thesis_array_math", "array", 5_000_000, 500_000, "ch6_array_math, 5e6"),
+    Workload("parfor_sum", "array", 10_000_000, 1_000_000, "parfor a[i]=f(i), sum, 1e7",
+             threads=(1, 2)),
+]
+
+REL_TOL = 1e-12  # checksums that are floats may differ in the last digit (libm sin)
+
+
+class BenchError(Exception):
+    pass
+
+
+# ---------------------------------------------------------------- running programs
+
+def parse_output(text: str) -> dict:
+    out = {}
+    for line in text.splitlines():
+        for key in ("result", "time_ms", "clock"):
+            if line.startswith(key + "="):
+                out[key] = line[len(key) + 1:].strip()
+    return out
+
+
+SPENT = {}  # implementation -> wall seconds spent running its processes
+CPU_SHARE = {}  # implementation -> [process CPU time / process wall time] per run
+
+
+def children_cpu() -> float:
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def run_program(cmd: list, env: dict, timeout: float, key: str = "?") -> dict:
+    t0 = time.monotonic()
+    c0 = children_cpu()
+    try:
+        p = subprocess.run(cmd, cwd=WORKLOADS_DIR, env=env, capture_output=True,
+                           text=True, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        raise BenchError(f"timed out after {timeout:.0f} s: {' '.join(cmd)}")
+    finally:
+        wall = time.monotonic() - t0
+        SPENT[key] = SPENT.get(key, 0.0) + wall
+    if wall > 0:
+        CPU_SHARE.setdefault(key, []).append((children_cpu() - c0) / wall)
+    if p.returncode != 0:
+        raise BenchError(f"exit code {p.returncode}: {' '.join(cmd)}\n"
+                         f"--- stdout\n{p.stdout[-2000:]}--- stderr\n{p.stderr[-2000:]}")
+    out = parse_output(p.stdout)
+    if "result" not in out or "time_ms" not in out:
+        raise BenchError(f"no result=/time_ms= line: {' '.join(cmd)}\n"
+                         f"--- stdout\n{p.stdout[-2000:]}--- stderr\n{p.stderr[-2000:]}")
+    try:
+        out["ms"] = float(out["time_ms"])
+    except ValueError:
+        raise BenchError(f"bad time_ms={out['time_ms']!r}: {' '.join(cmd)}")
+    return out
+
+
+def same_checksum(a: str, b: str) -> bool:
+    if a == b:
+        return True
+    try:
+        return int(a) == int(b)
+    except ValueError:
+        pass
+    try:
+        x, y = float(a), float(b)
+    except ValueError:
+        return False
+    if x == y:
+        return True
+    return abs(x - y) <= REL_TOL * max(abs(x), abs(y))
+
+
+# ---------------------------------------------------------------- implementations
+
+class Impls:
+    """Command lines for each implementation. The tglang binaries are copied to a
+    private directory first, so a concurrent rebuild of build/ cannot change or remove
+    them halfway through a run."""
+
+    def __init__(self, args):
+        self.tmp = tempfile.mkdtemp(prefix="tgbench-")
+        self.native = self._snapshot([args.native], "native")
+        self.wasm = None
+        if not args.no_wasm:
+            wasm_dir = os.path.dirname(args.wasm)
+            self.wasm = self._snapshot([args.wasm, os.path.join(wasm_dir, "tglang.wasm")],
+                                       "wasm")
+        self.lua = args.lua
+        self.python = args.python
+        self.node = args.node
+        self.wasm_tf = not args.no_wasm_tf
+        self.env = dict(os.environ)
+        self.env.pop("TG_THREADS", None)
+        if args.lua_cpath:
+            self.env["LUA_CPATH"] = args.lua_cpath + ";;"
+        # NumPy's element-wise kernels are single-threaded; keep BLAS from adding threads
+        for v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+            self.env[v] = "1"
+
+    def _snapshot(self, files, sub):
+        d = os.path.join(self.tmp, sub)
+        os.makedirs(d)
+        for f in files:
+            if not os.path.exists(f):
+                raise BenchError(f"missing {f} (build it with scripts/build.sh)")
+            shutil.copy2(f, d)
+        return os.path.join(d, os.path.basename(files[0]))
+
+    def cleanup(self):
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def tg(self, w, n, threads):
+        t = [] if threads is None else ["--threads", str(threads)]
+        return [self.native, "run"] + t + [w.name + ".tg", str(n)]
+
+    def tg_wasm(self, w, n, node_flags=()):
+        # --stack-size as the build's pre-js would set it (TG_NODE_STACK_KB, default
+        # 4000): given here, the pre-js does not re-run node, saving a start-up per run
+        kb = os.environ.get("TG_NODE_STACK_KB", "4000")
+        stack = [f"--stack-size={kb}"] if kb not in ("", "0") else []
+        return [self.node, *stack, *node_flags, self.wasm, "run", w.name + ".tg", str(n)]
+
+    def lua_cmd(self, w, n):
+        return [self.lua, w.name + ".lua", str(n)]
+
+    def py_cmd(self, w, n):
+        return [self.python, w.name + ".py", str(n)]
+
+
+# ---------------------------------------------------------------- formatting
+
+def fmt_ms(v):
+    if v is None:
+        return "—"
+    if v >= 100:
+        return f"{v:.0f}"
+    if v >= 10:
+        return f"{v:.1f}"
+    return f"{v:.2f}"
+
+
+def fmt_ratio(a, b):
+    if a is None or b is None or b <= 0:
+        return "—"
+    return f"{a / b:.2f}"
+
+
+def target_cell(w, tg, lua, py):
+    if tg is None:
+        return "—"
+    base, label = (lua, "Lua") if w.kind == "scalar" else (py, "NumPy")
+    if base is None:
+        return "—"
+    r = tg / base
+    if r <= 1.0:
+        return f"≤ {label}: met"
+    return f"≤ {label}: {r:.2f}x slower"
+
+
+def machine_info():
+    cpu = "unknown"
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    cpu = line.split(":", 1)[1].strip()
+                    break
+    except OSError:
+        pass
+    load = "unknown"
+    try:
+        with open("/proc/loadavg") as f:
+            load = " ".join(f.read().split()[:3])
+    except OSError:
+        pass
+    return {"nproc": os.cpu_count(), "cpu": cpu, "load": load,
+            "date": datetime.datetime.now().astimezone().strftime("%Y-%m-%d %H:%M %Z"),
+            "kernel": platform.release()}
+
+
+def tool_version(cmd):
+    try:
+        p = subprocess.run(cmd, capture_output=True, text=True, timeout=30)
+        return (p.stdout or p.stderr).strip().splitlines()[0]
+    except (OSError, subprocess.SubprocessError, IndexError):
+        return "unknown"
+
+
+def git_rev():
+    try:
+        rev = subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"],
+                             capture_output=True, text=True, timeout=30).stdout.strip()
+        dirty = subprocess.run(["git", "-C", ROOT, "status", "--porcelain", "--", "core"],
+                               capture_output=True, text=True, timeout=30).stdout.strip()
+        return rev + (" (core/ has uncommitted changes)" if dirty else "")
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+
+
+# ---------------------------------------------------------------- main
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--reps", type=int, default=5, help="repetitions (default 5)")
+    ap.add_argument("--quick", action="store_true", help="1 repetition, sizes / 10")
+    ap.add_argument("--write", action="store_true", help="write bench/RESULTS.md")
+    ap.add_argument("--no-wasm", action="store_true", help="skip the wasm build")
+    ap.add_argument("--wasm-reps", type=int, default=3,
+                    help="repetitions of the wasm runs (default 3, at most --reps)")
+    ap.add_argument("--no-wasm-tf", action="store_true",
+                    help="skip the second wasm run under node --no-liftoff")
+    ap.add_argument("--only", default="", help="comma-separated workload names")
+    ap.add_argument("--native", default=os.path.join(ROOT, "build/native/tglang"))
+    ap.add_argument("--wasm", default=os.path.join(ROOT, "build/wasm/tglang.js"))
+    ap.add_argument("--lua", default=shutil.which("lua5.4") or "lua5.4")
+    ap.add_argument("--python", default="/usr/bin/python3",
+                    help="Python with NumPy (default Debian's /usr/bin/python3)")
+    ap.add_argument("--node", default=shutil.which("node") or "node")
+    ap.add_argument("--lua-cpath", default=os.path.join(BENCH, ".build", "?.so"),
+                    help="LUA_CPATH entry for the monoclock module")
+    ap.add_argument("--timeout", type=float, default=180.0, help="seconds per program")
+    args = ap.parse_args()
+    reps = 1 if args.quick else max(1, args.reps)
+    wasm_reps = max(1, min(reps, args.wasm_reps))
+
+    selected = WORKLOADS
+    if args.only:
+        names = [s.strip() for s in args.only.split(",") if s.strip()]
+        unknown = set(names) - {w.name for w in WORKLOADS}
+        if unknown:
+            ap.error("unknown workload(s): " + ", ".join(sorted(unknown)))
+        selected = [w for w in WORKLOADS if w.name in names]
+
+    try:
+        impls = Impls(args)
+    except BenchError as e:
+        print(f"bench: {e}", file=sys.stderr)
+        return 2
+
+    info = machine_info()
+    print(f"# tgLang benchmarks: {reps} rep(s) ({wasm_reps} for wasm)"
+          f"{' (quick sizes)' if args.quick else ''}, "
+          f"{info['nproc']} cores, {info['cpu']}, load {info['load']}", flush=True)
+    started = time.monotonic()
+    failures = []
+    cpu_clock_lua = False
+    rows = []  # (workload, threads, medians dict, samples dict)
+
+    for w in selected:
+        n = w.quick_size if args.quick else w.size
+        # one entry per implementation key -> command
+        cmds = {}
+        for t in w.threads:
+            cmds[("tg", t)] = impls.tg(w, n, t)
+        cmds[("lua", None)] = impls.lua_cmd(w, n)
+        cmds[("py", None)] = impls.py_cmd(w, n)
+        if impls.wasm:
+            # the wasm build is single-threaded (TG_HAVE_THREADS=0): time it once
+            cmds[("wasm", None)] = impls.tg_wasm(w, n)
+            if impls.wasm_tf:
+                cmds[("wasmtf", None)] = impls.tg_wasm(w, n, ["--no-liftoff"])
+        samples = {k: [] for k in cmds}
+        ref = None  # (checksum, key)
+        bad = False
+        for rep in range(reps):
+            for key, cmd in cmds.items():
+                if key[0].startswith("wasm") and rep >= wasm_reps:
+                    continue
+                try:
+                    label = key[0] if key[1] is None else f"{key[0]}@{key[1]}t"
+                    out = run_program(cmd, impls.env, args.timeout, label)
+                except BenchError as e:
+                    msg = f"{w.name} [{key[0]}]: {e}"
+                    print(f"bench: FAILED {msg}", file=sys.stderr, flush=True)
+                    failures.append(msg)
+                    bad = True
+                    break
+                if out.get("clock") == "cpu":
+                    cpu_clock_lua = True
+                if ref is None:
+                    ref = (out["result"], key)
+                elif not same_checksum(out["result"], ref[0]):
+                    msg = (f"{w.name}: CHECKSUM MISMATCH: {key[0]} printed result="
+                           f"{out['result']} but {ref[1][0]} printed result={ref[0]}")
+                    print(f"bench: {msg}", file=sys.stderr, flush=True)
+                    failures.append(msg)
+                    bad = True
+                    break
+                samples[key].append(out["ms"])
+            if bad:
+                break
+        med = {k: (statistics.median(v) if v and not bad else None)
+               for k, v in samples.items()}
+        for t in w.threads:
+            rows.append((w, t, {"tg": med[("tg", t)], "lua": med[("lua", None)],
+                                "py": med[("py", None)],
+                                "wasm": med.get(("wasm", None)) if t in (None, 1) else None,
+                                "wasmtf": med.get(("wasmtf", None)) if t in (None, 1) else None},
+                         {k[0] + ("" if k[1] is None else f"@{k[1]}t"): v
+                          for k, v in samples.items()
+                          if k == ("tg", t) or (k[0] != "tg" and t in (None, 1))}))
+        status = "ok" if not bad else "FAILED"
+        print(f"  {w.name}: {status} ({time.monotonic() - started:.0f} s so far)",
+              file=sys.stderr, flush=True)
+
+    elapsed = time.monotonic() - started
+    table = render_table(rows)
+    notes = render_notes(rows, cpu_clock_lua, failures, args)
+    print()
+    print(table)
+    print(notes)
+    print(f"total bench time {elapsed:.0f} s (process wall time: "
+          + ", ".join(f"{k} {v:.0f} s" for k, v in SPENT.items()) + ")")
+
+    if args.write:
+        write_results(table, notes, rows, info, reps, wasm_reps, args, elapsed)
+        print(f"wrote {os.path.relpath(os.path.join(BENCH, 'RESULTS.md'), os.getcwd())}")
+    impls.cleanup()
+    return 1 if failures else 0
+
+
+def row_name(w, t):
+    return w.name if t is None else f"{w.name} ({t} thread{'s' if t > 1 else ''})"
+
+
+def render_table(rows):
+    head = ["workload", "tgVM ms", "Lua ms", "Python ms", "tgVM/Lua", "tgVM/Python",
+            "wasm ms", "wasm/native", "wasm-TF ms", "wasm-TF/native", "target"]
+    lines = ["| " + " | ".join(head) + " |",
+             "|" + "|".join(["---"] + ["---:"] * 9 + ["---"]) + "|"]
+    for w, t, m, _ in rows:
+        py_label = fmt_ms(m["py"]) + (" (NumPy)" if w.kind == "array" and m["py"] else "")
+        cells = [row_name(w, t), fmt_ms(m["tg"]), fmt_ms(m["lua"]), py_label,
+                 fmt_ratio(m["tg"], m["lua"]), fmt_ratio(m["tg"], m["py"]),
+                 fmt_ms(m["wasm"]), fmt_ratio(m["wasm"], m["tg"]),
+                 fmt_ms(m["wasmtf"]), fmt_ratio(m["wasmtf"], m["tg"]),
+                 target_cell(w, m["tg"], m["lua"], m["py"])]
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def render_notes(rows, cpu_clock_lua, failures, args):
+    out = []
+    par = {t: m["tg"] for w, t, m, _ in rows if w.name == "parfor_sum"}
+    if par.get(1) and par.get(2):
+        s = par[1] / par[2]
+        out.append(f"parfor_sum speed-up 1 -> 2 threads: {s:.2f}x "
+                   f"(target: near 2x on 2 cores)")
+    for key, label in (("wasm", "wasm/native"), ("wasmtf", "wasm-TF/native")):
+        r = [(m[key] / m["tg"]) for w, t, m, _ in rows if m[key] and m["tg"]]
+        if r:
+            over = [row_name(w, t) for w, t, m, _ in rows
+                    if m[key] and m["tg"] and m[key] / m["tg"] > 1.5]
+            out.append(f"{label}: median {statistics.median(r):.2f}x "
+                       f"(target <= 1.5x; above it: {', '.join(over) if over else 'none'})")
+    if not args.no_wasm:
+        try:
+            lag = os.path.getmtime(args.native) - os.path.getmtime(
+                os.path.join(os.path.dirname(args.wasm), "tglang.wasm"))
+        except OSError:
+            lag = 0
+        if lag > 60:
+            out.append(f"WARNING: the wasm build is {lag / 60:.0f} min older than the native "
+                       "one, so wasm/native may compare different sources (bench/run "
+                       "--fresh-wasm builds the current tree for wasm)")
+    if CPU_SHARE:
+        out.append("CPU share (process CPU time / process wall time, median per "
+                   "implementation; about 1.0 for a single-threaded program on an idle "
+                   "machine, lower when other jobs compete for the cores): "
+                   + ", ".join(f"{k} {statistics.median(v):.2f}"
+                               for k, v in CPU_SHARE.items()))
+    if cpu_clock_lua:
+        out.append("WARNING: the Lua wall-clock module was not found; Lua times are "
+                   "os.clock() CPU time (run bench/run, which builds it)")
+    for f in failures:
+        out.append("FAILED: " + f.splitlines()[0])
+    return "\n".join(out)
+
+
+def rel(path):
+    return os.path.relpath(path, ROOT)
+
+
+def mtime(path):
+    try:
+        return datetime.datetime.fromtimestamp(os.path.getmtime(path)).strftime("%H:%M")
+    except OSError:
+        return "?"
+
+
+def write_results(table, notes, rows, info, reps, wasm_reps, args, elapsed):
+    path = os.path.join(BENCH, "RESULTS.md")
+    lua_v = tool_version([args.lua, "-v"])
+    py_v = tool_version([args.python, "-c",
+                         "import sys, numpy; print('Python', sys.version.split()[0], "
+                         "'NumPy', numpy.__version__)"])
+    node_v = tool_version([args.node, "--version"])
+    samples = []
+    for w, t, m, s in rows:
+        parts = [f"{k} " + ", ".join(fmt_ms(x) for x in v) for k, v in s.items() if v]
+        samples.append(f"- {row_name(w, t)}: " + "; ".join(parts))
+    text = f"""# Benchmark results
+
+Written by `bench/run --write` (see [README.md](README.md) for what each workload
+does and how it is timed). Times are medians of {reps} run(s) ({wasm_reps} for each
+wasm column) of each program's own timed kernel, in milliseconds, after one untimed
+warm-up run of the kernel inside the program.
+"Python" is plain Python for scalar workloads and NumPy for array workloads; the
+target column compares tgVM with the issue's baseline for the workload (Lua 5.4 for
+scalar workloads, NumPy for array workloads).
+
+- Date: {info['date']}
+- Machine: {info['nproc']} cores, {info['cpu']}, Linux {info['kernel']}
+- Load average at start: {info['load']} (1, 5, 15 min; {info['nproc']} cores)
+- tgLang: {git_rev()}; native `{rel(args.native)}` (built {mtime(args.native)}),
+  wasm `{rel(args.wasm)}` (built {mtime(args.wasm)}) under Node {node_v}
+- Baselines: {lua_v}; {py_v}
+- Total bench time: {elapsed:.0f} s
+
+{table}
+
+{notes}
+
+Samples (ms, in run order):
+
+{chr(10).join(samples)}
+"""
+    with open(path, "w") as f:
+        f.write(text)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
