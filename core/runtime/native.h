@@ -15,6 +15,13 @@ class NativeContext {
   virtual ~NativeContext() = default;
   // Call a user function by name (resolved by exact arity; overloads by runtime types).
   virtual Value callByName(std::string_view name, const Value* args, int nargs) = 0;
+  // Whether a user function of that name takes `nargs` arguments (hosts without user code
+  // may keep the default).
+  virtual bool hasFunction(std::string_view name, int nargs) const {
+    (void)name;
+    (void)nargs;
+    return true;
+  }
   virtual void write(std::string_view text) = 0;  // the program's stdout
   virtual std::string scriptPath() const = 0;     // "" in the REPL
   virtual int threadCount() const = 0;            // 1 in wasm

@@ -135,8 +135,33 @@ Value sToInt(NativeContext&, Value* a, int n) {
 Value sToDouble(NativeContext&, Value* a, int n) {
   const std::string& s = Args(a, n, "string.toDouble", true).str(0);
   std::string_view t = trimmed(s);
-  if (t.size() > 1 && t[0] == '+' && t[1] != '-') t.remove_prefix(1);
-  // strtod, not from_chars: Emscripten 3.1.6 has no floating-point from_chars
+  // strtod, not from_chars: Emscripten 3.1.6 has no floating-point from_chars. strtod is
+  // lenient (second signs, inner blanks, hex): only a plain decimal, inf or nan gets to it.
+  {
+    size_t i = 0;
+    if (i < t.size() && (t[i] == '-' || t[i] == '+')) ++i;
+    std::string_view body = t.substr(i);
+    bool word = body == "inf" || body == "nan" || body == "infinity";
+    size_t digits = 0;
+    bool ok = !body.empty();
+    if (!word) {
+      size_t j = 0;
+      while (j < body.size() && std::isdigit(static_cast<unsigned char>(body[j]))) ++j, ++digits;
+      if (j < body.size() && body[j] == '.') {
+        ++j;
+        while (j < body.size() && std::isdigit(static_cast<unsigned char>(body[j]))) ++j, ++digits;
+      }
+      if (digits > 0 && j < body.size() && (body[j] == 'e' || body[j] == 'E')) {
+        ++j;
+        if (j < body.size() && (body[j] == '+' || body[j] == '-')) ++j;
+        size_t e0 = j;
+        while (j < body.size() && std::isdigit(static_cast<unsigned char>(body[j]))) ++j;
+        if (j == e0) ok = false;
+      }
+      ok = ok && digits > 0 && j == body.size();
+    }
+    if (!ok) throwError(errc::Value, "cannot convert " + quoted(s) + " to double");
+  }
   std::string buf(t);
   char* end = nullptr;
   double v = buf.empty() ? 0 : std::strtod(buf.c_str(), &end);
@@ -151,6 +176,7 @@ Value sRepeat(NativeContext&, Value* a, int n) {
   const std::string& s = g.str(0);
   const int64_t k = g.integer(1);
   if (k < 0) throwError(errc::Value, "repeat count must not be negative, got " + std::to_string(k));
+  if (s.empty()) return makeString("");
   if (!s.empty() && static_cast<uint64_t>(k) > (uint64_t{1} << 31) / s.size()) {
     throwError(errc::Value, "repeat: result would be too long");
   }

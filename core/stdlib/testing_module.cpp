@@ -152,6 +152,9 @@ Value tAssertThrows(NativeContext& ctx, Value* a, int n) {
   const std::string category = g.str(0);
   const std::string fn = g.str(1);
   std::string got;
+  // A name that resolves to nothing callable must not count as "it threw".
+  if (!ctx.hasFunction(fn, 0))
+    throwError(errc::Value, "testing::assertThrows: no function '" + fn + "' taking no arguments");
   try {
     ctx.callByName(fn, nullptr, 0);
   } catch (const ThrownError& e) {

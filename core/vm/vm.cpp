@@ -266,6 +266,14 @@ int VM::resolveByName(std::string_view name, const Value* args, int nargs) const
   return best;
 }
 
+bool VM::hasFunction(std::string_view name, int nargs) const {
+  auto it = prog_->functionsByName.find(std::string(name));
+  if (it == prog_->functionsByName.end()) return false;
+  for (int f : it->second)
+    if (prog_->program.functions[f].numParams == nargs) return true;
+  return false;
+}
+
 Value VM::callByName(std::string_view name, const Value* args, int nargs) {
   int f = resolveByName(name, args, nargs);
   const FunctionProto& fp = prog_->program.functions[f];

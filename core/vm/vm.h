@@ -77,6 +77,7 @@ class VM final : public NativeContext {
 
   // NativeContext
   Value callByName(std::string_view name, const Value* args, int nargs) override;
+  bool hasFunction(std::string_view name, int nargs) const override;
   void write(std::string_view text) override;
   std::string scriptPath() const override { return opts_.scriptPath; }
   int threadCount() const override { return opts_.threads; }
