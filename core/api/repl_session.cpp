@@ -88,12 +88,13 @@ bool ReplSession::eval(const std::string& input, const std::function<void(std::s
   bo.previousGlobals = &globals_;
   bo.replHistory = history_;
   BuildResult r = buildSource("<repl>", src, bo);
+  if (!r.ok() && src != input) {
+    // The print wrapper failed: compile the input as the statement it is (with its ';'),
+    // so errors point at what the user typed, and a none-valued call still runs.
+    BuildResult stmt = buildSource("<repl>", input + ";", bo);
+    r = std::move(stmt);
+  }
   if (!r.ok()) {
-    // report against what the user typed (the print wrapper only shifts columns)
-    if (src != input) {
-      BuildResult raw = buildSource("<repl>", input, bo);
-      if (!raw.ok()) r = std::move(raw);
-    }
     err(r.formatDiagnostics(false));
     return false;
   }

@@ -239,6 +239,7 @@ class Compiler {
     Emitter& em = *em_;
     const SpecialInfo& sp = c_.specials[fi.special];
     fp.numParams = static_cast<int>(fi.params.size());
+    em.at(sp.range.begin);  // constructor code maps to the special's declaration
     em.emit(Op::NEW_SPECIAL, {fi.special}, 1);
     em.emit(Op::STORE_LOCAL, {fi.selfSlot}, -1);
     for (size_t i = 0; i < sp.fields.size(); ++i) {
@@ -249,6 +250,7 @@ class Compiler {
       expr(*f.init);
       em.emit(Op::FIELD_SET, {static_cast<int32_t>(i)}, -2);
     }
+    em.at(sp.range.begin);
     if (fi.initFunction >= 0) {
       em.emit(Op::LOAD_LOCAL, {fi.selfSlot}, 1);
       for (int i = 0; i < fp.numParams; ++i) em.emit(Op::LOAD_LOCAL, {i}, 1);

@@ -71,6 +71,7 @@ enum class Conv : uint8_t { None, IntToDouble, Check /* runtime-checked, to conv
 struct Expr {
   ExprKind kind;
   SrcRange range;
+  int depth = 1;  // height of this subtree (the parser bounds it so later passes can recurse)
   // syntax
   int64_t ival = 0;
   double dval = 0;

@@ -158,6 +158,7 @@ class Checker {
         out_.imports.push_back({imp.path, imp.alias});
       }
       fileAliases_[f][imp.alias] = imp.path;
+      if (in_.sharedNamespace) fileAliases_[0][imp.alias] = imp.path;  // REPL history
     }
   }
 
@@ -231,6 +232,7 @@ class Checker {
       }
       SpecialInfo info;
       info.name = sp->name;
+      info.range = sp->range;
       specialIndex_[sp->name] = static_cast<int>(out_.specials.size());
       out_.specials.push_back(std::move(info));
     }
@@ -337,6 +339,10 @@ class Checker {
       fi.params.assign(init.params.begin() + 1, init.params.end());
       fi.file = init.file;
       fi.line = init.line;
+    }
+    if (sp.init < 0) {
+      fi.file = sp.range.begin.file;
+      fi.line = sp.range.begin.line;
     }
     fi.selfSlot = static_cast<int>(fi.params.size());
     fi.numLocals = fi.selfSlot + 1;

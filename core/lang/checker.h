@@ -66,6 +66,7 @@ struct FieldInfo {
 
 struct SpecialInfo {
   std::string name;
+  SrcRange range;            // the declaration (the synthesized constructor maps here)
   std::vector<FieldInfo> fields;
   std::vector<int> methods;  // function indices
   int constructor = -1;      // function index of the synthesized constructor

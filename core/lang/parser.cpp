@@ -1,13 +1,16 @@
 #include "lang/parser.h"
 
+#include <algorithm>
 #include <string>
 
 namespace tg {
 namespace {
 
-constexpr int kMaxDepth = 200;  // nesting limit: deeper input is an error, not a stack overflow
+constexpr int kMaxDepth = 200;       // bracket/block nesting: deeper input is an error, not a stack overflow
+constexpr int kMaxExprDepth = 1500;  // height of one expression tree (long operator chains)
 
 struct ParseAbort {};  // thrown to unwind to the statement-level recovery point
+struct ParseFatal {};  // nesting limit hit: reported once, parsing stops
 
 class Parser {
  public:
@@ -23,6 +26,8 @@ class Parser {
         topLevel(ast);
       } catch (ParseAbort&) {
         synchronize();
+      } catch (ParseFatal&) {
+        break;  // the rest of the file sits inside the over-deep nesting
       }
       if (p_ == before) advance();  // guarantee progress on garbage
     }
@@ -91,6 +96,20 @@ class Parser {
     throw ParseAbort{};
   }
 
+  // Skips the rest of a broken module/special member: up to and including its ';', or to
+  // the '}' closing the body, or to the next `func`, with nested brackets skipped whole.
+  void skipMember() {
+    int depth = 0;
+    while (!at(Tok::End)) {
+      Tok k = cur().kind;
+      if (depth == 0 && (k == Tok::RBrace || k == Tok::Func)) return;
+      if (k == Tok::LBrace || k == Tok::LParen || k == Tok::LBracket) ++depth;
+      if (k == Tok::RBrace || k == Tok::RParen || k == Tok::RBracket) --depth;
+      advance();
+      if (depth == 0 && (k == Tok::Semicolon || k == Tok::RBrace)) return;
+    }
+  }
+
   void synchronize() {
     while (!at(Tok::End)) {
       if (at(Tok::Semicolon)) {
@@ -117,7 +136,8 @@ class Parser {
     explicit DepthGuard(Parser& pp) : p(pp) {
       if (++p.depth_ > kMaxDepth) {
         --p.depth_;
-        p.fail(p.cur().pos, "nesting too deep");
+        p.error(p.cur().pos, "nesting too deep (more than " + std::to_string(kMaxDepth) + " levels)");
+        throw ParseFatal{};
       }
     }
     ~DepthGuard() { --p.depth_; }
@@ -208,7 +228,7 @@ class Parser {
                               name + "', found " + describe(cur()));
         }
       } catch (ParseAbort&) {
-        synchronize();
+        skipMember();
       }
       if (p_ == before) advance();
     }
@@ -290,7 +310,7 @@ class Parser {
                               " declaration, found " + describe(cur()));
         }
       } catch (ParseAbort&) {
-        synchronize();
+        skipMember();
       }
       if (p_ == before) advance();
     }
@@ -444,7 +464,10 @@ class Parser {
       case Tok::Throw: return throwStmt();
       case Tok::Try: return tryStmt();
       case Tok::Func:
-        fail(b, "functions can only be declared at top level or in a module");
+        // report once, then consume the whole declaration so it causes no further errors
+        error(b, "functions can only be declared at top level or in a module");
+        funcDecl("", false);
+        return nullptr;
       case Tok::Import:
         fail(b, "imports must be at top level");
       default: break;
@@ -608,6 +631,18 @@ class Parser {
   // ---- expressions ----
   ExprPtr mkE(ExprKind k, SrcPos b) { return std::make_unique<Expr>(k, SrcRange{b, b}); }
 
+  // Sets e's height from its children; refuses trees later passes could not recurse over.
+  ExprPtr sized(ExprPtr e) {
+    int d = 0;
+    if (e->object) d = e->object->depth;
+    for (const ExprPtr& a : e->args) d = std::max(d, a->depth);
+    e->depth = d + 1;
+    if (e->depth > kMaxExprDepth)
+      fail(e->range.begin, "expression too deeply nested (more than " + std::to_string(kMaxExprDepth) +
+                               " levels; split it into several statements)");
+    return e;
+  }
+
   ExprPtr binary(Tok op, ExprPtr l, ExprPtr r) {
     SrcPos b = l->range.begin;
     auto e = mkE(ExprKind::Binary, b);
@@ -615,7 +650,7 @@ class Parser {
     e->range.end = r->range.end;
     e->args.push_back(std::move(l));
     e->args.push_back(std::move(r));
-    return e;
+    return sized(std::move(e));
   }
 
   ExprPtr expr() {
@@ -681,9 +716,9 @@ class Parser {
       e->op = op;
       e->range.end = operand->range.end;
       e->args.push_back(std::move(operand));
-      return e;
+      return sized(std::move(e));
     }
-    return postfix(primary());
+    return postfix(sized(primary()));
   }
 
   void argList(std::vector<ExprPtr>& out, Tok close, const char* what) {
@@ -707,13 +742,13 @@ class Parser {
           m->object = std::move(e);
           argList(m->args, Tok::RParen, "to close the method arguments");
           m->range = rangeFrom(b);
-          e = std::move(m);
+          e = sized(std::move(m));
         } else {
           auto f = mkE(ExprKind::Field, b);
           f->name = name;
           f->object = std::move(e);
           f->range = rangeFrom(b);
-          e = std::move(f);
+          e = sized(std::move(f));
         }
       } else if (at(Tok::LBracket)) {
         advance();
@@ -722,7 +757,7 @@ class Parser {
         argList(ix->args, Tok::RBracket, "to close the index");
         if (ix->args.empty()) error(prev().pos, "an index needs at least one subscript");
         ix->range = rangeFrom(b);
-        e = std::move(ix);
+        e = sized(std::move(ix));
       } else {
         return e;
       }

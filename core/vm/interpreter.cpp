@@ -1,4 +1,8 @@
-// The instruction loop. Dispatch is a computed goto natively (one indirect jump per
+// The instruction loop.
+//
+// Rule for every CASE: a named local with a destructor (Value, Ref, std::string, ...) must
+// live in an inner scope that closes before NEXT, because GCC runs no destructors on the
+// computed `goto *label` (the leak this would cause is tested in tests/unit/test_vm.cpp). Dispatch is a computed goto natively (one indirect jump per
 // instruction, better branch prediction) and a plain switch under Emscripten, where it is
 // faster. Typed opcodes work on raw scalar slots; only generic opcodes touch refcounts.
 #include <cmath>
@@ -485,10 +489,12 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
       NEXT;                                                                              \
     }                                                                                    \
     SYNC();                                                                              \
-    Value idx = Value::integer(k);                                                       \
-    Value r = indexGet(arr, &idx, 1);                                                    \
-    ip += 2;                                                                             \
-    *sp++ = std::move(r);                                                                \
+    {                                                                                    \
+      Value idx = Value::integer(k);                                                     \
+      Value r = indexGet(arr, &idx, 1);                                                  \
+      ip += 2;                                                                           \
+      *sp++ = std::move(r);                                                              \
+    }                                                                                    \
     NEXT;                                                                                \
   }
       ALOAD_LL(ALOAD_LL_D, DType::Double, d, setDoubleRaw)
@@ -512,28 +518,34 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
 
       // ---- generic
       CASE(BINARY) {
-        BinOp op = static_cast<BinOp>(*ip++);
-        SYNC();
-        Value b = std::move(sp[-1]);
-        Value a = std::move(sp[-2]);
-        --sp;
-        sp[-1] = genericBinary(op, std::move(a), std::move(b));
+        {  // scoped: locals must be destroyed before the dispatch jump
+          BinOp op = static_cast<BinOp>(*ip++);
+          SYNC();
+          Value b = std::move(sp[-1]);
+          Value a = std::move(sp[-2]);
+          --sp;
+          sp[-1] = genericBinary(op, std::move(a), std::move(b));
+        }
         NEXT;
       }
       CASE(UNARY) {
-        UnOp op = static_cast<UnOp>(*ip++);
-        SYNC();
-        Value a = std::move(sp[-1]);
-        sp[-1] = genericUnary(op, std::move(a));
+        {  // scoped: locals must be destroyed before the dispatch jump
+          UnOp op = static_cast<UnOp>(*ip++);
+          SYNC();
+          Value a = std::move(sp[-1]);
+          sp[-1] = genericUnary(op, std::move(a));
+        }
         NEXT;
       }
       CASE(CONCAT) {
-        SYNC();
-        std::string s = formatValue(sp[-2]);
-        s += formatValue(sp[-1]);
-        sp[-1] = Value();
-        --sp;
-        sp[-1] = makeString(std::move(s));
+        {  // scoped: locals must be destroyed before the dispatch jump
+          SYNC();
+          std::string s = formatValue(sp[-2]);
+          s += formatValue(sp[-1]);
+          sp[-1] = Value();
+          --sp;
+          sp[-1] = makeString(std::move(s));
+        }
         NEXT;
       }
       CASE(TRUTH) {
@@ -601,9 +613,11 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
 #undef FOR_PREP_BODY
 #undef FOR_LOOP_BODY
       CASE(ITER_PREP) {
-        SYNC();
-        Value v = std::move(sp[-1]);
-        sp[-1] = iterView(std::move(v));
+        {  // scoped: locals must be destroyed before the dispatch jump
+          SYNC();
+          Value v = std::move(sp[-1]);
+          sp[-1] = iterView(std::move(v));
+        }
         NEXT;
       }
       CASE(ITER_LEN) { sp->setIntRaw(iterLength(base[*ip++])); ++sp; NEXT; }
@@ -635,18 +649,23 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
         const FunctionProto& fp = P.functions[fn];
         Value* nb = sp - n;
         if (TG_UNLIKELY(fp.cached)) {
-          std::string key = cacheKeyOf(nb, n);
-          auto& cache = caches_[fn];
-          auto hit = cache.find(key);
-          if (hit != cache.end()) {
-            for (Value* p = nb; p < sp; ++p) *p = Value();
-            sp = nb;
-            *sp++ = hit->second;
-            NEXT;
+          bool hitCache = false;
+          {  // scoped: `key` must be destroyed before any dispatch jump
+            std::string key = cacheKeyOf(nb, n);
+            auto& cache = caches_[fn];
+            auto hit = cache.find(key);
+            if (hit != cache.end()) {
+              for (Value* p = nb; p < sp; ++p) *p = Value();
+              sp = nb;
+              *sp++ = hit->second;
+              hitCache = true;
+            } else {
+              SYNC();
+              pushFrame(fn, nb, n);
+              frames_.back().cacheKey = new std::string(std::move(key));
+            }
           }
-          SYNC();
-          pushFrame(fn, nb, n);
-          frames_.back().cacheKey = new std::string(std::move(key));
+          if (hitCache) NEXT;
         } else {
           SAVE_IP();
           if (TG_UNLIKELY(static_cast<int>(frames_.size()) >= opts_.maxFrames ||
@@ -665,36 +684,42 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
         NEXT;
       }
       CASE(CALL_NATIVE) {
-        int k = ip[0], n = ip[1];
-        ip += 2;
-        Value* args = sp - n;
-        SYNC();
-        Value r = prog_->natives[k](*this, args, n);
-        for (Value* p = args; p < sp; ++p) *p = Value();
-        sp = args;
-        *sp++ = std::move(r);
+        {  // scoped: locals must be destroyed before the dispatch jump
+          int k = ip[0], n = ip[1];
+          ip += 2;
+          Value* args = sp - n;
+          SYNC();
+          Value r = prog_->natives[k](*this, args, n);
+          for (Value* p = args; p < sp; ++p) *p = Value();
+          sp = args;
+          *sp++ = std::move(r);
+        }
         NEXT;
       }
       CASE(CALL_METHOD) {
-        int name = ip[0], n = ip[1];
-        ip += 2;
-        Value* args = sp - n - 1;
-        SYNC();
-        Value r = callMethodDynamic(P.strings[name], args, n + 1);
-        for (Value* p = args; p < sp; ++p) *p = Value();
-        sp = args;
-        *sp++ = std::move(r);
+        {  // scoped: locals must be destroyed before the dispatch jump
+          int name = ip[0], n = ip[1];
+          ip += 2;
+          Value* args = sp - n - 1;
+          SYNC();
+          Value r = callMethodDynamic(P.strings[name], args, n + 1);
+          for (Value* p = args; p < sp; ++p) *p = Value();
+          sp = args;
+          *sp++ = std::move(r);
+        }
         NEXT;
       }
       CASE(CALL_BY_NAME) {
-        int name = ip[0], n = ip[1];
-        ip += 2;
-        Value* args = sp - n;
-        SYNC();
-        Value r = callByName(P.strings[name], args, n);
-        for (Value* p = args; p < sp; ++p) *p = Value();
-        sp = args;
-        *sp++ = std::move(r);
+        {  // scoped: locals must be destroyed before the dispatch jump
+          int name = ip[0], n = ip[1];
+          ip += 2;
+          Value* args = sp - n;
+          SYNC();
+          Value r = callByName(P.strings[name], args, n);
+          for (Value* p = args; p < sp; ++p) *p = Value();
+          sp = args;
+          *sp++ = std::move(r);
+        }
         NEXT;
       }
       CASE(RETURN) {
@@ -713,21 +738,25 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
 
       // ---- objects
       CASE(NEW_SPECIAL) {
-        int s = *ip++;
-        auto obj = make<SpecialObject>(prog_->layouts[s]);
-        const std::vector<Type>& ft = prog_->specialFieldTypes[s];
-        for (size_t i = 0; i < ft.size(); ++i) obj->fields[i] = defaultValue(ft[i]);
-        *sp++ = obj.value();
+        {  // scoped: locals must be destroyed before the dispatch jump
+          int s = *ip++;
+          auto obj = make<SpecialObject>(prog_->layouts[s]);
+          const std::vector<Type>& ft = prog_->specialFieldTypes[s];
+          for (size_t i = 0; i < ft.size(); ++i) obj->fields[i] = defaultValue(ft[i]);
+          *sp++ = obj.value();
+        }
         NEXT;
       }
       CASE(FIELD_GET) {
-        int i = *ip++;
-        if (TG_UNLIKELY(!sp[-1].isKind(ObjKind::Special))) {
-          SYNC();
-          throwError(errc::Type, "cannot read a field of " + runtimeTypeName(sp[-1]));
+        {  // scoped: locals must be destroyed before the dispatch jump
+          int i = *ip++;
+          if (TG_UNLIKELY(!sp[-1].isKind(ObjKind::Special))) {
+            SYNC();
+            throwError(errc::Type, "cannot read a field of " + runtimeTypeName(sp[-1]));
+          }
+          Value v = sp[-1].as<SpecialObject>()->fields[i];
+          sp[-1] = std::move(v);
         }
-        Value v = sp[-1].as<SpecialObject>()->fields[i];
-        sp[-1] = std::move(v);
         NEXT;
       }
       CASE(FIELD_SET) {
@@ -742,119 +771,139 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
         NEXT;
       }
       CASE(FIELD_GET_DYN) {
-        const std::string& name = P.strings[*ip++];
-        SYNC();
-        if (!sp[-1].isKind(ObjKind::Special)) throwError(errc::Type, "values of type " + runtimeTypeName(sp[-1]) + " have no field '" + name + "'");
-        SpecialObject* so = sp[-1].as<SpecialObject>();
-        const auto& names = so->layout->fieldNames;
-        auto it = std::find(names.begin(), names.end(), name);
-        if (it == names.end()) throwError(errc::Type, "special '" + so->layout->name + "' has no field '" + name + "'");
-        Value v = so->fields[it - names.begin()];
-        sp[-1] = std::move(v);
+        {  // scoped: locals must be destroyed before the dispatch jump
+          const std::string& name = P.strings[*ip++];
+          SYNC();
+          if (!sp[-1].isKind(ObjKind::Special)) throwError(errc::Type, "values of type " + runtimeTypeName(sp[-1]) + " have no field '" + name + "'");
+          SpecialObject* so = sp[-1].as<SpecialObject>();
+          const auto& names = so->layout->fieldNames;
+          auto it = std::find(names.begin(), names.end(), name);
+          if (it == names.end()) throwError(errc::Type, "special '" + so->layout->name + "' has no field '" + name + "'");
+          Value v = so->fields[it - names.begin()];
+          sp[-1] = std::move(v);
+        }
         NEXT;
       }
       CASE(FIELD_SET_DYN) {
-        const std::string& name = P.strings[*ip++];
-        SYNC();
-        if (!sp[-2].isKind(ObjKind::Special)) throwError(errc::Type, "values of type " + runtimeTypeName(sp[-2]) + " have no field '" + name + "'");
-        SpecialObject* so = sp[-2].as<SpecialObject>();
-        const auto& names = so->layout->fieldNames;
-        auto it = std::find(names.begin(), names.end(), name);
-        if (it == names.end()) throwError(errc::Type, "special '" + so->layout->name + "' has no field '" + name + "'");
-        so->fields[it - names.begin()] = std::move(sp[-1]);
-        sp[-2] = Value();
-        sp -= 2;
+        {  // scoped: locals must be destroyed before the dispatch jump
+          const std::string& name = P.strings[*ip++];
+          SYNC();
+          if (!sp[-2].isKind(ObjKind::Special)) throwError(errc::Type, "values of type " + runtimeTypeName(sp[-2]) + " have no field '" + name + "'");
+          SpecialObject* so = sp[-2].as<SpecialObject>();
+          const auto& names = so->layout->fieldNames;
+          auto it = std::find(names.begin(), names.end(), name);
+          if (it == names.end()) throwError(errc::Type, "special '" + so->layout->name + "' has no field '" + name + "'");
+          so->fields[it - names.begin()] = std::move(sp[-1]);
+          sp[-2] = Value();
+          sp -= 2;
+        }
         NEXT;
       }
       CASE(BUILD_ARRAY) {
-        DType dt = static_cast<DType>(ip[0]);
-        int n = ip[1];
-        ip += 2;
-        Value* items = sp - n;
-        SYNC();
-        auto a = makeArray(dt, {n});
-        for (int i = 0; i < n; ++i) a->set(i, items[i]);
-        for (Value* p = items; p < sp; ++p) *p = Value();
-        sp = items;
-        *sp++ = a.value();
+        {  // scoped: locals must be destroyed before the dispatch jump
+          DType dt = static_cast<DType>(ip[0]);
+          int n = ip[1];
+          ip += 2;
+          Value* items = sp - n;
+          SYNC();
+          auto a = makeArray(dt, {n});
+          for (int i = 0; i < n; ++i) a->set(i, items[i]);
+          for (Value* p = items; p < sp; ++p) *p = Value();
+          sp = items;
+          *sp++ = a.value();
+        }
         NEXT;
       }
       CASE(BUILD_ARRAY_DYN) {
-        int n = *ip++;
-        Value* items = sp - n;
-        SYNC();
-        Value a = buildArrayDyn(items, n);
-        for (Value* p = items; p < sp; ++p) *p = Value();
-        sp = items;
-        *sp++ = std::move(a);
+        {  // scoped: locals must be destroyed before the dispatch jump
+          int n = *ip++;
+          Value* items = sp - n;
+          SYNC();
+          Value a = buildArrayDyn(items, n);
+          for (Value* p = items; p < sp; ++p) *p = Value();
+          sp = items;
+          *sp++ = std::move(a);
+        }
         NEXT;
       }
       CASE(BUILD_VECTOR) {
-        int n = *ip++;
-        Value* items = sp - n;
-        auto c = makeCollection();
-        c->items.reserve(n);
-        for (Value* p = items; p < sp; ++p) c->items.push_back(std::move(*p));
-        sp = items;
-        *sp++ = c.value();
+        {  // scoped: locals must be destroyed before the dispatch jump
+          int n = *ip++;
+          Value* items = sp - n;
+          auto c = makeCollection();
+          c->items.reserve(n);
+          for (Value* p = items; p < sp; ++p) c->items.push_back(std::move(*p));
+          sp = items;
+          *sp++ = c.value();
+        }
         NEXT;
       }
       CASE(BUILD_TABLE) {
-        int n = *ip++;
-        Value* items = sp - 2 * n;
-        SYNC();
-        auto t = makeTable();
-        for (int i = 0; i < n; ++i) t->put(items[2 * i], std::move(items[2 * i + 1]));
-        for (Value* p = items; p < sp; ++p) *p = Value();
-        sp = items;
-        *sp++ = t.value();
+        {  // scoped: locals must be destroyed before the dispatch jump
+          int n = *ip++;
+          Value* items = sp - 2 * n;
+          SYNC();
+          auto t = makeTable();
+          for (int i = 0; i < n; ++i) t->put(items[2 * i], std::move(items[2 * i + 1]));
+          for (Value* p = items; p < sp; ++p) *p = Value();
+          sp = items;
+          *sp++ = t.value();
+        }
         NEXT;
       }
       CASE(RESHAPE) {
-        int n = *ip++;
-        Value* dims = sp - n;
-        ArrayObject* a = dims[-1].as<ArrayObject>();
-        std::vector<int64_t> shape;
-        int64_t total = 1;
-        for (int i = 0; i < n; ++i) {
-          shape.push_back(dims[i].asInt());
-          total *= dims[i].asInt();
+        {  // scoped: locals must be destroyed before the dispatch jump
+          int n = *ip++;
+          Value* dims = sp - n;
+          ArrayObject* a = dims[-1].as<ArrayObject>();
+          std::vector<int64_t> shape;
+          int64_t total = 1;
+          for (int i = 0; i < n; ++i) {
+            shape.push_back(dims[i].asInt());
+            total *= dims[i].asInt();
+          }
+          if (total != a->size()) {
+            SYNC();
+            throwError(errc::Value, "cannot reshape " + std::to_string(a->size()) + " elements into " + std::to_string(total));
+          }
+          a->shape = std::move(shape);
+          sp = dims;
         }
-        if (total != a->size()) {
-          SYNC();
-          throwError(errc::Value, "cannot reshape " + std::to_string(a->size()) + " elements into " + std::to_string(total));
-        }
-        a->shape = std::move(shape);
-        sp = dims;
         NEXT;
       }
       CASE(STACK_ROWS) {
-        int n = *ip++;
-        Value* rows = sp - n;
-        SYNC();
-        Value m = stackRows(rows, n);
-        for (Value* p = rows; p < sp; ++p) *p = Value();
-        sp = rows;
-        *sp++ = std::move(m);
+        {  // scoped: locals must be destroyed before the dispatch jump
+          int n = *ip++;
+          Value* rows = sp - n;
+          SYNC();
+          Value m = stackRows(rows, n);
+          for (Value* p = rows; p < sp; ++p) *p = Value();
+          sp = rows;
+          *sp++ = std::move(m);
+        }
         NEXT;
       }
       CASE(INDEX_GET) {
-        int n = *ip++;
-        Value* obj = sp - n - 1;
-        SYNC();
-        Value r = indexGet(*obj, obj + 1, n);
-        for (Value* p = obj; p < sp; ++p) *p = Value();
-        sp = obj;
-        *sp++ = std::move(r);
+        {  // scoped: locals must be destroyed before the dispatch jump
+          int n = *ip++;
+          Value* obj = sp - n - 1;
+          SYNC();
+          Value r = indexGet(*obj, obj + 1, n);
+          for (Value* p = obj; p < sp; ++p) *p = Value();
+          sp = obj;
+          *sp++ = std::move(r);
+        }
         NEXT;
       }
       CASE(INDEX_SET) {
-        int n = *ip++;
-        Value* obj = sp - n - 2;
-        SYNC();
-        indexSet(*obj, obj + 1, n, std::move(sp[-1]));
-        for (Value* p = obj; p < sp; ++p) *p = Value();
-        sp = obj;
+        {  // scoped: locals must be destroyed before the dispatch jump
+          int n = *ip++;
+          Value* obj = sp - n - 2;
+          SYNC();
+          indexSet(*obj, obj + 1, n, std::move(sp[-1]));
+          for (Value* p = obj; p < sp; ++p) *p = Value();
+          sp = obj;
+        }
         NEXT;
       }
 #define ALOAD(name, DT, buf, setter)                                                     \
@@ -880,10 +929,12 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
       NEXT;                                                                              \
     }                                                                                    \
     SYNC();                                                                              \
-    Value r = indexGet(*obj, obj + 1, n);                                                \
-    for (Value* p = obj; p < sp; ++p) *p = Value();                                      \
-    sp = obj;                                                                            \
-    *sp++ = std::move(r);                                                                \
+    {                                                                                    \
+      Value r = indexGet(*obj, obj + 1, n);                                              \
+      for (Value* p = obj; p < sp; ++p) *p = Value();                                    \
+      sp = obj;                                                                          \
+      *sp++ = std::move(r);                                                              \
+    }                                                                                    \
     NEXT;                                                                                \
   }
       ALOAD(ALOAD_D, DType::Double, d, setDoubleRaw)
@@ -921,10 +972,12 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
       ASTORE(ASTORE_B, DType::Bool, b, isBool, asBool)
 #undef ASTORE
       CASE(CHECK_TYPE) {
-        const Type& t = prog_->types[*ip++];
-        SYNC();
-        Value v = std::move(sp[-1]);
-        sp[-1] = checkType(std::move(v), t);
+        {  // scoped: locals must be destroyed before the dispatch jump
+          const Type& t = prog_->types[*ip++];
+          SYNC();
+          Value v = std::move(sp[-1]);
+          sp[-1] = checkType(std::move(v), t);
+        }
         NEXT;
       }
 
@@ -962,18 +1015,20 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
 
       // ---- output
       CASE(PRINT) {
-        int n = *ip++;
-        Value* items = sp - n;
-        SYNC();
-        std::string line;
-        for (int i = 0; i < n; ++i) {
-          if (i) line += ' ';
-          line += formatValue(items[i]);
+        {  // scoped: locals must be destroyed before the dispatch jump
+          int n = *ip++;
+          Value* items = sp - n;
+          SYNC();
+          std::string line;
+          for (int i = 0; i < n; ++i) {
+            if (i) line += ' ';
+            line += formatValue(items[i]);
+          }
+          line += '\n';
+          for (Value* p = items; p < sp; ++p) *p = Value();
+          sp = items;
+          write(line);
         }
-        line += '\n';
-        for (Value* p = items; p < sp; ++p) *p = Value();
-        sp = items;
-        write(line);
         NEXT;
       }
 

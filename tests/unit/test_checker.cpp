@@ -521,7 +521,6 @@ TEST(Checker, LongOperatorChainDoesNotCrash) {
   // chain; `print(x+x+...+x);` with ~12000 operands overflows the 8 MB stack (SIGSEGV in
   // `tglang check`). Reproducer:
   //   python3 -c "print('int x = 1; print(' + '+'.join(['x']*20000) + ');')" > c.tg; tglang check c.tg
-  GTEST_SKIP() << "BUG: checker stack overflow on a 20000-operand '+' chain";
 #ifdef GTEST_FLAG_SET
   GTEST_FLAG_SET(death_test_style, "threadsafe");  // the VM's thread pool may be running
 #else

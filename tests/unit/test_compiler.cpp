@@ -418,7 +418,6 @@ TEST(Compiler, SynthesizedConstructorsMapToASourceLine) {
   // locs start at pc 4, and for `special Q { int w; }` (no initialisers) there are no
   // locs at all; FunctionProto::line is 0 too. See `tglang disasm` on
   // `special Q { int w; }  Q q = Q();` -- "func Q ... ; F1 at x.tg:0" with no source line.
-  GTEST_SKIP() << "BUG: special constructors lack source locations";
   Program p = compile(kSourceMapProgram);
   for (const FunctionProto& f : p.functions)
     if (isConstructor(p, f)) {

@@ -751,7 +751,7 @@ TEST(Parser, NestingDepthLimitIsAnErrorNotACrash) {
     auto p = parse(cases[i]);
     ASSERT_FALSE(p->list().empty()) << "case " << i;
     EXPECT_EQ(p->list()[0].category, "Syntax error") << "case " << i;
-    EXPECT_EQ(p->list()[0].message, "nesting too deep") << "case " << i;
+    EXPECT_EQ(p->list()[0].message.rfind("nesting too deep", 0), 0u) << "case " << i;
     EXPECT_EQ(p->list()[0].line, 1) << "case " << i;
   }
   // the first report is where the limit is crossed, not at the start or the end
@@ -766,7 +766,6 @@ TEST(Parser, NestingErrorIsNotReportedThousandsOfTimes) {
   // nested `if` blocks give 29400): after the ParseAbort, block() recovery re-enters
   // block() at every '{', which fails the depth check again. Parenthesised expressions
   // report once. Reproducer: `tglang check` on a file of 10000 '{' then 10000 '}'.
-  GTEST_SKIP() << "BUG: nesting error floods diagnostics for nested blocks";
   const int n = 10000;
   for (const std::string& src : {std::string(n, '{') + std::string(n, '}'), nestedIfs(n)}) {
     auto p = parse(src);
@@ -784,7 +783,6 @@ TEST(Parser, StatementInModuleOrSpecialBodyIsOneError) {
   // `module q {\n  return 1;\n}` at 2:3 and 2:10. The same happens for a `func` inside a
   // block: `func f() {\n  func g() { }\n}` reports "functions can only be declared at top
   // level" at 2:3 and then "missing ';'" at 2:10.
-  GTEST_SKIP() << "BUG: cascading second diagnostic for a statement keyword in a member list";
   for (const char* src : {"special P {\n  print(1);\n}\n", "module q {\n  return 1;\n}\n",
                           "module m {\n  for i from 0 to 3 { }\n}\n",
                           "func f() {\n  func g() { }\n}\n"}) {

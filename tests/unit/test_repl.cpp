@@ -125,7 +125,6 @@ TEST_F(Repl, NativeImportsPersistAcrossInputs) {
   //   >> print(m::sqrt(16.0));
   //   Name error at line 1, column 7: unknown module 'm' in 'm::sqrt' (missing import?)
   // (the input is kept in the REPL history, but the native-module alias is not rebound).
-  GTEST_SKIP() << "BUG: REPL forgets native module imports from earlier inputs";
   ASSERT_TRUE(eval("import \"math\" as m;")) << err_;
   ASSERT_TRUE(eval("print(m::sqrt(16.0));")) << err_;
   EXPECT_EQ(out_, "4\n");
@@ -139,7 +138,6 @@ TEST_F(Repl, CompileErrorsInBareExpressionsAreReportedAsThemselves) {
   // ';' always fails to parse, so the user sees "missing ';' at end of statement" instead
   // of the real problem: `nosuch` -> "Syntax error at line 1, column 1: missing ';'";
   // `true + 1` -> "Syntax error at line 1, column 8: missing ';'".
-  GTEST_SKIP() << "BUG: REPL replaces a bare expression's real error by \"missing ';'\"";
   EXPECT_FALSE(eval("nosuch"));
   EXPECT_NE(err_.find("Name error at line 1, column 1: undefined name 'nosuch'"), std::string::npos) << err_;
   EXPECT_EQ(err_.find("missing ';'"), std::string::npos) << err_;

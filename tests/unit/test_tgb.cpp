@@ -642,8 +642,18 @@ TEST(Verifier, CodeLayoutOfSampleIsAsExpected) {
 
 // ------------------------------------------------------------------ disassembler
 
+// Runs of spaces compare as one: the opcode column's width follows the longest opcode name.
+std::string squeezeSpaces(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == ' ' && !out.empty() && out.back() == ' ') continue;
+    out += c;
+  }
+  return out;
+}
+
 bool contains(const std::string& haystack, const std::string& needle) {
-  return haystack.find(needle) != std::string::npos;
+  return squeezeSpaces(haystack).find(squeezeSpaces(needle)) != std::string::npos;
 }
 
 TEST(Disasm, ListsTablesAndInstructions) {

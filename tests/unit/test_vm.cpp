@@ -571,7 +571,6 @@ TEST(VM, LiteralTemporariesAreFreed) {
   // Reproducer: `int n = 0; for i from 0 to 1000000 { n = n + [100].size(); } print(n);`
   // peaks at ~208 MB RSS (~190 bytes per iteration) instead of ~20 MB. The 200 MB test
   // above only just passes because the leaked `[100]` is small next to its limit.
-  GTEST_SKIP() << "BUG: array/collection/table literals leak under computed-goto dispatch";
   if (vmRssKb() < 0) GTEST_SKIP() << "/proc/self/status not available";
   for (const char* lit : {"[100]", "[1, \"a\"]", "{\"k\": 1}"}) {
     std::string src = std::string("int n = 0;\nfor i from 0 to 1000000 {\n  n = n + ") + lit +
