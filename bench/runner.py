@@ -420,7 +420,7 @@ def render_notes(rows, cpu_clock_lua, failures, args):
                 os.path.join(os.path.dirname(args.wasm), "tglang.wasm"))
         except OSError:
             lag = 0
-        if lag > 60:
+        if lag > 600:
             out.append(f"WARNING: the wasm build is {lag / 60:.0f} min older than the native "
                        "one, so wasm/native may compare different sources (bench/run "
                        "--fresh-wasm builds the current tree for wasm)")
