@@ -71,7 +71,6 @@ struct LoopCtx {
   std::vector<int> breaks;
   std::vector<int> continues;
   int tryDepth = 0;
-  bool parforBody = false;  // `continue` returns from the lifted body
 };
 
 class Compiler {
@@ -209,20 +208,11 @@ class Compiler {
         break;
       }
       case FunctionInfo::Kind::ParforBody: {
-        fp.numParams = 1 + fi.captureCount;
-        LoopCtx lc;
-        lc.parforBody = true;
-        loops_.push_back(std::move(lc));
-        if (parforWhen_.count(idx)) {
-          Expr* w = parforWhen_[idx];
-          int skip = condJumpFalse(*w);
-          compileStmtList(fi.body);
-          em.patch(skip);
-        } else {
-          compileStmtList(fi.body);
-        }
-        for (int c : loops_.back().continues) em.patch(c);
-        loops_.pop_back();
+        // (first, limit, step, captures...): the body loops over one chunk of the range,
+        // so a chunk costs one call, not one per iteration
+        fp.numParams = 3 + fi.captureCount;
+        Expr* when = parforWhen_.count(idx) ? parforWhen_[idx] : nullptr;
+        countedLoop(0, false, false, when, [&] { compileStmtList(fi.body); });
         em.emit(Op::RETURN_NONE, {}, 0);
         break;
       }
@@ -416,6 +406,17 @@ class Compiler {
       return;
     }
     if (t.kind == ExprKind::Index) {
+      const Type& at = t.object->type;
+      // a[i] = v with a local array of known element type and an int local index
+      if (at.is(TypeKind::Array) && (at.elem == ElemType::Double || at.elem == ElemType::Int) &&
+          t.args.size() == 1 && t.object->kind == ExprKind::Name && t.object->res == Res::Local &&
+          t.object->conv == Conv::None && intLocal(*t.args[0])) {
+        expr(v);
+        em.at(t.range.begin);
+        em.emit(at.elem == ElemType::Double ? Op::ASTORE_LL_D : Op::ASTORE_LL_I,
+                {t.object->slot, t.args[0]->slot}, -1);
+        return;
+      }
       expr(*t.object);
       for (const ExprPtr& i : t.args) expr(*i);
       expr(v);
@@ -503,10 +504,6 @@ class Compiler {
     if (loops_.empty()) return;
     LoopCtx& lc = loops_.back();
     for (int i = lc.tryDepth; i < tryDepth_; ++i) em.emit(Op::END_TRY, {}, 0);
-    if (lc.parforBody && !isBreak) {
-      lc.continues.push_back(em.emitJump(Op::JUMP, {}, 0));
-      return;
-    }
     if (isBreak) lc.breaks.push_back(em.emitJump(Op::JUMP, {}, 0));
     else lc.continues.push_back(em.emitJump(Op::JUMP, {}, 0));
   }

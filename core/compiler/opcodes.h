@@ -76,6 +76,8 @@ namespace tg {
   X(ADD_LOCAL_TO_LOCAL_D, "LL", "first local += second local (double), no push")            \
   X(ALOAD_LL_D, "LL", "push array local [int local] (double elements)")                    \
   X(ALOAD_LL_I, "LL", "push array local [int local] (int elements)")                       \
+  X(ASTORE_LL_D, "LL", "array local [int local] = pop (double elements)")                  \
+  X(ASTORE_LL_I, "LL", "array local [int local] = pop (int elements)")                     \
   X(ADD_TO_LOCAL_D, "L", "local += pop (double)")                                          \
   X(JUMP_IF_NOT_LT_LL_I, "LLJ", "jump unless local < local (int)")                         \
   X(JUMP_IF_NOT_LT_LK_I, "LIJ", "jump unless local < immediate (int)")                     \
@@ -104,7 +106,7 @@ namespace tg {
   X(ITER_PREP, "", "replace an iterable by its iteration view (tables: their keys)")       \
   X(ITER_LEN, "L", "push the length of the iteration view held in local L")              \
   X(ITER_GET, "LL", "push item #(second local) of the iteration view in the first local")  \
-  X(PARFOR, "FCI", "deterministic parallel range loop: stack lo, hi, step, C captures; I=1 inclusive") \
+  X(PARFOR, "FCI", "parallel range loop: stack lo, hi, step, C captures; I=1 inclusive; F loops over one chunk") \
   /* calls */                                                                              \
   X(CALL, "FC", "call a bytecode function with C arguments")                               \
   X(CALL_NATIVE, "NC", "call a registry function/method with C arguments")                 \

@@ -1021,7 +1021,8 @@ class Checker {
     FuncCtx* outer = ctx_;
     ctx_ = &c;
     pushScope();
-    int loopSlot = newSlot(s.vars[0]);
+    int loopSlot = newSlot(s.vars[0]);  // slots 0, 1, 2: loop variable, limit, step
+    newTemps(2);
     ctx_->scopes.back()[s.vars[0]] = Local{loopSlot, T(TypeKind::Int)};
     for (const std::string& n : names) {
       if (n == s.vars[0]) continue;
@@ -1033,7 +1034,7 @@ class Checker {
       s.captureSlots.push_back(ol->slot);
     }
     out_.functions[idx].captureCount = static_cast<int>(s.captureSlots.size());
-    out_.functions[idx].params.push_back(T(TypeKind::Int));
+    out_.functions[idx].params = {T(TypeKind::Int), T(TypeKind::Int), T(TypeKind::Int)};
     if (s.when) {
       checkExpr(*s.when, nullptr);
       requireBool(*s.when, "a when filter");

@@ -69,12 +69,7 @@ Value tSet(NativeContext&, Value* a, int n) {
 }
 
 Value tClear(NativeContext&, Value* a, int n) {
-  TableObject* t = Args(a, n, "table.clear", true).table(0);
-  std::vector<TableObject::Entry> old;  // released after the table is consistent again
-  old.swap(t->entries);
-  t->intIndex.clear();
-  t->strIndex.clear();
-  t->liveCount = 0;
+  Args(a, n, "table.clear", true).table(0)->clear();
   return Value();
 }
 

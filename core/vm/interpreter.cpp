@@ -500,6 +500,30 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
       ALOAD_LL(ALOAD_LL_D, DType::Double, d, setDoubleRaw)
       ALOAD_LL(ALOAD_LL_I, DType::Int, i, setIntRaw)
 #undef ALOAD_LL
+#define ASTORE_LL(name, DT, buf, CHECK, GET)                                              \
+  CASE(name) {                                                                           \
+    const Value& arr = base[ip[0]];                                                      \
+    int64_t k = base[ip[1]].asInt();                                                     \
+    ArrayObject* a = typedArray(arr, DT);                                                \
+    if (TG_LIKELY(a && a->rank() == 1 && sp[-1].CHECK() &&                               \
+                  static_cast<uint64_t>(k) < static_cast<uint64_t>(a->shape[0]))) {      \
+      a->buf[k] = sp[-1].GET();                                                          \
+      --sp;                                                                              \
+      ip += 2;                                                                           \
+      NEXT;                                                                              \
+    }                                                                                    \
+    SYNC();                                                                              \
+    {                                                                                    \
+      Value idx = Value::integer(k);                                                     \
+      indexSet(arr, &idx, 1, std::move(sp[-1]));                                         \
+      *--sp = Value();                                                                   \
+      ip += 2;                                                                           \
+    }                                                                                    \
+    NEXT;                                                                                \
+  }
+      ASTORE_LL(ASTORE_LL_D, DType::Double, d, isDouble, asDouble)
+      ASTORE_LL(ASTORE_LL_I, DType::Int, i, isInt, asInt)
+#undef ASTORE_LL
       CASE(ADD_TO_LOCAL_D) { --sp; base[*ip].doubleRef() = base[*ip].asDouble() + sp->asDouble(); ++ip; NEXT; }
 #define JCMP(name, op)                                            \
   CASE(name) {                                                    \

@@ -176,7 +176,30 @@ namespace {
 
 }  // namespace
 
+void TableObject::clear() {
+  std::vector<Entry> old;  // released after the table is consistent again
+  old.swap(entries);
+  intIndex.clear();
+  strIndex.clear();
+  liveCount = 0;
+  dense = true;
+}
+
+void TableObject::buildIndex() {
+  dense = false;
+  for (size_t k = 0; k < entries.size(); ++k)
+    if (entries[k].live) intIndex.emplace(entries[k].key.asInt(), static_cast<uint32_t>(k));
+}
+
 Value* TableObject::find(const Value& key) {
+  if (dense) {
+    if (key.isInt()) {
+      int64_t k = key.asInt();
+      return k >= 0 && static_cast<uint64_t>(k) < entries.size() ? &entries[k].value : nullptr;
+    }
+    if (key.isKind(ObjKind::String)) return nullptr;
+    badKey(key);
+  }
   if (key.isInt()) {
     auto it = intIndex.find(key.asInt());
     if (it == intIndex.end()) return nullptr;
@@ -201,6 +224,14 @@ void TableObject::put(const Value& key, Value value) {
     return;
   }
   const auto pos = static_cast<uint32_t>(entries.size());
+  if (dense) {
+    if (key.isInt() && key.asInt() == static_cast<int64_t>(pos)) {
+      entries.push_back(Entry{key, std::move(value), true});
+      ++liveCount;
+      return;
+    }
+    buildIndex();
+  }
   if (key.isInt()) {
     intIndex.emplace(key.asInt(), pos);
   } else {
@@ -211,6 +242,10 @@ void TableObject::put(const Value& key, Value value) {
 }
 
 bool TableObject::remove(const Value& key) {
+  if (dense) {
+    if (!find(key)) return false;  // (validates the key)
+    buildIndex();
+  }
   uint32_t pos = 0;
   if (key.isInt()) {
     auto it = intIndex.find(key.asInt());

@@ -53,6 +53,71 @@ struct CollectionObject : Object {
 
 Ref<CollectionObject> makeCollection(std::vector<Value> items = {});
 
+// Open-addressing hash index from int keys to entry positions (linear probing, load <= 1/2).
+// A node-based std::unordered_map costs an allocation per insert, which dominated
+// `t[i] = v` loops. The interface is the subset of unordered_map the table uses.
+class IntIndexMap {
+ public:
+  struct Slot {
+    int64_t first;
+    uint32_t second;
+    uint8_t state;  // 0 empty, 1 full, 2 deleted
+  };
+  Slot* end() const { return nullptr; }
+  Slot* find(int64_t key) {
+    if (slots_.empty()) return nullptr;
+    for (size_t i = hash(key) & mask_;; i = (i + 1) & mask_) {
+      Slot& s = slots_[i];
+      if (s.state == 0) return nullptr;
+      if (s.state == 1 && s.first == key) return &s;
+    }
+  }
+  void emplace(int64_t key, uint32_t value) {  // key must be absent
+    if ((used_ + 1) * 2 > slots_.size()) grow();
+    for (size_t i = hash(key) & mask_;; i = (i + 1) & mask_) {
+      Slot& s = slots_[i];
+      if (s.state != 1) {
+        if (s.state == 0) ++used_;
+        s = Slot{key, value, 1};
+        ++size_;
+        return;
+      }
+    }
+  }
+  void erase(Slot* s) {
+    s->state = 2;
+    --size_;
+  }
+  void clear() {
+    slots_.clear();
+    mask_ = 0;
+    used_ = size_ = 0;
+  }
+  size_t size() const { return size_; }
+
+ private:
+  static size_t hash(int64_t k) {
+    uint64_t x = static_cast<uint64_t>(k) + 0x9e3779b97f4a7c15ull;  // splitmix64 finaliser
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+    return static_cast<size_t>(x ^ (x >> 31));
+  }
+  void grow() {
+    std::vector<Slot> old = std::move(slots_);
+    size_t cap = 16;
+    while (cap < (size_ + 1) * 4) cap *= 2;  // live keys fill at most a quarter after growth
+    slots_.assign(cap, Slot{0, 0, 0});
+    mask_ = cap - 1;
+    used_ = size_ = 0;
+    for (const Slot& s : old)
+      if (s.state == 1) emplace(s.first, s.second);
+  }
+  std::vector<Slot> slots_;
+  size_t mask_ = 0;
+  size_t used_ = 0;  // full + deleted
+  size_t size_ = 0;
+};
+
 // Insertion-ordered map with int or string keys. Overwriting keeps the original position;
 // removal leaves a tombstone that is compacted lazily so iteration order stays stable.
 struct TableObject : Object {
@@ -63,10 +128,15 @@ struct TableObject : Object {
     bool live = true;
   };
   std::vector<Entry> entries;
-  std::unordered_map<int64_t, uint32_t> intIndex;
+  // Dense mode (Lua's "array part"): while the keys are exactly 0, 1, 2, ... in insertion
+  // order with nothing removed, key k lives at entries[k] and no hash index exists. The
+  // first other key builds the indexes below and the table stays hashed.
+  bool dense = true;
+  IntIndexMap intIndex;
   std::unordered_map<std::string, uint32_t> strIndex;
   size_t liveCount = 0;
 
+  void clear();  // back to an empty, dense table
   // Key must be int or string (else tgTypeError).
   Value* find(const Value& key);
   const Value& at(const Value& key);  // throws tgBoundsError "key not found: ..."
@@ -76,6 +146,7 @@ struct TableObject : Object {
 
  private:
   void compact();
+  void buildIndex();  // leave dense mode
 };
 
 Ref<TableObject> makeTable();

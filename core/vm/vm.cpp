@@ -636,13 +636,14 @@ void VM::runParfor(int function, int64_t lo, int64_t hi, int64_t step, const Val
   if (count <= 0) return;
   std::vector<Value> capture(caps, caps + ncap);
   parallelFor(count, [&](NativeContext& ctx, int64_t b, int64_t e) {
+    // one call per chunk: the body function loops from its first to its limit value
     VM& vm = static_cast<VM&>(ctx);
-    std::vector<Value> args(1 + ncap);
-    for (int i = 0; i < ncap; ++i) args[1 + i] = capture[i];
-    for (int64_t k = b; k < e; ++k) {
-      args[0] = Value::integer(lo + k * step);
-      vm.invokeFromNative(function, args.data(), 1 + ncap);
-    }
+    std::vector<Value> args(3 + ncap);
+    args[0] = Value::integer(lo + b * step);
+    args[1] = Value::integer(lo + e * step);
+    args[2] = Value::integer(step);
+    for (int i = 0; i < ncap; ++i) args[3 + i] = capture[i];
+    vm.invokeFromNative(function, args.data(), 3 + ncap);
   });
 }
 
