@@ -125,7 +125,28 @@ class VM final : public NativeContext {
   Value* stack_ = nullptr;  // calloc'd: all-zero bytes are `none` Values, and untouched pages cost nothing
   Value* stackEnd_;
   Value* sp_;  // synced with the interpreter's register at calls into natives
-  std::vector<Frame> frames_;
+  // Fixed-capacity frame stack (maxFrames is checked before every push): a std::vector's
+  // out-of-line push_back showed up in call-heavy profiles.
+  class FrameStack {
+   public:
+    void reserve(size_t n) {
+      data_.reset(new Frame[n]);
+      cap_ = n;
+    }
+    size_t size() const { return n_; }
+    bool empty() const { return n_ == 0; }
+    Frame& back() { return data_[n_ - 1]; }
+    Frame& operator[](size_t i) { return data_[i]; }
+    const Frame& operator[](size_t i) const { return data_[i]; }
+    void push_back(const Frame& f) { data_[n_++] = f; }
+    void pop_back() { --n_; }
+    void resize(size_t n) { n_ = n; }  // shrink only
+
+   private:
+    std::unique_ptr<Frame[]> data_;
+    size_t n_ = 0, cap_ = 0;
+  };
+  FrameStack frames_;
   std::vector<Handler> handlers_;
   std::shared_ptr<std::vector<Value>> globals_;
   std::vector<std::unordered_map<std::string, Value>> caches_;
