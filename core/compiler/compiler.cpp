@@ -211,8 +211,14 @@ class Compiler {
         // (first, limit, step, captures...): the body loops over one chunk of the range,
         // so a chunk costs one call, not one per iteration
         fp.numParams = 3 + fi.captureCount;
+        if (fi.parfor) em.at(fi.parfor->range.begin);  // the loop maps to the parfor line
         Expr* when = parforWhen_.count(idx) ? parforWhen_[idx] : nullptr;
-        countedLoop(0, false, false, when, [&] { compileStmtList(fi.body); });
+        countedLoop(0, false, false, nullptr, [&] {
+          if (fi.parfor) parforPrologue(*fi.parfor);
+          int skip = when ? condJumpFalse(*when) : -1;  // after the prologue: it may use the vars
+          compileStmtList(fi.body);
+          if (skip >= 0) em.patch(skip);
+        });
         em.emit(Op::RETURN_NONE, {}, 0);
         break;
       }
@@ -309,9 +315,18 @@ class Compiler {
         if (s.parallel) parFor(s);
         else forRange(s);
         break;
-      case StmtKind::ForIter: case StmtKind::ForEnumerate: forIter(s); break;
-      case StmtKind::ForZip: forZip(s); break;
-      case StmtKind::ForGrid: forGrid(s); break;
+      case StmtKind::ForIter: case StmtKind::ForEnumerate:
+        if (s.parallel) parFor(s);
+        else forIter(s);
+        break;
+      case StmtKind::ForZip:
+        if (s.parallel) parFor(s);
+        else forZip(s);
+        break;
+      case StmtKind::ForGrid:
+        if (s.parallel) parFor(s);
+        else forGrid(s);
+        break;
       case StmtKind::Break: case StmtKind::Continue: jumpOut(s.kind == StmtKind::Break); break;
       case StmtKind::Throw:
         if (s.rethrow) {
@@ -666,19 +681,102 @@ class Compiler {
 
   void parFor(const Stmt& s) {
     Emitter& em = *em_;
-    expr(*s.from);
-    expr(*s.to);
-    if (s.by) expr(*s.by);
-    else em.emit(Op::PUSH_INT, {1}, 1);
+    bool inclusive = false;
+    if (s.kind == StmtKind::ForRange) {
+      expr(*s.from);
+      expr(*s.to);
+      if (s.by) expr(*s.by);
+      else em.emit(Op::PUSH_INT, {1}, 1);
+      inclusive = s.inclusive;
+    } else {
+      // the body runs k = 0 .. count-1 over views/extents computed once here
+      int n = static_cast<int>(s.kind == StmtKind::ForZip || s.kind == StmtKind::ForGrid ? s.args.size() : 1);
+      int count = s.tempBase + n;
+      if (s.kind == StmtKind::ForGrid) {
+        for (int i = 0; i < n; ++i) {
+          expr(*s.args[i]);
+          em.emit(Op::STORE_LOCAL, {s.tempBase + i}, -1);
+        }
+        std::vector<int> empty;
+        for (int i = 0; i < n; ++i) empty.push_back(em.emitJump(Op::JUMP_IF_NOT_GT_LK_I, {s.tempBase + i, 0}, 0));
+        em.emit(Op::PUSH_INT, {1}, 1);
+        for (int i = 0; i < n; ++i) {
+          em.emit(Op::LOAD_LOCAL, {s.tempBase + i}, 1);
+          em.emit(Op::MUL_I, {}, -1);
+        }
+        em.emit(Op::STORE_LOCAL, {count}, -1);
+        int done = em.emitJump(Op::JUMP, {}, 0);
+        for (int e : empty) em.patch(e);
+        em.emit(Op::PUSH_INT, {0}, 1);
+        em.emit(Op::STORE_LOCAL, {count}, -1);
+        em.patch(done);
+      } else {
+        for (int i = 0; i < n; ++i) {
+          expr(s.kind == StmtKind::ForZip ? *s.args[i] : *s.value);
+          em.emit(Op::ITER_PREP, {}, 0);
+          em.emit(Op::STORE_LOCAL, {s.tempBase + i}, -1);
+        }
+        em.emit(Op::ITER_LEN, {s.tempBase}, 1);
+        em.emit(Op::STORE_LOCAL, {count}, -1);
+        for (int i = 1; i < n; ++i) {  // zip stops at the shortest
+          int scratch = count + 1;
+          em.emit(Op::ITER_LEN, {s.tempBase + i}, 1);
+          em.emit(Op::STORE_LOCAL, {scratch}, -1);
+          int skip = em.emitJump(Op::JUMP_IF_NOT_LT_LL_I, {scratch, count}, 0);
+          em.emit(Op::LOAD_LOCAL, {scratch}, 1);
+          em.emit(Op::STORE_LOCAL, {count}, -1);
+          em.patch(skip);
+        }
+      }
+      em.emit(Op::PUSH_INT, {0}, 1);
+      em.emit(Op::LOAD_LOCAL, {count}, 1);
+      em.emit(Op::PUSH_INT, {1}, 1);
+    }
     for (int slot : s.captureSlots) em.emit(Op::LOAD_LOCAL, {slot}, 1);
     if (s.when) parforWhen_[s.parforFunction] = s.when.get();
     int n = static_cast<int>(s.captureSlots.size());
     em.at(s.range.begin);
-    em.emit(Op::PARFOR, {s.parforFunction, n, s.inclusive ? 1 : 0}, -(3 + n));
-    // the body function is compiled later from its own FunctionInfo; make sure its
-    // `when` filter is known before that
-    if (s.parforFunction < currentFunctionIndex()) {
-      // already compiled (cannot happen: bodies are created after their parents)
+    em.emit(Op::PARFOR, {s.parforFunction, n, inclusive ? 1 : 0}, -(3 + n));
+  }
+
+  // Top of a lifted parfor body: set the loop variables from the linear index k (slot 0).
+  void parforPrologue(const Stmt& s) {
+    Emitter& em = *em_;
+    int firstHidden = 3 + static_cast<int>(s.captureSlots.size()) - s.parforHidden;
+    switch (s.kind) {
+      case StmtKind::ForIter:
+        em.emit(Op::ITER_GET, {firstHidden, 0}, 1);
+        em.emit(Op::STORE_LOCAL, {s.varSlots[0]}, -1);
+        break;
+      case StmtKind::ForEnumerate:
+        em.emit(Op::LOAD_LOCAL, {0}, 1);
+        em.emit(Op::STORE_LOCAL, {s.varSlots[0]}, -1);
+        em.emit(Op::ITER_GET, {firstHidden, 0}, 1);
+        em.emit(Op::STORE_LOCAL, {s.varSlots[1]}, -1);
+        break;
+      case StmtKind::ForZip:
+        for (size_t i = 0; i < s.varSlots.size(); ++i) {
+          em.emit(Op::ITER_GET, {firstHidden + static_cast<int>(i), 0}, 1);
+          em.emit(Op::STORE_LOCAL, {s.varSlots[i]}, -1);
+        }
+        break;
+      case StmtKind::ForGrid: {
+        // row-major: the last index varies fastest
+        em.emit(Op::LOAD_LOCAL, {0}, 1);
+        em.emit(Op::STORE_LOCAL, {s.parforTmp}, -1);
+        for (int d = static_cast<int>(s.varSlots.size()) - 1; d >= 0; --d) {
+          em.emit(Op::LOAD_LOCAL, {s.parforTmp}, 1);
+          em.emit(Op::LOAD_LOCAL, {firstHidden + d}, 1);
+          em.emit(Op::MOD_I, {}, -1);
+          em.emit(Op::STORE_LOCAL, {s.varSlots[d]}, -1);
+          em.emit(Op::LOAD_LOCAL, {s.parforTmp}, 1);
+          em.emit(Op::LOAD_LOCAL, {firstHidden + d}, 1);
+          em.emit(Op::DIV_I, {}, -1);
+          em.emit(Op::STORE_LOCAL, {s.parforTmp}, -1);
+        }
+        break;
+      }
+      default: break;
     }
   }
   int currentFunctionIndex() const { return static_cast<int>(fn_ - c_.functions.data()); }

@@ -160,6 +160,8 @@ struct Stmt {
   Res calleeRes = Res::Unresolved;
   int parforFunction = -1;     // parfor: index of the lifted body function
   std::vector<int> captureSlots;  // parfor: outer locals passed to the body
+  int parforHidden = 0;          // parfor: trailing captureSlots that are views/extents
+  int parforTmp = -1;            // parfor grid: scratch slot in the body
 
   Stmt(StmtKind k, SrcRange r) : kind(k), range(r) {}
 };

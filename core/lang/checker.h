@@ -54,8 +54,10 @@ struct FunctionInfo {
   // Constructor: slot of `self` (after the init parameters) and the init to call.
   int selfSlot = -1;
   int initFunction = -1;
-  // ParforBody: slot 0 is the loop variable, 1..captures the captured outer locals.
+  // ParforBody: slots 0..2 are index, limit, step; then the captured outer locals (the
+  // statement's captureSlots, hidden views/extents last).
   int captureCount = 0;
+  Stmt* parfor = nullptr;
 };
 
 struct FieldInfo {

@@ -241,7 +241,6 @@ TEST(Checker, ParforAcceptsEveryForForm) {
   // only the range form 'parfor i from a to b' is supported", contradicting the docs.
   // Reproducer: `parfor (r, c) : grid(2, 3) { print(r); }` or
   // `collection cc = [1, 2]; parfor x : cc { print(x); }` -> tglang check exits 2.
-  GTEST_SKIP() << "BUG: parfor only accepts the range form";
   expectClean(
       "import \"data/array\" as arrays;\n"
       "array<double,2> m = arrays::zeros(\"double\", [2, 3]);\n"

@@ -183,7 +183,10 @@ TEST(Compiler, TypedArrayElementAccess) {
   EXPECT_TRUE(hasOp(*getd2, "ALOAD_D")) << listing(*getd2);
   for (const Insn& in : decode(*getd2))
     if (in.op == Op::ALOAD_D) EXPECT_EQ(in.operands[0], 2);  // two subscripts
-  EXPECT_TRUE(hasOp(*findFunction(p, "seti"), "ASTORE_I")) << listing(*findFunction(p, "seti"));
+  {  // typed store: ASTORE_I, or the fused local-array / local-index form
+    const FunctionProto* seti = findFunction(p, "seti");
+    EXPECT_TRUE(hasOp(*seti, "ASTORE_I") || hasOp(*seti, "ASTORE_LL_I")) << listing(*seti);
+  }
   EXPECT_TRUE(hasOp(*findFunction(p, "getb"), "ALOAD_B"));
   const FunctionProto* setd = findFunction(p, "setd");
   EXPECT_TRUE(hasOp(*setd, "ASTORE_D")) << listing(*setd);
