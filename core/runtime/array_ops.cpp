@@ -225,25 +225,6 @@ Ref<ArrayObject> convertArray(const ArrayObject& a, DType t) {
 
 namespace {
 
-const char* opSymbol(BinOp op) {
-  switch (op) {
-    case BinOp::Add: return "+";
-    case BinOp::Sub: return "-";
-    case BinOp::Mul: return "*";
-    case BinOp::Div: return "/";
-    case BinOp::Mod: return "%";
-    case BinOp::Pow: return "**";
-    case BinOp::Eq: return "==";
-    case BinOp::Ne: return "!=";
-    case BinOp::Lt: return "<";
-    case BinOp::Le: return "<=";
-    case BinOp::Gt: return ">";
-    case BinOp::Ge: return ">=";
-    case BinOp::And: return "&&";
-    case BinOp::Or: return "||";
-  }
-  return "?";
-}
 
 // One operand: an array or a scalar held in a one-element buffer (stride 0).
 struct Side {
@@ -281,7 +262,7 @@ Side sideOf(const Value& v, BinOp op, const Value& other, bool left) {
   if (v.isBool()) { s.dt = DType::Bool; s.sb = v.asBool() ? 1 : 0; return s; }
   const std::string l = left ? runtimeTypeName(v) : runtimeTypeName(other);
   const std::string r = left ? runtimeTypeName(other) : runtimeTypeName(v);
-  throwError(errc::Type, std::string("operator ") + opSymbol(op) + " not supported between " +
+  throwError(errc::Type, std::string("operator ") + binOpName(op) + " not supported between " +
                              l + " and " + r);
 }
 
@@ -474,7 +455,7 @@ void checkIntDivisor(const Side& B, const std::vector<int64_t>& shape, BinOp op)
 bool isNumericType(DType t) { return t == DType::Double || t == DType::Int; }
 
 [[noreturn]] void unsupported(BinOp op, const Side& A, const Side& B) {
-  throwError(errc::Type, std::string("operator ") + opSymbol(op) + " not supported between " +
+  throwError(errc::Type, std::string("operator ") + binOpName(op) + " not supported between " +
                              A.typeText() + " and " + B.typeText());
 }
 
@@ -567,7 +548,7 @@ Value binaryImpl(BinOp op, const Value& a, const Value& b, Value* reuseA, Value*
   const Side A = sideOf(a, op, b, true);
   const Side B = sideOf(b, op, a, false);
   if (!A.arr && !B.arr) {
-    throwError(errc::Type, std::string("arrayBinary: no array operand for ") + opSymbol(op));
+    throwError(errc::Type, std::string("arrayBinary: no array operand for ") + binOpName(op));
   }
   const DType rt = resultType(op, A, B);
   std::vector<int64_t> shape = !A.arr ? B.arr->shape

@@ -51,25 +51,6 @@ int64_t intPow(int64_t a, int64_t b) {
   return r;
 }
 
-const char* binOpSymbol(BinOp op) {
-  switch (op) {
-    case BinOp::Add: return "+";
-    case BinOp::Sub: return "-";
-    case BinOp::Mul: return "*";
-    case BinOp::Div: return "/";
-    case BinOp::Mod: return "%";
-    case BinOp::Pow: return "**";
-    case BinOp::Eq: return "==";
-    case BinOp::Ne: return "!=";
-    case BinOp::Lt: return "<";
-    case BinOp::Le: return "<=";
-    case BinOp::Gt: return ">";
-    case BinOp::Ge: return ">=";
-    case BinOp::And: return "&&";
-    case BinOp::Or: return "||";
-  }
-  return "?";
-}
 
 // Binary operator on runtime-typed operands (strings, arrays, values from collections).
 Value genericBinary(BinOp op, Value&& a, Value&& b) {
@@ -147,7 +128,7 @@ Value genericBinary(BinOp op, Value&& a, Value&& b) {
     bool eq = valuesEqual(a, b);
     return Value::boolean(op == BinOp::Eq ? eq : !eq);
   }
-  throwError(errc::Type, std::string("unsupported operand types for ") + binOpSymbol(op) + ": " +
+  throwError(errc::Type, std::string("unsupported operand types for ") + binOpName(op) + ": " +
                              runtimeTypeName(a) + " and " + runtimeTypeName(b));
 }
 
