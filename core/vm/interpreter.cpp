@@ -5,6 +5,7 @@
 // computed `goto *label` (the leak this would cause is tested in tests/unit/test_vm.cpp). Dispatch is a computed goto natively (one indirect jump per
 // instruction, better branch prediction) and a plain switch under Emscripten, where it is
 // faster. Typed opcodes work on raw scalar slots; only generic opcodes touch refcounts.
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -141,6 +142,17 @@ Value genericUnary(UnOp op, Value&& a) {
   }
   if (a.isBool()) return Value::boolean(!a.asBool());
   throwError(errc::Type, "'!' needs a bool, got " + runtimeTypeName(a));
+}
+
+// The field `name` of a special receiver of runtime type (FIELD_GET_DYN / FIELD_SET_DYN).
+Value& dynamicField(const Value& obj, const std::string& name) {
+  if (!obj.isKind(ObjKind::Special))
+    throwError(errc::Type, "values of type " + runtimeTypeName(obj) + " have no field '" + name + "'");
+  SpecialObject* so = obj.as<SpecialObject>();
+  const auto& names = so->layout->fieldNames;
+  auto it = std::find(names.begin(), names.end(), name);
+  if (it == names.end()) throwError(errc::Type, "special '" + so->layout->name + "' has no field '" + name + "'");
+  return so->fields[it - names.begin()];
 }
 
 int64_t indexArg(const Value& v) {
@@ -779,12 +791,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
         {  // scoped: locals must be destroyed before the dispatch jump
           const std::string& name = P.strings[*ip++];
           SYNC();
-          if (!sp[-1].isKind(ObjKind::Special)) throwError(errc::Type, "values of type " + runtimeTypeName(sp[-1]) + " have no field '" + name + "'");
-          SpecialObject* so = sp[-1].as<SpecialObject>();
-          const auto& names = so->layout->fieldNames;
-          auto it = std::find(names.begin(), names.end(), name);
-          if (it == names.end()) throwError(errc::Type, "special '" + so->layout->name + "' has no field '" + name + "'");
-          Value v = so->fields[it - names.begin()];
+          Value v = dynamicField(sp[-1], name);
           sp[-1] = std::move(v);
         }
         NEXT;
@@ -793,12 +800,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
         {  // scoped: locals must be destroyed before the dispatch jump
           const std::string& name = P.strings[*ip++];
           SYNC();
-          if (!sp[-2].isKind(ObjKind::Special)) throwError(errc::Type, "values of type " + runtimeTypeName(sp[-2]) + " have no field '" + name + "'");
-          SpecialObject* so = sp[-2].as<SpecialObject>();
-          const auto& names = so->layout->fieldNames;
-          auto it = std::find(names.begin(), names.end(), name);
-          if (it == names.end()) throwError(errc::Type, "special '" + so->layout->name + "' has no field '" + name + "'");
-          so->fields[it - names.begin()] = std::move(sp[-1]);
+          dynamicField(sp[-2], name) = std::move(sp[-1]);
           sp[-2] = Value();
           sp -= 2;
         }
