@@ -432,6 +432,14 @@ class Compiler {
                 {t.object->slot, t.args[0]->slot}, -1);
         return;
       }
+      if (!at.is(TypeKind::Array) && t.args.size() == 1 && localRef(*t.object)) {
+        // c[k] = v on a local container: no reference count traffic for the container
+        expr(*t.args[0]);
+        expr(v);
+        em.at(t.range.begin);
+        em.emit(Op::INDEX_SET_L, {t.object->slot}, -2);
+        return;
+      }
       expr(*t.object);
       for (const ExprPtr& i : t.args) expr(*i);
       expr(v);
@@ -815,6 +823,9 @@ class Compiler {
   }
 
   // ---------- conditions ----------
+  static bool localRef(const Expr& e) {
+    return e.kind == ExprKind::Name && e.res == Res::Local && e.conv == Conv::None;
+  }
   static bool intLocal(const Expr& e) {
     return e.kind == ExprKind::Name && e.res == Res::Local && e.type.is(TypeKind::Int) && e.conv == Conv::None;
   }
@@ -1090,6 +1101,12 @@ class Compiler {
         e.object->conv == Conv::None && intLocal(*e.args[0])) {
       em.at(e.range.begin);
       em.emit(at.elem == ElemType::Double ? Op::ALOAD_LL_D : Op::ALOAD_LL_I, {e.object->slot, e.args[0]->slot}, 1);
+      return;
+    }
+    if (!at.is(TypeKind::Array) && e.args.size() == 1 && localRef(*e.object)) {
+      expr(*e.args[0]);
+      em.at(e.range.begin);
+      em.emit(Op::INDEX_GET_L, {e.object->slot}, 0);
       return;
     }
     expr(*e.object);

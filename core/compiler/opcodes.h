@@ -143,7 +143,10 @@ namespace tg {
   X(RETHROW, "", "pop an error value and raise it again")                                  \
   X(ERROR_MATCH, "S", "push whether the error on top has category S")                      \
   /* output */                                                                             \
-  X(PRINT, "C", "print C values separated by spaces, then a newline")
+  X(PRINT, "C", "print C values separated by spaces, then a newline")                        \
+  /* appended, so that opcode numbers of older .tgb files stay valid */                         \
+  X(INDEX_GET_L, "L", "stack: key; push local container [key] (one index)")                  \
+  X(INDEX_SET_L, "L", "stack: key, value; local container [key] = value (one index)")
 
 enum class Op : int32_t {
 #define TG_OP_ENUM(name, operands, doc) name,

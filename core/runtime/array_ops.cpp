@@ -18,33 +18,13 @@
 #include <utility>
 
 #include "runtime/errors.h"
-
-#if defined(__linux__) && !defined(__EMSCRIPTEN__)
-#include <sys/mman.h>
-#define TG_HUGEPAGE_HINT 1
-#endif
+#include "vm/huge_pages.h"
 
 namespace tg {
 
 // ============================================================================ helpers
 
 namespace {
-
-// Reserves n elements and asks for huge pages on the 2 MiB-aligned interior of the buffer.
-template <class T>
-void reserveHuge(std::vector<T>& v, size_t n) {
-  v.reserve(n);
-#ifdef TG_HUGEPAGE_HINT
-  constexpr uintptr_t kHuge = uintptr_t{2} << 20;
-  const size_t bytes = n * sizeof(T);
-  if (bytes >= 2 * kHuge) {
-    const auto p = reinterpret_cast<uintptr_t>(v.data());
-    const uintptr_t lo = (p + kHuge - 1) & ~(kHuge - 1);
-    const uintptr_t hi = (p + bytes) & ~(kHuge - 1);
-    if (hi > lo) (void)madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
-  }
-#endif
-}
 
 template <class T>
 void sizeBuffer(std::vector<T>& v, size_t n) {

@@ -67,12 +67,10 @@ bool equalAt(const Value& a, const Value& b, int depth) {
       auto* p = static_cast<TableObject*>(x);
       auto* q = static_cast<TableObject*>(y);
       if (p->size() != q->size()) return false;
-      for (const auto& e : p->entries) {
-        if (!e.live) continue;
-        const Value* other = q->find(e.key);
-        if (!other || !equalAt(e.value, *other, depth + 1)) return false;
-      }
-      return true;
+      return p->forEach([&](const Value& key, const Value& value) {
+        const Value* other = q->find(key);
+        return other && equalAt(value, *other, depth + 1);
+      });
     }
     case ObjKind::Special: {
       auto* p = static_cast<SpecialObject*>(x);

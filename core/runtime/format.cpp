@@ -134,14 +134,13 @@ void appendObject(std::string& out, Object* o, bool nested) {
       auto* t = static_cast<TableObject*>(o);
       out += '{';
       bool first = true;
-      for (const auto& e : t->entries) {
-        if (!e.live) continue;
+      t->forEach([&](const Value& key, const Value& value) {
         if (!first) out += ", ";
         first = false;
-        appendValue(out, e.key, true);
+        appendValue(out, key, true);
         out += ": ";
-        appendValue(out, e.value, true);
-      }
+        appendValue(out, value, true);
+      });
       out += '}';
       return;
     }

@@ -88,9 +88,9 @@ void itemsOf(const Value& v, Items& it, const char* what) {
     it.arr = v.as<ArrayObject>();
     it.n = it.arr->shape.empty() ? 0 : it.arr->shape[0];
   } else if (v.isKind(ObjKind::Table)) {
-    for (const auto& e : v.as<TableObject>()->entries) {
-      if (e.live) it.owned.push_back(makeCollection({e.key, e.value}).value());
-    }
+    v.as<TableObject>()->forEach([&](const Value& key, const Value& value) {
+      it.owned.push_back(makeCollection({key, value}).value());
+    });
     it.list = &it.owned;
     it.n = static_cast<int64_t>(it.owned.size());
   } else if (v.isKind(ObjKind::Native) && v.as<NativeObject>()->iterLength() >= 0) {

@@ -21,9 +21,7 @@ Value tKeys(NativeContext&, Value* a, int n) {
   const TableObject* t = Args(a, n, "table.keys", true).table(0);
   auto out = makeCollection();
   out->items.reserve(t->size());
-  for (const auto& e : t->entries) {
-    if (e.live) out->items.push_back(e.key);
-  }
+  t->forEach([&](const Value& key, const Value&) { out->items.push_back(key); });
   return out.value();
 }
 
@@ -31,9 +29,7 @@ Value tValues(NativeContext&, Value* a, int n) {
   const TableObject* t = Args(a, n, "table.values", true).table(0);
   auto out = makeCollection();
   out->items.reserve(t->size());
-  for (const auto& e : t->entries) {
-    if (e.live) out->items.push_back(e.value);
-  }
+  t->forEach([&](const Value&, const Value& value) { out->items.push_back(value); });
   return out.value();
 }
 
@@ -41,9 +37,9 @@ Value tEntries(NativeContext&, Value* a, int n) {
   const TableObject* t = Args(a, n, "table.entries", true).table(0);
   auto out = makeCollection();
   out->items.reserve(t->size());
-  for (const auto& e : t->entries) {
-    if (e.live) out->items.push_back(makeCollection({e.key, e.value}).value());
-  }
+  t->forEach([&](const Value& key, const Value& value) {
+    out->items.push_back(makeCollection({key, value}).value());
+  });
   return out.value();
 }
 
@@ -76,9 +72,7 @@ Value tClear(NativeContext&, Value* a, int n) {
 Value tCopy(NativeContext&, Value* a, int n) {
   const TableObject* t = Args(a, n, "table.copy", true).table(0);
   auto out = makeTable();
-  for (const auto& e : t->entries) {
-    if (e.live) out->put(e.key, e.value);
-  }
+  t->forEach([&](const Value& key, const Value& value) { out->put(key, value); });
   return out.value();
 }
 

@@ -91,15 +91,14 @@ std::optional<std::string> valueDiff(const Value& a, const Value& b, const doubl
     if (x->size() != y->size()) {
       return "table size " + std::to_string(x->size()) + " != " + std::to_string(y->size());
     }
-    for (const auto& e : x->entries) {
-      if (!e.live) continue;
-      const Value* other = y->find(e.key);
-      if (!other) return "key " + formatNested(e.key) + " missing from the second table";
-      if (auto why = valueDiff(e.value, *other, tol, depth + 1)) {
-        return "key " + formatNested(e.key) + ": " + *why;
-      }
-    }
-    return std::nullopt;
+    std::optional<std::string> diff;
+    x->forEach([&](const Value& key, const Value& value) {
+      const Value* other = y->find(key);
+      if (!other) diff = "key " + formatNested(key) + " missing from the second table";
+      else if (auto why = valueDiff(value, *other, tol, depth + 1)) diff = "key " + formatNested(key) + ": " + *why;
+      return !diff;
+    });
+    return diff;
   }
   if (valuesEqual(a, b)) return std::nullopt;
   return formatNested(a) + " != " + formatNested(b);

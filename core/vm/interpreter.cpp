@@ -229,8 +229,8 @@ Value iterView(Value&& v) {
   if (v.isKind(ObjKind::Table)) {
     TableObject& t = *v.as<TableObject>();
     auto keys = makeCollection();
-    for (const TableObject::Entry& e : t.entries)
-      if (e.live) keys->items.push_back(e.key);
+    keys->items.reserve(t.size());
+    t.forEach([&](const Value& key, const Value&) { keys->items.push_back(key); });
     return keys.value();
   }
   if (v.isKind(ObjKind::Array) || v.isKind(ObjKind::Collection) || v.isKind(ObjKind::String)) return std::move(v);
@@ -910,6 +910,26 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
           indexSet(*obj, obj + 1, n, std::move(sp[-1]));
           for (Value* p = obj; p < sp; ++p) *p = Value();
           sp = obj;
+        }
+        NEXT;
+      }
+      CASE(INDEX_GET_L) {
+        {
+          const Value& obj = base[*ip++];
+          SYNC();
+          Value r = indexGet(obj, sp - 1, 1);
+          sp[-1] = std::move(r);
+        }
+        NEXT;
+      }
+      CASE(INDEX_SET_L) {
+        {
+          const Value& obj = base[*ip++];
+          SYNC();
+          indexSet(obj, sp - 2, 1, std::move(sp[-1]));
+          sp[-1] = Value();
+          sp[-2] = Value();
+          sp -= 2;
         }
         NEXT;
       }

@@ -7,6 +7,7 @@
 
 #include "runtime/errors.h"
 #include "runtime/format.h"
+#include "vm/huge_pages.h"
 
 namespace tg {
 
@@ -177,38 +178,45 @@ namespace {
 }  // namespace
 
 void TableObject::clear() {
-  std::vector<Entry> old;  // released after the table is consistent again
-  old.swap(entries);
-  intIndex.clear();
-  strIndex.clear();
-  liveCount = 0;
-  dense = true;
+  std::vector<Value> oldValues;  // released after the table is consistent again
+  std::vector<Entry> oldEntries;
+  oldValues.swap(values_);
+  oldEntries.swap(entries_);
+  intIndex_.clear();
+  strIndex_.clear();
+  liveCount_ = 0;
+  dense_ = true;
 }
 
-void TableObject::buildIndex() {
-  dense = false;
-  for (size_t k = 0; k < entries.size(); ++k)
-    if (entries[k].live) intIndex.emplace(entries[k].key.asInt(), static_cast<uint32_t>(k));
+void TableObject::leaveDenseMode() {
+  dense_ = false;
+  entries_.reserve(values_.size() + 1);
+  for (size_t k = 0; k < values_.size(); ++k) {
+    entries_.push_back(Entry{Value::integer(static_cast<int64_t>(k)), std::move(values_[k])});
+    intIndex_.emplace(static_cast<int64_t>(k), static_cast<uint32_t>(k));
+  }
+  liveCount_ = values_.size();
+  std::vector<Value>().swap(values_);
 }
 
 Value* TableObject::find(const Value& key) {
-  if (dense) {
+  if (dense_) {
     if (key.isInt()) {
-      int64_t k = key.asInt();
-      return k >= 0 && static_cast<uint64_t>(k) < entries.size() ? &entries[k].value : nullptr;
+      const int64_t k = key.asInt();
+      return k >= 0 && static_cast<uint64_t>(k) < values_.size() ? &values_[k] : nullptr;
     }
     if (key.isKind(ObjKind::String)) return nullptr;
     badKey(key);
   }
   if (key.isInt()) {
-    auto it = intIndex.find(key.asInt());
-    if (it == intIndex.end()) return nullptr;
-    return &entries[it->second].value;
+    auto it = intIndex_.find(key.asInt());
+    if (it == intIndex_.end()) return nullptr;
+    return &entries_[it->second].value;
   }
   if (key.isKind(ObjKind::String)) {
-    auto it = strIndex.find(stringOf(key));
-    if (it == strIndex.end()) return nullptr;
-    return &entries[it->second].value;
+    auto it = strIndex_.find(stringOf(key));
+    if (it == strIndex_.end()) return nullptr;
+    return &entries_[it->second].value;
   }
   badKey(key);
 }
@@ -223,68 +231,64 @@ void TableObject::put(const Value& key, Value value) {
     *v = std::move(value);
     return;
   }
-  const auto pos = static_cast<uint32_t>(entries.size());
-  if (dense) {
-    if (key.isInt() && key.asInt() == static_cast<int64_t>(pos)) {
-      entries.push_back(Entry{key, std::move(value), true});
-      ++liveCount;
+  if (dense_) {
+    if (key.isInt() && key.asInt() == static_cast<int64_t>(values_.size())) {
+      pushBackHuge(values_, std::move(value));
       return;
     }
-    buildIndex();
+    leaveDenseMode();
   }
+  const auto pos = static_cast<uint32_t>(entries_.size());
   if (key.isInt()) {
-    intIndex.emplace(key.asInt(), pos);
+    intIndex_.emplace(key.asInt(), pos);
   } else {
-    strIndex.emplace(stringOf(key), pos);
+    strIndex_.emplace(stringOf(key), pos);
   }
-  entries.push_back(Entry{key, std::move(value), true});
-  ++liveCount;
+  pushBackHuge(entries_, Entry{key, std::move(value)});
+  ++liveCount_;
 }
 
 bool TableObject::remove(const Value& key) {
-  if (dense) {
+  if (dense_) {
     if (!find(key)) return false;  // (validates the key)
-    buildIndex();
+    leaveDenseMode();
   }
   uint32_t pos = 0;
   if (key.isInt()) {
-    auto it = intIndex.find(key.asInt());
-    if (it == intIndex.end()) return false;
+    auto it = intIndex_.find(key.asInt());
+    if (it == intIndex_.end()) return false;
     pos = it->second;
-    intIndex.erase(it);
+    intIndex_.erase(it);
   } else if (key.isKind(ObjKind::String)) {
-    auto it = strIndex.find(stringOf(key));
-    if (it == strIndex.end()) return false;
+    auto it = strIndex_.find(stringOf(key));
+    if (it == strIndex_.end()) return false;
     pos = it->second;
-    strIndex.erase(it);
+    strIndex_.erase(it);
   } else {
     badKey(key);
   }
-  Entry& e = entries[pos];
-  e.live = false;
-  e.key = Value();
-  e.value = Value();
-  --liveCount;
+  Entry dead = std::move(entries_[pos]);  // released once the table is consistent again
+  entries_[pos] = Entry{};
+  --liveCount_;
   // Compact once tombstones dominate, so removal stays amortised O(1).
-  const size_t dead = entries.size() - liveCount;
-  if (dead >= 16 && dead * 2 >= entries.size()) compact();
-  else if (liveCount == 0) compact();
+  const size_t tombstones = entries_.size() - liveCount_;
+  if ((tombstones >= 16 && tombstones * 2 >= entries_.size()) || liveCount_ == 0) compact();
   return true;
 }
 
 void TableObject::compact() {
   std::vector<Entry> kept;
-  kept.reserve(liveCount);
-  for (auto& e : entries) {
-    if (e.live) kept.push_back(std::move(e));
+  kept.reserve(liveCount_);
+  for (auto& e : entries_) {
+    if (!e.key.isNone()) kept.push_back(std::move(e));
   }
-  entries = std::move(kept);
-  intIndex.clear();
-  strIndex.clear();
-  for (size_t k = 0; k < entries.size(); ++k) {
-    const Value& key = entries[k].key;
-    if (key.isInt()) intIndex.emplace(key.asInt(), static_cast<uint32_t>(k));
-    else strIndex.emplace(stringOf(key), static_cast<uint32_t>(k));
+  entries_ = std::move(kept);
+  intIndex_.clear();
+  strIndex_.clear();
+  for (size_t k = 0; k < entries_.size(); ++k) {
+    const Value& key = entries_[k].key;
+    if (key.isInt()) intIndex_.emplace(key.asInt(), static_cast<uint32_t>(k));
+    else strIndex_.emplace(stringOf(key), static_cast<uint32_t>(k));
   }
 }
 

@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <unordered_map>
 #include <vector>
 
@@ -122,31 +123,55 @@ class IntIndexMap {
 // removal leaves a tombstone that is compacted lazily so iteration order stays stable.
 struct TableObject : Object {
   TableObject() : Object(ObjKind::Table) {}
-  struct Entry {
-    Value key;
-    Value value;
-    bool live = true;
-  };
-  std::vector<Entry> entries;
-  // Dense mode (Lua's "array part"): while the keys are exactly 0, 1, 2, ... in insertion
-  // order with nothing removed, key k lives at entries[k] and no hash index exists. The
-  // first other key builds the indexes below and the table stays hashed.
-  bool dense = true;
-  IntIndexMap intIndex;
-  std::unordered_map<std::string, uint32_t> strIndex;
-  size_t liveCount = 0;
 
   void clear();  // back to an empty, dense table
   // Key must be int or string (else tgTypeError).
   Value* find(const Value& key);
+  const Value* find(const Value& key) const { return const_cast<TableObject*>(this)->find(key); }
   const Value& at(const Value& key);  // throws tgBoundsError "key not found: ..."
   void put(const Value& key, Value value);
   bool remove(const Value& key);
-  size_t size() const { return liveCount; }
+  size_t size() const { return dense_ ? values_.size() : liveCount_; }
+  // f(key, value) for every entry in insertion order; f must not modify this table. An f
+  // returning bool stops the walk by returning false, and forEach then returns false.
+  template <class F>
+  bool forEach(F&& f) const {
+    auto visit = [&f](const Value& key, const Value& value) {
+      if constexpr (std::is_same_v<decltype(f(key, value)), bool>) {
+        return f(key, value);
+      } else {
+        f(key, value);
+        return true;
+      }
+    };
+    if (dense_) {
+      for (size_t k = 0; k < values_.size(); ++k)
+        if (!visit(Value::integer(static_cast<int64_t>(k)), values_[k])) return false;
+      return true;
+    }
+    for (const Entry& e : entries_)
+      if (!e.key.isNone() && !visit(e.key, e.value)) return false;
+    return true;
+  }
+  size_t storedSlots() const { return dense_ ? values_.size() : entries_.size(); }  // incl. tombstones
 
  private:
+  struct Entry {
+    Value key;  // none marks a removed entry (a tombstone)
+    Value value;
+  };
+  // Dense mode (Lua's "array part"): while the keys are exactly 0, 1, 2, ... in insertion
+  // order with nothing removed, key k's value is values_[k] and no key or hash index is
+  // stored. The first other key moves everything to entries_ and the table stays hashed.
+  bool dense_ = true;
+  std::vector<Value> values_;
+  std::vector<Entry> entries_;
+  IntIndexMap intIndex_;
+  std::unordered_map<std::string, uint32_t> strIndex_;
+  size_t liveCount_ = 0;  // hashed mode
+
   void compact();
-  void buildIndex();  // leave dense mode
+  void leaveDenseMode();
 };
 
 Ref<TableObject> makeTable();

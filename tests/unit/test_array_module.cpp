@@ -697,8 +697,9 @@ TEST(Parallel, ReduceByKeySumCountInt) {
   Value t = call("parallel::reduceByKeySumCountInt", {rows});
   TableObject& tab = *t.as<TableObject>();
   ASSERT_EQ(tab.size(), 2u);
-  EXPECT_EQ(tab.entries[0].key.asInt(), 7);  // first appearance order
-  EXPECT_EQ(tab.entries[1].key.asInt(), 3);
+  std::vector<int64_t> keys;
+  tab.forEach([&](const Value& key, const Value&) { keys.push_back(key.asInt()); });
+  EXPECT_EQ(keys, (std::vector<int64_t>{7, 3}));  // first appearance order
   auto& s7 = tab.at(I(7)).as<CollectionObject>()->items;
   ASSERT_EQ(s7.size(), 3u);
   EXPECT_EQ(s7[0].asDouble(), 4.0);

@@ -111,7 +111,8 @@ const std::set<std::string> kIntAdd = {"ADD_I", "ADD_LL_I", "ADD_LK_I", "INC_LOC
                                        "ADD_LOCAL_TO_LOCAL_I"};
 const std::set<std::string> kDoubleOps = {"ADD_D", "ADD_LL_D", "ADD_TO_LOCAL_D", "ADD_LOCAL_TO_LOCAL_D",
                                           "SUB_D", "SUB_LL_D", "MUL_D", "MUL_LL_D", "LT_D"};
-const std::set<std::string> kGeneric = {"BINARY", "UNARY", "CHECK_TYPE", "INDEX_GET", "INDEX_SET"};
+const std::set<std::string> kGeneric = {"BINARY", "UNARY", "CHECK_TYPE", "INDEX_GET", "INDEX_SET",
+                                        "INDEX_GET_L", "INDEX_SET_L"};
 
 // ------------------------------------------------------------------ typed opcodes
 
@@ -210,7 +211,7 @@ TEST(Compiler, DynamicValuesUseGenericOpsAndChecks) {
       "func f(collection c) -> int { int x = c[0]; return x; }\n"
       "func g(string a, string b) -> bool { return a < b; }\n");
   const FunctionProto* f = findFunction(p, "f");
-  EXPECT_TRUE(hasOp(*f, "INDEX_GET")) << listing(*f);
+  EXPECT_TRUE(hasOp(*f, "INDEX_GET_L")) << listing(*f);
   EXPECT_TRUE(hasOp(*f, "CHECK_TYPE")) << listing(*f);
   EXPECT_FALSE(hasOp(*findFunction(p, "g"), "LT_I"));
   EXPECT_FALSE(hasOp(*findFunction(p, "g"), "LT_D"));

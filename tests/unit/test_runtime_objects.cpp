@@ -219,14 +219,13 @@ TEST(Table, ManyRemovalsCompact) {
     }
   }
   EXPECT_EQ(t->size(), 334u);
-  EXPECT_LT(t->entries.size(), 1000u);  // tombstones were compacted
+  EXPECT_LT(t->storedSlots(), 1000u);  // tombstones were compacted
   int64_t prev = -1;
-  for (const auto& e : t->entries) {
-    if (!e.live) continue;
-    EXPECT_GT(e.key.asInt(), prev);
-    prev = e.key.asInt();
-    EXPECT_EQ(e.value.asInt(), prev * prev);
-  }
+  t->forEach([&](const Value& key, const Value& value) {
+    EXPECT_GT(key.asInt(), prev);
+    prev = key.asInt();
+    EXPECT_EQ(value.asInt(), prev * prev);
+  });
   for (int k = 0; k < 1000; ++k) {
     const Value* v = t->find(Value::integer(k));
     if (k % 3 == 0) {
