@@ -6,6 +6,7 @@
 #include "runtime/format.h"
 #include "stdlib/native_util.h"
 #include "stdlib/stdlib.h"
+#include "vm/huge_pages.h"
 
 namespace tg {
 
@@ -25,7 +26,7 @@ size_t checkedIndex(const CollectionObject* c, int64_t k, bool allowEnd = false)
 
 Value cAppend(NativeContext&, Value* a, int n) {
   Args g(a, n, "collection.append", true);
-  g.collection(0)->items.push_back(g[1]);
+  pushBackHuge(g.collection(0)->items, std::move(a[1]));  // the argument slot is released anyway
   return Value();
 }
 
@@ -109,10 +110,16 @@ Value cJoin(NativeContext&, Value* a, int n) {
   Args g(a, n, "collection.join", true);
   const CollectionObject* c = g.collection(0);
   const std::string& sep = g.str(1);
+  size_t bytes = sep.size() * c->items.size();
+  for (const Value& v : c->items)
+    if (v.isKind(ObjKind::String)) bytes += stringOf(v).size();
   std::string out;
+  out.reserve(bytes);
   for (size_t k = 0; k < c->items.size(); ++k) {
     if (k) out += sep;
-    out += formatValue(c->items[k]);
+    const Value& v = c->items[k];
+    if (v.isKind(ObjKind::String)) out += stringOf(v);
+    else out += formatValue(v);
   }
   return makeString(std::move(out));
 }

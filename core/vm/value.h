@@ -23,7 +23,9 @@ enum class ObjKind : uint8_t {
   Native,   // opaque library object (plot, files, geometry): see NativeObject
 };
 
-// Base of every heap object. The count is atomic because parfor workers share objects.
+// Base of every heap object. The count is atomic because parfor workers share objects;
+// outside a parallel section a plain increment does (a locked add costs as much as a
+// whole VM instruction).
 struct Object {
   explicit Object(ObjKind k) : kind(k) {}
   virtual ~Object() = default;
@@ -34,10 +36,42 @@ struct Object {
   const ObjKind kind;
 };
 
-inline void retain(Object* o) { o->refs.fetch_add(1, std::memory_order_relaxed); }
-inline void release(Object* o) {
-  if (o->refs.fetch_sub(1, std::memory_order_acq_rel) == 1) delete o;
+namespace detail {
+// True while parallel workers run (see SharedObjectsScope). Objects are only ever shared
+// between threads inside VM::parallelFor, whose pool hand-off orders the flag's writes
+// before the workers' reads.
+inline std::atomic<bool> objectsShared{false};
+}  // namespace detail
+
+inline void retain(Object* o) {
+  if (detail::objectsShared.load(std::memory_order_relaxed)) {
+    o->refs.fetch_add(1, std::memory_order_relaxed);
+  } else {
+    o->refs.store(o->refs.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+  }
 }
+inline void release(Object* o) {
+  if (detail::objectsShared.load(std::memory_order_relaxed)) {
+    if (o->refs.fetch_sub(1, std::memory_order_acq_rel) == 1) delete o;
+    return;
+  }
+  const uint32_t left = o->refs.load(std::memory_order_relaxed) - 1;
+  o->refs.store(left, std::memory_order_relaxed);
+  if (left == 0) delete o;
+}
+
+// Makes reference counting atomic for its lifetime: held by the thread that starts worker
+// threads, around the whole time they may touch objects. Nests.
+class SharedObjectsScope {
+ public:
+  SharedObjectsScope() : outer_(detail::objectsShared.exchange(true)) {}
+  ~SharedObjectsScope() { detail::objectsShared.store(outer_); }
+  SharedObjectsScope(const SharedObjectsScope&) = delete;
+  SharedObjectsScope& operator=(const SharedObjectsScope&) = delete;
+
+ private:
+  bool outer_;
+};
 
 class Value {
  public:

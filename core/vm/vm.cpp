@@ -618,7 +618,10 @@ void VM::parallelFor(int64_t n, const std::function<void(NativeContext&, int64_t
       errors[k] = std::current_exception();
     }
   };
-  runOnPool(T, runChunk);
+  {
+    SharedObjectsScope shared;
+    runOnPool(T, runChunk);
+  }
   // output of each chunk in chunk order, then the error of the lowest failing chunk
   for (int k = 0; k < T; ++k) {
     outBuf_ += workers[k]->outBuf_;
