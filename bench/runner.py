@@ -4,8 +4,8 @@
 For every workload in bench/workloads/ it runs the tgLang program on the native tgVM,
 the Lua 5.4 program and the Python program (plain Python for scalar workloads, NumPy
 for array workloads), plus the same .tg on the wasm build under Node, R times each,
-interleaved. Every program times its own kernel after one untimed warm-up run and
-prints
+interleaved. Every program times its own kernel after an untimed warm-up (the kernel
+repeated for 250 ms, at least once) and prints
 
     result=<checksum>
     time_ms=<float>
@@ -41,7 +41,10 @@ WORKLOADS_DIR = os.path.join(BENCH, "workloads")
 @dataclass
 class Workload:
     name: str
-    kind: str  # "scalar": target is Lua 5.4; "array": target is NumPy
+    # "scalar": target is Lua 5.4; "array": target is NumPy; "parfor": a VM loop run in
+    # parallel, so Lua 5.4's sequential loop is the target (the issue's own target for it
+    # is the speed-up) and NumPy's vectorised version is shown for reference
+    kind: str
     size: int
     quick_size: int
     what: str
@@ -57,7 +60,7 @@ WORKLOADS = [
     Workload("string_build", "scalar", 1_000_000, 100_000, "1e6-part string (join)"),
     Workload("method_calls", "scalar", 1_000_000, 100_000, "1e6 method calls"),
     Workload("thesis_array_math", "array", 5_000_000, 500_000, "ch6_array_math, 5e6"),
-    Workload("parfor_sum", "array", 10_000_000, 1_000_000, "parfor a[i]=f(i), sum, 1e7",
+    Workload("parfor_sum", "parfor", 10_000_000, 1_000_000, "parfor a[i]=f(i), sum, 1e7",
              threads=(1, 2)),
 ]
 
@@ -209,7 +212,7 @@ def fmt_ratio(a, b):
 def target_cell(w, tg, lua, py):
     if tg is None:
         return "—"
-    base, label = (lua, "Lua") if w.kind == "scalar" else (py, "NumPy")
+    base, label = (py, "NumPy") if w.kind == "array" else (lua, "Lua")
     if base is None:
         return "—"
     r = tg / base
@@ -390,7 +393,7 @@ def render_table(rows):
     lines = ["| " + " | ".join(head) + " |",
              "|" + "|".join(["---"] + ["---:"] * 9 + ["---"]) + "|"]
     for w, t, m, _ in rows:
-        py_label = fmt_ms(m["py"]) + (" (NumPy)" if w.kind == "array" and m["py"] else "")
+        py_label = fmt_ms(m["py"]) + (" (NumPy)" if w.kind in ("array", "parfor") and m["py"] else "")
         cells = [row_name(w, t), fmt_ms(m["tg"]), fmt_ms(m["lua"]), py_label,
                  fmt_ratio(m["tg"], m["lua"]), fmt_ratio(m["tg"], m["py"]),
                  fmt_ms(m["wasm"]), fmt_ratio(m["wasm"], m["tg"]),
@@ -464,8 +467,8 @@ def write_results(table, notes, rows, info, reps, wasm_reps, args, elapsed):
 
 Written by `bench/run --write` (see [README.md](README.md) for what each workload
 does and how it is timed). Times are medians of {reps} run(s) ({wasm_reps} for each
-wasm column) of each program's own timed kernel, in milliseconds, after one untimed
-warm-up run of the kernel inside the program.
+wasm column) of each program's own timed kernel, in milliseconds, after an untimed
+warm-up inside the program (the kernel repeated for 250 ms, at least once).
 "Python" is plain Python for scalar workloads and NumPy for array workloads; the
 target column compares tgVM with the issue's baseline for the workload (Lua 5.4 for
 scalar workloads, NumPy for array workloads).

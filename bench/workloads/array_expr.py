@@ -14,7 +14,12 @@ def main():
     i = np.arange(n)
     a = (i % 7) * 0.5
     b = (i % 5) * 0.25
-    r = kernel(a, b)  # warm-up (untimed)
+    # warm-up (untimed): the kernel runs for at least 250 ms and at least once, so
+    # that tiered JITs reach their steady state first (as in the .tg and .lua)
+    w0 = time.perf_counter()
+    r = kernel(a, b)
+    while time.perf_counter() - w0 < 0.25:
+        r = kernel(a, b)
     t0 = time.perf_counter()
     r = kernel(a, b)
     t1 = time.perf_counter()

@@ -10,7 +10,11 @@ local function fib(n)
 end
 
 local n = math.tointeger(tonumber(arg[1] or "30"))
-local r = fib(n)                        -- warm-up (untimed)
+-- warm-up (untimed): the kernel runs for at least 250 ms and at least once, so
+-- that tiered JITs reach their steady state first (as in the .tg and .py)
+local w0 = now_ms()
+local r = fib(n)
+while now_ms() - w0 < 250 do r = fib(n) end
 local t0 = now_ms()
 r = fib(n)
 local t1 = now_ms()

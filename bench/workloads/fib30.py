@@ -11,7 +11,12 @@ def fib(n):
 
 def main():
     n = int(sys.argv[1]) if len(sys.argv) > 1 else 30
-    r = fib(n)  # warm-up (untimed)
+    # warm-up (untimed): the kernel runs for at least 250 ms and at least once, so
+    # that tiered JITs reach their steady state first (as in the .tg and .lua)
+    w0 = time.perf_counter()
+    r = fib(n)
+    while time.perf_counter() - w0 < 0.25:
+        r = fib(n)
     t0 = time.perf_counter()
     r = fib(n)
     t1 = time.perf_counter()

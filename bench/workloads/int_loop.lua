@@ -17,7 +17,11 @@ end
 local n = math.tointeger(tonumber(arg[1] or "10000000"))
 local outer = 1000
 local inner = n // outer
-local r = kernel(outer, inner)          -- warm-up (untimed)
+-- warm-up (untimed): the kernel runs for at least 250 ms and at least once, so
+-- that tiered JITs reach their steady state first (as in the .tg and .py)
+local w0 = now_ms()
+local r = kernel(outer, inner)
+while now_ms() - w0 < 250 do r = kernel(outer, inner) end
 local t0 = now_ms()
 r = kernel(outer, inner)
 local t1 = now_ms()

@@ -16,7 +16,12 @@ def main():
     n = int(sys.argv[1]) if len(sys.argv) > 1 else 10_000_000
     outer = 1000
     inner = n // outer
-    r = kernel(outer, inner)  # warm-up (untimed)
+    # warm-up (untimed): the kernel runs for at least 250 ms and at least once, so
+    # that tiered JITs reach their steady state first (as in the .tg and .lua)
+    w0 = time.perf_counter()
+    r = kernel(outer, inner)
+    while time.perf_counter() - w0 < 0.25:
+        r = kernel(outer, inner)
     t0 = time.perf_counter()
     r = kernel(outer, inner)
     t1 = time.perf_counter()

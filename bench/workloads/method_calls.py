@@ -21,7 +21,12 @@ def kernel(p, n):
 def main():
     n = int(sys.argv[1]) if len(sys.argv) > 1 else 1_000_000
     p = P(3)
-    r = kernel(p, n)  # warm-up (untimed)
+    # warm-up (untimed): the kernel runs for at least 250 ms and at least once, so
+    # that tiered JITs reach their steady state first (as in the .tg and .lua)
+    w0 = time.perf_counter()
+    r = kernel(p, n)
+    while time.perf_counter() - w0 < 0.25:
+        r = kernel(p, n)
     t0 = time.perf_counter()
     r = kernel(p, n)
     t1 = time.perf_counter()

@@ -21,7 +21,11 @@ end
 local n = math.tointeger(tonumber(arg[1] or "10000000"))
 local a = {}
 for i = 1, n do a[i] = 0.0 end
-local r = kernel(a, n)                  -- warm-up (untimed)
+-- warm-up (untimed): the kernel runs for at least 250 ms and at least once, so
+-- that tiered JITs reach their steady state first (as in the .tg and .py)
+local w0 = now_ms()
+local r = kernel(a, n)
+while now_ms() - w0 < 250 do r = kernel(a, n) end
 local t0 = now_ms()
 r = kernel(a, n)
 local t1 = now_ms()

@@ -14,7 +14,12 @@ def kernel(a, n):
 def main():
     n = int(sys.argv[1]) if len(sys.argv) > 1 else 10_000_000
     a = np.zeros(n)
-    r = kernel(a, n)  # warm-up (untimed)
+    # warm-up (untimed): the kernel runs for at least 250 ms and at least once, so
+    # that tiered JITs reach their steady state first (as in the .tg and .lua)
+    w0 = time.perf_counter()
+    r = kernel(a, n)
+    while time.perf_counter() - w0 < 0.25:
+        r = kernel(a, n)
     t0 = time.perf_counter()
     r = kernel(a, n)
     t1 = time.perf_counter()

@@ -12,7 +12,12 @@ def kernel(n):
 
 def main():
     n = int(sys.argv[1]) if len(sys.argv) > 1 else 1_000_000
-    w = kernel(n)  # warm-up (untimed)
+    # warm-up (untimed): the kernel runs for at least 250 ms and at least once, so
+    # that tiered JITs reach their steady state first (as in the .tg and .lua)
+    w0 = time.perf_counter()
+    w = kernel(n)
+    while time.perf_counter() - w0 < 0.25:
+        w = kernel(n)
     del w
     t0 = time.perf_counter()
     t = kernel(n)

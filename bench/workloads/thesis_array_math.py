@@ -16,7 +16,12 @@ def main():
     n = int(sys.argv[1]) if len(sys.argv) > 1 else 5_000_000
     dx = 1e-6
     x = np.linspace(0.0, (n - 1) * dx, n)
-    w = kernel(x)  # warm-up (untimed)
+    # warm-up (untimed): the kernel runs for at least 250 ms and at least once, so
+    # that tiered JITs reach their steady state first (as in the .tg and .lua)
+    w0 = time.perf_counter()
+    w = kernel(x)
+    while time.perf_counter() - w0 < 0.25:
+        w = kernel(x)
     del w
     t0 = time.perf_counter()
     y = kernel(x)

@@ -178,7 +178,15 @@ Value VM::call(int function, std::vector<Value> args) {
     sp_ = base;
     throw;
   }
+#ifdef __EMSCRIPTEN__
+  // V8 replaces a wasm function's baseline (Liftoff) code with optimised code only when
+  // the function is next entered: leaving execute() every slice lets a long-running
+  // program move onto the optimised interpreter loop instead of staying on the baseline.
+  for (int64_t budget = kCallSlice; !execute(entry, &budget); budget = kCallSlice) {
+  }
+#else
   execute(entry, nullptr);
+#endif
   Value r = std::move(*base);
   sp_ = base;
   return r;

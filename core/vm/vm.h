@@ -110,6 +110,7 @@ class VM final : public NativeContext {
   // Runs until the frame count drops to `entryDepth` (returns true) or the budget runs
   // out (returns false; only when budgeted).
   bool execute(size_t entryDepth, int64_t* budget);
+  static constexpr int64_t kCallSlice = int64_t{1} << 20;  // budget per execute() entry in call() under wasm
   bool handleError(ThrownError& e, size_t entryDepth, Value*& sp);
   void captureTrace(ErrorObject& e);
   Value invokeFromNative(int function, const Value* args, int nargs);
