@@ -8,6 +8,10 @@
 #include <sstream>
 #include <thread>
 
+#if defined(__GLIBC__) && !defined(__EMSCRIPTEN__)
+#include <malloc.h>
+#endif
+
 #include "compiler/compiler.h"
 #include "lang/lexer.h"
 #include "lang/parser.h"
@@ -191,6 +195,14 @@ BuildResult buildFile(const std::string& path, const BuildOptions& opts) {
     return res;
   }
   return buildSource(path, text, opts);
+}
+
+void configureProcessHeap() {
+#if defined(__GLIBC__) && !defined(__EMSCRIPTEN__)
+  mallopt(M_MMAP_MAX, 0);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  mallopt(M_TOP_PAD, 16 << 20);
+#endif
 }
 
 int defaultThreadCount() {

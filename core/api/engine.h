@@ -64,4 +64,13 @@ int runTests(const Program& program, const RunOptions& opts);
 // The worker count parfor uses by default: TG_THREADS if set, else the core count.
 int defaultThreadCount();
 
+// Process-wide heap policy for a host that runs programs (the CLI calls it first thing).
+// tgLang programs allocate and drop big buffers all the time (every array expression makes
+// a temporary); glibc serves blocks over 32 MiB with fresh mmaps, so each one is a
+// munmap, an mmap and a page fault per page, which cost more than the arithmetic. Here
+// every block comes from the heap and freed memory is kept for reuse (up to 512 MiB at the
+// top of the heap before it is trimmed), as the wasm build's heap always does. No-op
+// outside glibc.
+void configureProcessHeap();
+
 }  // namespace tg

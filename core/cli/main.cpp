@@ -294,6 +294,7 @@ int cmdDisasm(std::vector<std::string> args) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  tg::configureProcessHeap();
   std::ios::sync_with_stdio(false);
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
