@@ -5,7 +5,8 @@ For every workload in bench/workloads/ it runs the tgLang program on the native 
 the Lua 5.4 program and the Python program (plain Python for scalar workloads, NumPy
 for array workloads), plus the same .tg on the wasm build under Node, R times each,
 interleaved. Every program times its own kernel after an untimed warm-up (the kernel
-repeated for 250 ms, at least once) and prints
+repeated for --warmup-ms, 250 by default, and --wasm-warmup-ms, 1500, for the wasm runs;
+at least once) and prints
 
     result=<checksum>
     time_ms=<float>
@@ -152,6 +153,9 @@ class Impls:
         self.lua = args.lua
         self.python = args.python
         self.node = args.node
+        # --quick is a smoke test: no time for steady states
+        self.warmup_ms = 0 if args.quick else args.warmup_ms
+        self.wasm_warmup_ms = 0 if args.quick else args.wasm_warmup_ms
         self.wasm_tf = not args.no_wasm_tf
         self.env = dict(os.environ)
         self.env.pop("TG_THREADS", None)
@@ -175,20 +179,21 @@ class Impls:
 
     def tg(self, w, n, threads):
         t = [] if threads is None else ["--threads", str(threads)]
-        return [self.native, "run"] + t + [w.name + ".tg", str(n)]
+        return [self.native, "run"] + t + [w.name + ".tg", str(n), str(self.warmup_ms)]
 
     def tg_wasm(self, w, n, node_flags=()):
         # --stack-size as the build's pre-js would set it (TG_NODE_STACK_KB, default
         # 4000): given here, the pre-js does not re-run node, saving a start-up per run
         kb = os.environ.get("TG_NODE_STACK_KB", "4000")
         stack = [f"--stack-size={kb}"] if kb not in ("", "0") else []
-        return [self.node, *stack, *node_flags, self.wasm, "run", w.name + ".tg", str(n)]
+        return [self.node, *stack, *node_flags, self.wasm, "run", w.name + ".tg", str(n),
+                str(self.wasm_warmup_ms)]
 
     def lua_cmd(self, w, n):
-        return [self.lua, w.name + ".lua", str(n)]
+        return [self.lua, w.name + ".lua", str(n), str(self.warmup_ms)]
 
     def py_cmd(self, w, n):
-        return [self.python, w.name + ".py", str(n)]
+        return [self.python, w.name + ".py", str(n), str(self.warmup_ms)]
 
 
 # ---------------------------------------------------------------- formatting
@@ -266,6 +271,11 @@ def git_rev():
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--reps", type=int, default=5, help="repetitions (default 5)")
+    ap.add_argument("--warmup-ms", type=int, default=250,
+                    help="untimed warm-up per program run, native tgVM, Lua and Python (default 250)")
+    ap.add_argument("--wasm-warmup-ms", type=int, default=1500,
+                    help="the same for the wasm runs: V8 needs about a second to finish optimising "
+                         "the interpreter loop (default 1500)")
     ap.add_argument("--quick", action="store_true", help="1 repetition, sizes / 10")
     ap.add_argument("--write", action="store_true", help="write bench/RESULTS.md")
     ap.add_argument("--no-wasm", action="store_true", help="skip the wasm build")
@@ -468,7 +478,8 @@ def write_results(table, notes, rows, info, reps, wasm_reps, args, elapsed):
 Written by `bench/run --write` (see [README.md](README.md) for what each workload
 does and how it is timed). Times are medians of {reps} run(s) ({wasm_reps} for each
 wasm column) of each program's own timed kernel, in milliseconds, after an untimed
-warm-up inside the program (the kernel repeated for 250 ms, at least once).
+warm-up inside the program (the kernel repeated for {args.warmup_ms} ms, {args.wasm_warmup_ms} ms for
+the wasm runs; at least once).
 "Python" is plain Python for scalar workloads and NumPy for array workloads; the
 target column compares tgVM with the issue's baseline for the workload (Lua 5.4 for
 scalar workloads, NumPy for array workloads).

@@ -14,11 +14,12 @@ def main():
     i = np.arange(n)
     a = (i % 7) * 0.5
     b = (i % 5) * 0.25
-    # warm-up (untimed): the kernel runs for at least 250 ms and at least once, so
-    # that tiered JITs reach their steady state first (as in the .tg and .lua)
+    # warm-up (untimed): the kernel runs for at least warm_ms (argument 2, default 250 ms) and
+    # at least once, so that tiered JITs reach their steady state first (as in the .tg and .lua)
+    warm_s = (float(sys.argv[2]) if len(sys.argv) > 2 else 250.0) / 1e3
     w0 = time.perf_counter()
     r = kernel(a, b)
-    while time.perf_counter() - w0 < 0.25:
+    while time.perf_counter() - w0 < warm_s:
         r = kernel(a, b)
     t0 = time.perf_counter()
     r = kernel(a, b)

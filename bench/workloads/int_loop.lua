@@ -17,11 +17,12 @@ end
 local n = math.tointeger(tonumber(arg[1] or "10000000"))
 local outer = 1000
 local inner = n // outer
--- warm-up (untimed): the kernel runs for at least 250 ms and at least once, so
--- that tiered JITs reach their steady state first (as in the .tg and .py)
+-- warm-up (untimed): the kernel runs for at least warm_ms (argument 2, default 250 ms) and
+-- at least once, so that tiered JITs reach their steady state first (as in the .tg and .py)
+local warm_ms = tonumber(arg[2] or "250")
 local w0 = now_ms()
 local r = kernel(outer, inner)
-while now_ms() - w0 < 250 do r = kernel(outer, inner) end
+while now_ms() - w0 < warm_ms do r = kernel(outer, inner) end
 local t0 = now_ms()
 r = kernel(outer, inner)
 local t1 = now_ms()

@@ -19,11 +19,12 @@ end
 
 local n = math.tointeger(tonumber(arg[1] or "1000000"))
 local p = P.new(3)
--- warm-up (untimed): the kernel runs for at least 250 ms and at least once, so
--- that tiered JITs reach their steady state first (as in the .tg and .py)
+-- warm-up (untimed): the kernel runs for at least warm_ms (argument 2, default 250 ms) and
+-- at least once, so that tiered JITs reach their steady state first (as in the .tg and .py)
+local warm_ms = tonumber(arg[2] or "250")
 local w0 = now_ms()
 local r = kernel(p, n)
-while now_ms() - w0 < 250 do r = kernel(p, n) end
+while now_ms() - w0 < warm_ms do r = kernel(p, n) end
 local t0 = now_ms()
 r = kernel(p, n)
 local t1 = now_ms()

@@ -21,11 +21,12 @@ def kernel(p, n):
 def main():
     n = int(sys.argv[1]) if len(sys.argv) > 1 else 1_000_000
     p = P(3)
-    # warm-up (untimed): the kernel runs for at least 250 ms and at least once, so
-    # that tiered JITs reach their steady state first (as in the .tg and .lua)
+    # warm-up (untimed): the kernel runs for at least warm_ms (argument 2, default 250 ms) and
+    # at least once, so that tiered JITs reach their steady state first (as in the .tg and .lua)
+    warm_s = (float(sys.argv[2]) if len(sys.argv) > 2 else 250.0) / 1e3
     w0 = time.perf_counter()
     r = kernel(p, n)
-    while time.perf_counter() - w0 < 0.25:
+    while time.perf_counter() - w0 < warm_s:
         r = kernel(p, n)
     t0 = time.perf_counter()
     r = kernel(p, n)

@@ -19,11 +19,12 @@ for i = 0, n - 1 do
   a[i + 1] = (i % 7) * 0.5
   b[i + 1] = (i % 5) * 0.25
 end
--- warm-up (untimed): the kernel runs for at least 250 ms and at least once, so
--- that tiered JITs reach their steady state first (as in the .tg and .py)
+-- warm-up (untimed): the kernel runs for at least warm_ms (argument 2, default 250 ms) and
+-- at least once, so that tiered JITs reach their steady state first (as in the .tg and .py)
+local warm_ms = tonumber(arg[2] or "250")
 local w0 = now_ms()
 local r = kernel(a, b, n)
-while now_ms() - w0 < 250 do r = kernel(a, b, n) end
+while now_ms() - w0 < warm_ms do r = kernel(a, b, n) end
 local t0 = now_ms()
 r = kernel(a, b, n)
 local t1 = now_ms()

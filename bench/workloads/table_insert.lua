@@ -13,11 +13,12 @@ local function kernel(n)
 end
 
 local n = math.tointeger(tonumber(arg[1] or "1000000"))
--- warm-up (untimed): the kernel runs for at least 250 ms and at least once, so
--- that tiered JITs reach their steady state first (as in the .tg and .py)
+-- warm-up (untimed): the kernel runs for at least warm_ms (argument 2, default 250 ms) and
+-- at least once, so that tiered JITs reach their steady state first (as in the .tg and .py)
+local warm_ms = tonumber(arg[2] or "250")
 local w0 = now_ms()
 local w = kernel(n)
-while now_ms() - w0 < 250 do w = kernel(n) end
+while now_ms() - w0 < warm_ms do w = kernel(n) end
 w = nil
 local t0 = now_ms()
 local t = kernel(n)

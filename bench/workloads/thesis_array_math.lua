@@ -23,11 +23,12 @@ local step = stop / (N - 1)
 local x = {}
 for i = 0, N - 1 do x[i + 1] = i * step end   -- linspace(0, stop, N)
 x[N] = stop
--- warm-up (untimed): the kernel runs for at least 250 ms and at least once, so
--- that tiered JITs reach their steady state first (as in the .tg and .py)
+-- warm-up (untimed): the kernel runs for at least warm_ms (argument 2, default 250 ms) and
+-- at least once, so that tiered JITs reach their steady state first (as in the .tg and .py)
+local warm_ms = tonumber(arg[2] or "250")
 local w0 = now_ms()
 local w = kernel(x, N)
-while now_ms() - w0 < 250 do w = kernel(x, N) end
+while now_ms() - w0 < warm_ms do w = kernel(x, N) end
 w = nil
 local t0 = now_ms()
 local y = kernel(x, N)

@@ -829,6 +829,12 @@ class Compiler {
   static bool intLocal(const Expr& e) {
     return e.kind == ExprKind::Name && e.res == Res::Local && e.type.is(TypeKind::Int) && e.conv == Conv::None;
   }
+  // A literal whose value as a double operand is exactly `v`.
+  static bool doubleConstant(const Expr& e, double& v) {
+    if (e.kind == ExprKind::DoubleLit && e.conv == Conv::None) { v = e.dval; return true; }
+    if (e.kind == ExprKind::IntLit && e.conv == Conv::IntToDouble) { v = static_cast<double>(e.ival); return true; }
+    return false;
+  }
   static bool smallIntLit(const Expr& e) {
     return e.kind == ExprKind::IntLit && e.conv == Conv::None && fitsImm(e.ival);
   }
@@ -1005,10 +1011,24 @@ class Compiler {
         em.emit(op, {l.slot, r.slot}, 1);
         return;
       }
-      if (smallIntLit(r) && (e.op == Tok::Plus || e.op == Tok::Minus)) {
-        em.emit(e.op == Tok::Plus ? Op::ADD_LK_I : Op::SUB_LK_I, {l.slot, static_cast<int32_t>(r.ival)}, 1);
+      if (smallIntLit(r) && (e.op == Tok::Plus || e.op == Tok::Minus || e.op == Tok::Star)) {
+        Op op = e.op == Tok::Plus ? Op::ADD_LK_I : e.op == Tok::Minus ? Op::SUB_LK_I : Op::MUL_LK_I;
+        em.emit(op, {l.slot, static_cast<int32_t>(r.ival)}, 1);
         return;
       }
+      if (smallIntLit(r) && e.op == Tok::Percent && r.ival != 0) {
+        em.emit(Op::MOD_LK_I, {l.slot, static_cast<int32_t>(r.ival)}, 1);
+        return;
+      }
+    }
+    double k = 0;
+    if (dbls && e.type.is(TypeKind::Double) && doubleConstant(r, k) &&
+        (e.op == Tok::Plus || e.op == Tok::Minus || e.op == Tok::Star || e.op == Tok::Slash)) {
+      // x op constant: the constant is an operand, not a push
+      expr(l);
+      Op op = e.op == Tok::Plus ? Op::ADD_K_D : e.op == Tok::Minus ? Op::SUB_K_D : e.op == Tok::Star ? Op::MUL_K_D : Op::DIV_K_D;
+      em.emit(op, {constDouble(k)}, 0);
+      return;
     }
     if (dbls && e.type.is(TypeKind::Double) && l.kind == ExprKind::Name && r.kind == ExprKind::Name &&
         l.res == Res::Local && r.res == Res::Local && l.conv == Conv::None && r.conv == Conv::None &&

@@ -7,35 +7,15 @@
 #include <string_view>
 #include <vector>
 
+#include "util/string_escape.h"
+
 namespace tg {
 
 namespace {
 
 std::string quote(std::string_view s, size_t maxLen = std::string::npos) {
-  std::string out = "\"";
-  size_t n = 0;
-  for (unsigned char c : s) {
-    if (n++ == maxLen) {
-      out += "...";
-      break;
-    }
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
-      default:
-        if (c < 0x20 || c == 0x7f) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\x%02x", c);
-          out += buf;
-        } else {
-          out += static_cast<char>(c);
-        }
-    }
-  }
-  out += '"';
+  std::string out;
+  appendQuoted(out, s, maxLen);
   return out;
 }
 

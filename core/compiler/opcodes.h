@@ -146,7 +146,13 @@ namespace tg {
   X(PRINT, "C", "print C values separated by spaces, then a newline")                        \
   /* appended, so that opcode numbers of older .tgb files stay valid */                         \
   X(INDEX_GET_L, "L", "stack: key; push local container [key] (one index)")                  \
-  X(INDEX_SET_L, "L", "stack: key, value; local container [key] = value (one index)")
+  X(INDEX_SET_L, "L", "stack: key, value; local container [key] = value (one index)")     \
+  X(MUL_LK_I, "LI", "push local * immediate (int)")                                        \
+  X(MOD_LK_I, "LI", "push local % immediate (int, immediate not 0)")                       \
+  X(ADD_K_D, "K", "top + constant (double)")                                               \
+  X(SUB_K_D, "K", "top - constant (double)")                                               \
+  X(MUL_K_D, "K", "top * constant (double)")                                               \
+  X(DIV_K_D, "K", "top / constant (double)")
 
 enum class Op : int32_t {
 #define TG_OP_ENUM(name, operands, doc) name,

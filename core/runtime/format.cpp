@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "util/string_escape.h"
 #include "vm/objects.h"
 
 namespace tg {
@@ -53,29 +54,6 @@ std::string formatDouble(double d) {
 }
 
 namespace {
-
-void appendQuoted(std::string& out, const std::string& s) {
-  out += '"';
-  for (unsigned char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
-      case '\0': out += "\\0"; break;
-      default:
-        if (c < 0x20 || c == 0x7f) {
-          char hex[8];
-          std::snprintf(hex, sizeof hex, "\\x%02x", c);
-          out += hex;
-        } else {
-          out += static_cast<char>(c);
-        }
-    }
-  }
-  out += '"';
-}
 
 // Containers currently being printed on this thread (cycle guard).
 thread_local std::vector<const Object*> tActive;

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "runtime/format.h"
+#include "runtime/trig.h"
 #include "stdlib/array_internal.h"
 #include "stdlib/native_util.h"
 #include "stdlib/stdlib.h"
@@ -979,12 +980,44 @@ Value mapToDouble(NativeContext& ctx, Value* a, int n, const char* what, F f) {
   return generateArray<double>(DType::Double, x.shape, [p, f](int64_t k) { return f(static_cast<double>(p[k])); }).value();
 }
 
+// The same for a function that maps whole blocks, out[0..m) = f(x[0..m)) (the vectorised
+// kernels of runtime/trig.h); int arrays are converted into the result first.
+Value mapToDoubleBlocks(NativeContext& ctx, Value* a, int n, const char* what,
+                        void (*block)(const double*, double*, size_t)) {
+  Args g(a, n, what);
+  const ArrayObject& x = *g.array(0);
+  requireNumeric(x, what);
+  const int64_t len = x.size();
+  auto out = newArray(DType::Double, x.shape);
+  double* o = out->d.data();
+  const double* src = x.d.data();
+  if (x.dtype != DType::Double) {
+    for (int64_t k = 0; k < len; ++k) o[k] = static_cast<double>(x.i[k]);
+    src = o;  // the block functions allow out == x
+  }
+  constexpr int64_t kBlock = 1 << 15;
+  if (len >= 4 * kBlock && ctx.threadCount() > 1) {
+    ctx.parallelFor((len + kBlock - 1) / kBlock, [&](NativeContext&, int64_t b, int64_t e) {
+      const int64_t lo = b * kBlock, hi = std::min(len, e * kBlock);
+      block(src + lo, o + lo, static_cast<size_t>(hi - lo));
+    });
+  } else {
+    block(src, o, static_cast<size_t>(len));
+  }
+  return out.value();
+}
+
+Value am_sin(NativeContext& ctx, Value* a, int n) {
+  return mapToDoubleBlocks(ctx, a, n, "math::sin", [](const double* x, double* o, size_t m) { trig::sin(x, o, m); });
+}
+Value am_cos(NativeContext& ctx, Value* a, int n) {
+  return mapToDoubleBlocks(ctx, a, n, "math::cos", [](const double* x, double* o, size_t m) { trig::cos(x, o, m); });
+}
+
 #define TG_AMATH1(NAME, EXPR)                                                            \
   Value am_##NAME(NativeContext& ctx, Value* a, int n) {                                 \
     return mapToDouble(ctx, a, n, "math::" #NAME, [](double x) { return EXPR; });        \
   }
-TG_AMATH1(sin, std::sin(x))
-TG_AMATH1(cos, std::cos(x))
 TG_AMATH1(tan, std::tan(x))
 TG_AMATH1(asin, std::asin(x))
 TG_AMATH1(acos, std::acos(x))

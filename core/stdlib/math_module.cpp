@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "runtime/format.h"
+#include "runtime/trig.h"
 #include "stdlib/native_util.h"
 #include "stdlib/stdlib.h"
 
@@ -59,8 +60,8 @@ Value mClampD(NativeContext&, Value* a, int n) {
   }
 TG_MATH1(sqrt, std::sqrt(x))
 TG_MATH1(cbrt, std::cbrt(x))
-TG_MATH1(sin, std::sin(x))
-TG_MATH1(cos, std::cos(x))
+TG_MATH1(sin, trig::sin(x))  // tgLang's own sin/cos: the same bits on every target
+TG_MATH1(cos, trig::cos(x))
 TG_MATH1(tan, std::tan(x))
 TG_MATH1(asin, std::asin(x))
 TG_MATH1(acos, std::acos(x))

@@ -462,6 +462,12 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
       CASE(SUB_LL_I) { sp->setIntRaw(wrapSub(base[ip[0]].asInt(), base[ip[1]].asInt())); ++sp; ip += 2; NEXT; }
       CASE(MUL_LL_I) { sp->setIntRaw(wrapMul(base[ip[0]].asInt(), base[ip[1]].asInt())); ++sp; ip += 2; NEXT; }
       CASE(ADD_LK_I) { sp->setIntRaw(wrapAdd(base[ip[0]].asInt(), ip[1])); ++sp; ip += 2; NEXT; }
+      CASE(MUL_LK_I) { sp->setIntRaw(wrapMul(base[ip[0]].asInt(), ip[1])); ++sp; ip += 2; NEXT; }
+      CASE(MOD_LK_I) { sp->setIntRaw(intMod(base[ip[0]].asInt(), ip[1])); ++sp; ip += 2; NEXT; }
+      CASE(ADD_K_D) { sp[-1].doubleRef() = sp[-1].asDouble() + prog_->constValues[*ip++].asDouble(); NEXT; }
+      CASE(SUB_K_D) { sp[-1].doubleRef() = sp[-1].asDouble() - prog_->constValues[*ip++].asDouble(); NEXT; }
+      CASE(MUL_K_D) { sp[-1].doubleRef() = sp[-1].asDouble() * prog_->constValues[*ip++].asDouble(); NEXT; }
+      CASE(DIV_K_D) { sp[-1].doubleRef() = sp[-1].asDouble() / prog_->constValues[*ip++].asDouble(); NEXT; }
       CASE(SUB_LK_I) { sp->setIntRaw(wrapSub(base[ip[0]].asInt(), ip[1])); ++sp; ip += 2; NEXT; }
       CASE(ADD_LL_D) { sp->setDoubleRaw(base[ip[0]].asDouble() + base[ip[1]].asDouble()); ++sp; ip += 2; NEXT; }
       CASE(SUB_LL_D) { sp->setDoubleRaw(base[ip[0]].asDouble() - base[ip[1]].asDouble()); ++sp; ip += 2; NEXT; }

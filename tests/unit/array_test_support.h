@@ -1,5 +1,5 @@
 // Shared helpers of the array-library unit tests (test_array_ops.cpp, test_array_module.cpp):
-// a VM-less NativeContext and direct calls of registry natives by key prefix.
+// the VM-less TestContext and direct calls of registry natives by key prefix.
 #pragma once
 #include <gtest/gtest.h>
 
@@ -13,36 +13,12 @@
 #include "runtime/errors.h"
 #include "runtime/registry.h"
 #include "stdlib/stdlib.h"
+#include "test_context.h"
 #include "vm/objects.h"
 
 namespace tg::arraytest {
 
-// parallelFor runs serially, but split into `chunks` fixed chunks exactly as the VM does
-// (chunk k = [k*n/T, (k+1)*n/T)), so chunking bugs show up without threads.
-class ChunkedContext : public NativeContext {
- public:
-  explicit ChunkedContext(int chunks = 1) : chunks_(chunks) {}
-  std::map<std::string, std::function<Value(const Value*, int)>> functions;
-  std::string out;
-  int calls = 0;
-
-  Value callByName(std::string_view name, const Value* args, int nargs) override {
-    auto it = functions.find(std::string(name));
-    if (it == functions.end()) throwError(errc::Runtime, "no function named " + std::string(name));
-    ++calls;
-    return it->second(args, nargs);
-  }
-  void write(std::string_view text) override { out += text; }
-  std::string scriptPath() const override { return ""; }
-  int threadCount() const override { return chunks_; }
-  void parallelFor(int64_t n, const std::function<void(NativeContext&, int64_t, int64_t)>& body) override {
-    const int T = n < chunks_ ? static_cast<int>(n < 1 ? 1 : n) : chunks_;
-    for (int k = 0; k < T; ++k) body(*this, n * k / T, n * (k + 1) / T);
-  }
-
- private:
-  int chunks_;
-};
+using testsupport::TestContext;
 
 inline const Registry& arrayRegistry() {
   static const Registry r = [] {
@@ -77,7 +53,7 @@ inline Value call(NativeContext& ctx, const std::string& prefix, std::vector<Val
   return lookup(prefix)(ctx, args.data(), static_cast<int>(args.size()));
 }
 inline Value call(const std::string& prefix, std::vector<Value> args) {
-  ChunkedContext ctx;
+  TestContext ctx;
   return call(ctx, prefix, std::move(args));
 }
 

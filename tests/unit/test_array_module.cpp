@@ -451,7 +451,7 @@ TEST(ArrayMath, ElementwiseFunctions) {
 
 TEST(ArrayMath, LargeArraysSplitOverWorkersGiveIdenticalResults) {
   Value x = call("data/array::random", {dims({300001}), I(11)});
-  ChunkedContext serial(1), split(3);
+  TestContext serial(1), split(3);
   Value a = call(serial, "math::sin(array)", {x});
   Value b = call(split, "math::sin(array)", {x});
   EXPECT_EQ(A(a).d, A(b).d);
@@ -599,7 +599,7 @@ TEST(Linalg, SparseLaplacianCgAndCholesky) {
 
 // ============================================================================ parallel
 
-void addUserFunctions(ChunkedContext& ctx) {
+void addUserFunctions(TestContext& ctx) {
   ctx.functions["sq"] = [](const Value* a, int) { return Value::number(a[0].toDouble() * a[0].toDouble()); };
   ctx.functions["stats"] = [](const Value* a, int) {
     const double t = a[0].toDouble();
@@ -625,7 +625,7 @@ void addUserFunctions(ChunkedContext& ctx) {
 
 TEST(Parallel, MapArrayMatchesListing) {
   for (int chunks : {1, 3}) {
-    ChunkedContext ctx(chunks);
+    TestContext ctx(chunks);
     addUserFunctions(ctx);
     Value x = call("data/array::arange(double, double, double)", {D(0), D(8), D(1)});
     Value y = call(ctx, "parallel::mapArray", {S("sq"), x});
@@ -652,7 +652,7 @@ TEST(Parallel, MapDeterministicAcrossChunkCounts) {
   Value data = darr({101}, v);
   std::vector<double> ref;
   for (int chunks : {1, 3, 7}) {
-    ChunkedContext ctx(chunks);
+    TestContext ctx(chunks);
     addUserFunctions(ctx);
     Value r = call(ctx, "parallel::map", {S("scaleBy"), coll({data, D(3.0)})});
     auto& items = r.as<CollectionObject>()->items;
@@ -664,7 +664,7 @@ TEST(Parallel, MapDeterministicAcrossChunkCounts) {
     EXPECT_EQ(got[100], 150.0);
   }
   // rows of a matrix, table entries
-  ChunkedContext ctx(3);
+  TestContext ctx(3);
   addUserFunctions(ctx);
   Value rows = call(ctx, "parallel::map", {S("rowSum"), coll({darr({3, 2}, {1, 2, 3, 4, 5, 6})})});
   auto& ri = rows.as<CollectionObject>()->items;
@@ -682,7 +682,7 @@ TEST(Parallel, MapDeterministicAcrossChunkCounts) {
 TEST(Parallel, LowestIndexErrorWins) {
   Value x = call("data/array::arange(double, double, double)", {D(0), D(10), D(1)});
   for (int chunks : {1, 3, 10}) {
-    ChunkedContext ctx(chunks);
+    TestContext ctx(chunks);
     addUserFunctions(ctx);
     EXPECT_EQ(errorOf([&] { call(ctx, "parallel::mapArray", {S("failAbove"), x}); }, errc::Value), "too big: 5");
   }
@@ -730,7 +730,7 @@ TEST(Parallel, ReduceByKeyAndReduceSum) {
   Value r = call("data/array::random", {dims({200001}), I(5)});
   double ref = 0;
   for (int chunks : {1, 2, 3, 8}) {
-    ChunkedContext ctx(chunks);
+    TestContext ctx(chunks);
     const double s = call(ctx, "parallel::reduceSum", {r}).asDouble();
     if (chunks == 1) ref = s;
     EXPECT_EQ(s, ref);

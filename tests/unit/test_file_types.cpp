@@ -13,6 +13,7 @@
 #include "runtime/errors.h"
 #include "runtime/format.h"
 #include "runtime/registry.h"
+#include "test_context.h"
 #include "vm/objects.h"
 
 using namespace tg;
@@ -21,20 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class TestContext : public NativeContext {
- public:
-  std::string out;
-  Value callByName(std::string_view name, const Value*, int) override {
-    throwError(errc::Runtime, "no function named " + std::string(name));
-  }
-  void write(std::string_view text) override { out += text; }
-  std::string scriptPath() const override { return ""; }
-  int threadCount() const override { return 1; }
-  void parallelFor(int64_t n,
-                   const std::function<void(NativeContext&, int64_t, int64_t)>& body) override {
-    body(*this, 0, n);
-  }
-};
+using testsupport::TestContext;
 
 Value S(const std::string& s) { return makeString(s); }
 Value I(int64_t i) { return Value::integer(i); }
@@ -63,21 +51,10 @@ class FileTypes : public ::testing::Test {
   std::string path(const char* name) const { return (dir / name).string(); }
 
   Value call(const std::string& key, std::vector<Value> args) {
-    const Registry& r = Registry::standard();
-    const int k = r.indexOfKey(key);
-    if (k < 0) {
-      ADD_FAILURE() << "no native " << key;
-      return Value();
-    }
-    return r.functions()[static_cast<size_t>(k)].fn(ctx, args.data(), static_cast<int>(args.size()));
+    return testsupport::callKey(Registry::standard(), ctx, key, std::move(args));
   }
   std::string errorOf(const std::string& key, std::vector<Value> args) {
-    try {
-      call(key, std::move(args));
-    } catch (const ThrownError& e) {
-      return e.error->category + ": " + e.error->message;
-    }
-    return "no error";
+    return testsupport::errorOfKey(Registry::standard(), ctx, key, std::move(args));
   }
 
   Value openIn(const std::string& p) { return call("ifile.init(string) -> ifile", {S(p)}); }

@@ -14,32 +14,14 @@
 #include "runtime/format.h"
 #include "runtime/registry.h"
 #include "stdlib/stdlib.h"
+#include "test_context.h"
 #include "vm/objects.h"
 
 using namespace tg;
 
 namespace {
 
-// A NativeContext without a VM: user functions are C++ lambdas, output is captured.
-class TestContext : public NativeContext {
- public:
-  std::map<std::string, std::function<Value(const Value*, int)>> functions;
-  std::string out;
-  std::string script;
-
-  Value callByName(std::string_view name, const Value* args, int nargs) override {
-    auto it = functions.find(std::string(name));
-    if (it == functions.end()) throwError(errc::Runtime, "no function named " + std::string(name));
-    return it->second(args, nargs);
-  }
-  void write(std::string_view text) override { out += text; }
-  std::string scriptPath() const override { return script; }
-  int threadCount() const override { return 1; }
-  void parallelFor(int64_t n,
-                   const std::function<void(NativeContext&, int64_t, int64_t)>& body) override {
-    body(*this, 0, n);
-  }
-};
+using testsupport::TestContext;
 
 const Registry& coreRegistry() {
   static const Registry r = [] {
@@ -65,21 +47,10 @@ class StdlibCore : public ::testing::Test {
   TestContext ctx;
 
   Value call(const std::string& key, std::vector<Value> args) {
-    const Registry& r = coreRegistry();
-    const int k = r.indexOfKey(key);
-    if (k < 0) {
-      ADD_FAILURE() << "no native " << key;
-      return Value();
-    }
-    return r.functions()[static_cast<size_t>(k)].fn(ctx, args.data(), static_cast<int>(args.size()));
+    return testsupport::callKey(coreRegistry(), ctx, key, std::move(args));
   }
   std::string errorOf(const std::string& key, std::vector<Value> args) {
-    try {
-      call(key, std::move(args));
-    } catch (const ThrownError& e) {
-      return e.error->category + ": " + e.error->message;
-    }
-    return "no error";
+    return testsupport::errorOfKey(coreRegistry(), ctx, key, std::move(args));
   }
 };
 

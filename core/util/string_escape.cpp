@@ -1,0 +1,35 @@
+#include "util/string_escape.h"
+
+#include <cstdio>
+
+namespace tg {
+
+void appendQuoted(std::string& out, std::string_view s, size_t maxChars) {
+  out += '"';
+  size_t n = 0;
+  for (unsigned char c : s) {
+    if (n++ == maxChars) {
+      out += "...";
+      break;
+    }
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      case '\r': out += "\\r"; break;
+      case '\0': out += "\\0"; break;
+      default:
+        if (c < 0x20 || c == 0x7f) {
+          char hex[8];
+          std::snprintf(hex, sizeof hex, "\\x%02x", c);
+          out += hex;
+        } else {
+          out += static_cast<char>(c);
+        }
+    }
+  }
+  out += '"';
+}
+
+}  // namespace tg
