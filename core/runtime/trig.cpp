@@ -54,6 +54,12 @@ inline double kernelCos(double x, double y) {
   return one + (((1.0 - one) - hz) + (z * r - x * y));
 }
 
+#ifdef __EMSCRIPTEN__
+constexpr bool kSelectByMask = false;
+#else
+constexpr bool kSelectByMask = true;
+#endif
+
 // s + e == a + b exactly (Knuth's TwoSum: no precondition on the magnitudes).
 inline void twoSum(double a, double b, double& s, double& e) {
   s = a + b;
@@ -80,9 +86,15 @@ inline double medium(double signedX, uint64_t shift) {
   const double tail = (e1 + e2) - fn * kPio2_3t;
   const double y0 = h2 + tail;
   const double y1 = (h2 - y0) + tail;
-  // quadrant n mod 4: sin, cos, -sin, -cos
-  const uint64_t odd = uint64_t{0} - (q & 1);
-  const uint64_t bits = (bitsOf(kernelSin(y0, y1)) & ~odd) | (bitsOf(kernelCos(y0, y1)) & odd);
+  // quadrant n mod 4: sin, cos, -sin, -cos. Vector code computes both kernels and
+  // selects by mask; scalar code (the wasm build has no vector path) branches to one.
+  uint64_t bits;
+  if constexpr (kSelectByMask) {
+    const uint64_t odd = uint64_t{0} - (q & 1);
+    bits = (bitsOf(kernelSin(y0, y1)) & ~odd) | (bitsOf(kernelCos(y0, y1)) & odd);
+  } else {
+    bits = bitsOf((q & 1) ? kernelCos(y0, y1) : kernelSin(y0, y1));
+  }
   return fromBits(bits ^ ((q & 2) << 62) ^ flip);
 }
 
@@ -95,11 +107,12 @@ __attribute__((target_clones("avx2", "default")))
 #endif
 void map(const double* x, double* out, size_t n, uint64_t shift, double (*libm)(double)) {
   constexpr size_t kBlock = 256;
-  double in[kBlock];  // a copy, so that out may be x
+  double copy[kBlock];  // when out is x, the inputs of a block are copied first
   for (size_t b = 0; b < n; b += kBlock) {
     const size_t m = std::min(kBlock, n - b);
-    std::memcpy(in, x + b, m * sizeof(double));
-    for (size_t k = 0; k < m; ++k) out[b + k] = medium(in[k], shift);  // vectorised
+    const double* in = x + b;
+    if (x == out) in = static_cast<const double*>(std::memcpy(copy, x + b, m * sizeof(double)));
+    for (size_t k = 0; k < m; ++k) out[b + k] = medium(in[k], shift);  // vectorised natively
     for (size_t k = 0; k < m; ++k)
       if (!isMedium(in[k])) out[b + k] = libm(in[k]);
   }

@@ -1,6 +1,8 @@
 // Methods on collections (heterogeneous, growable lists of values).
 #include <algorithm>
+#include <cstring>
 #include <string>
+#include <vector>
 
 #include "runtime/compare.h"
 #include "runtime/format.h"
@@ -110,16 +112,33 @@ Value cJoin(NativeContext&, Value* a, int n) {
   Args g(a, n, "collection.join", true);
   const CollectionObject* c = g.collection(0);
   const std::string& sep = g.str(1);
-  size_t bytes = sep.size() * c->items.size();
-  for (const Value& v : c->items)
-    if (v.isKind(ObjKind::String)) bytes += stringOf(v).size();
-  std::string out;
-  out.reserve(bytes);
+  // One pass for the length, one copy pass. Items are typically short: copying them byte
+  // by byte beats a std::string append (a libc++ call, slow under wasm) per item.
+  std::vector<std::string> printed;  // the printed form of each item that is not a string
+  size_t bytes = c->items.empty() ? 0 : sep.size() * (c->items.size() - 1);
+  for (const Value& v : c->items) {
+    if (v.isKind(ObjKind::String)) {
+      bytes += stringOf(v).size();
+    } else {
+      printed.push_back(formatValue(v));
+      bytes += printed.back().size();
+    }
+  }
+  std::string out(bytes, '\0');
+  char* dst = out.data();
+  auto put = [&dst](const std::string& s) {
+    if (s.size() <= 16) {
+      for (char ch : s) *dst++ = ch;
+    } else {
+      std::memcpy(dst, s.data(), s.size());
+      dst += s.size();
+    }
+  };
+  size_t nextPrinted = 0;
   for (size_t k = 0; k < c->items.size(); ++k) {
-    if (k) out += sep;
+    if (k) put(sep);
     const Value& v = c->items[k];
-    if (v.isKind(ObjKind::String)) out += stringOf(v);
-    else out += formatValue(v);
+    put(v.isKind(ObjKind::String) ? stringOf(v) : printed[nextPrinted++]);
   }
   return makeString(std::move(out));
 }
