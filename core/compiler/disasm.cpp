@@ -15,7 +15,7 @@ namespace {
 
 std::string quote(std::string_view s, size_t maxLen = std::string::npos) {
   std::string out;
-  appendQuoted(out, s, maxLen);
+  appendQuoted(out, s, QuoteStyle::TgLang, maxLen);
   return out;
 }
 

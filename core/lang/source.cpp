@@ -1,6 +1,6 @@
 #include "lang/source.h"
 
-#include <cstdio>
+#include "util/string_escape.h"
 
 namespace tg {
 
@@ -36,27 +36,7 @@ std::string formatDiagnostic(const Diagnostic& d, const SourceText* src, bool wi
   return out;
 }
 
-static void jsonString(std::string& out, std::string_view s) {
-  out += '"';
-  for (unsigned char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
-      default:
-        if (c < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          out += buf;
-        } else {
-          out += static_cast<char>(c);
-        }
-    }
-  }
-  out += '"';
-}
+static void jsonString(std::string& out, std::string_view s) { appendQuoted(out, s, QuoteStyle::Json); }
 
 std::string diagnosticsToJson(const std::vector<Diagnostic>& ds) {
   std::string out = "[";

@@ -4,7 +4,8 @@
 
 namespace tg {
 
-void appendQuoted(std::string& out, std::string_view s, size_t maxChars) {
+void appendQuoted(std::string& out, std::string_view s, QuoteStyle style, size_t maxChars) {
+  const bool json = style == QuoteStyle::Json;
   out += '"';
   size_t n = 0;
   for (unsigned char c : s) {
@@ -18,11 +19,12 @@ void appendQuoted(std::string& out, std::string_view s, size_t maxChars) {
       case '\n': out += "\\n"; break;
       case '\t': out += "\\t"; break;
       case '\r': out += "\\r"; break;
-      case '\0': out += "\\0"; break;
       default:
-        if (c < 0x20 || c == 0x7f) {
+        if (c < 0x20 || (c == 0x7f && !json)) {
           char hex[8];
-          std::snprintf(hex, sizeof hex, "\\x%02x", c);
+          if (json) std::snprintf(hex, sizeof hex, "\\u%04x", c);
+          else if (c == 0) std::snprintf(hex, sizeof hex, "\\0");
+          else std::snprintf(hex, sizeof hex, "\\x%02x", c);
           out += hex;
         } else {
           out += static_cast<char>(c);

@@ -1,5 +1,6 @@
-// The quoted, escaped form of a string as tgLang shows it (strings inside printed
-// containers, the disassembler's constants): "a\"b\n" with \xNN for other control bytes.
+// Quoted, escaped forms of a string: as tgLang shows it (strings inside printed
+// containers, the disassembler's constants: "a\"b\n", \xNN for other control bytes) and as
+// a JSON string (\u00NN), the two sharing the common escapes.
 #pragma once
 #include <cstddef>
 #include <string>
@@ -7,7 +8,10 @@
 
 namespace tg {
 
+enum class QuoteStyle { TgLang, Json };
+
 // Appends s in double quotes; after maxChars characters, "..." stands for the rest.
-void appendQuoted(std::string& out, std::string_view s, size_t maxChars = std::string::npos);
+void appendQuoted(std::string& out, std::string_view s, QuoteStyle style = QuoteStyle::TgLang,
+                  size_t maxChars = std::string::npos);
 
 }  // namespace tg
