@@ -70,7 +70,11 @@ if(EMSCRIPTEN)
   endif()
   target_include_directories(tgcore SYSTEM PUBLIC "${TG_SYSDEPS}")
   target_compile_definitions(tgcore PUBLIC TG_WASM=1 TG_HAVE_THREADS=0)
-  target_compile_options(tgcore PUBLIC -fwasm-exceptions)
+  # -mbulk-memory: memset/memcpy as single memory.fill/memory.copy instructions (every
+  # current engine has them); without it the VM stack's 16 MiB calloc runs as a byte loop
+  # in baseline-compiled code, about 0.2 s of every start-up.
+  target_compile_options(tgcore PUBLIC -fwasm-exceptions -mbulk-memory)
+  target_link_options(tgcore PUBLIC -mbulk-memory)
 else()
   find_package(Eigen3 3.3 NO_MODULE QUIET)
   if(TARGET Eigen3::Eigen)

@@ -77,10 +77,11 @@ class Args {
     return a_[k].as<T>();
   }
   void need(int k) const {
-    if (k >= n_) {
-      throwError(errc::Runtime, std::string(what_) + ": expected at least " + std::to_string(k + 1) +
-                                    " argument(s), got " + std::to_string(n_));
-    }
+    if (k >= n_) tooFew(k);
+  }
+  [[noreturn]] void tooFew(int k) const {
+    throwError(errc::Runtime, std::string(what_) + ": expected at least " + std::to_string(k + 1) +
+                                  " argument(s), got " + std::to_string(n_));
   }
   [[noreturn]] void wrong(int k, const char* type) const {
     const std::string which =

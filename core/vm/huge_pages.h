@@ -46,15 +46,15 @@ void reserveHuge(std::vector<T>& v, size_t n) {
 
 // v.push_back(x), doubling the capacity through reserveHuge when it is full.
 // (x may alias an element of v: it is moved out before the buffer is reallocated.)
+template <class T>
+[[gnu::noinline]] void growAndPushBack(std::vector<T>& v, T item) {
+  reserveHuge(v, v.empty() ? 8 : v.size() * 2);
+  v.push_back(std::move(item));
+}
 template <class T, class U>
-void pushBackHuge(std::vector<T>& v, U&& x) {
-  if (v.size() == v.capacity()) {
-    T item(std::forward<U>(x));
-    reserveHuge(v, v.empty() ? 8 : v.size() * 2);
-    v.push_back(std::move(item));
-  } else {
-    v.push_back(std::forward<U>(x));
-  }
+inline void pushBackHuge(std::vector<T>& v, U&& x) {
+  if (v.size() < v.capacity()) v.push_back(std::forward<U>(x));
+  else growAndPushBack(v, T(std::forward<U>(x)));
 }
 
 }  // namespace tg
