@@ -217,6 +217,18 @@ void indexSet(const Value& obj, const Value* idx, int n, Value&& v) {
   throwError(errc::Type, "cannot assign into an element of " + runtimeTypeName(obj));
 }
 
+// The end of an opcode that consumed the operands [from, sp): clears them (slots above
+// sp never hold objects) and returns the new sp; popAndPush leaves its result in `from`.
+inline Value* popTo(Value* from, Value* sp) {
+  for (Value* p = from; p < sp; ++p) *p = Value();
+  return from;
+}
+inline Value* popAndPush(Value* from, Value* sp, Value&& result) {
+  popTo(from, sp);
+  *from = std::move(result);
+  return from + 1;
+}
+
 ArrayObject* typedArray(const Value& v, DType dt) {
   if (TG_LIKELY(v.isKind(ObjKind::Array))) {
     ArrayObject* a = v.as<ArrayObject>();
@@ -660,8 +672,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
         int64_t hi = args[1].asInt(), step = args[2].asInt();
         if (inclusive) hi += step > 0 ? 1 : -1;  // `through`: the bound itself runs too
         runParfor(fn, args[0].asInt(), hi, step, args + 3, ncap);
-        for (Value* p = args; p < sp; ++p) *p = Value();
-        sp = args;
+        sp = popTo(args, sp);
         NEXT;
       }
 
@@ -678,9 +689,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
             auto& cache = caches_[fn];
             auto hit = cache.find(key);
             if (hit != cache.end()) {
-              for (Value* p = nb; p < sp; ++p) *p = Value();
-              sp = nb;
-              *sp++ = hit->second;
+              sp = popAndPush(nb, sp, Value(hit->second));
               hitCache = true;
             } else {
               SYNC();
@@ -713,9 +722,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
           Value* args = sp - n;
           SYNC();
           Value r = prog_->natives[k](*this, args, n);
-          for (Value* p = args; p < sp; ++p) *p = Value();
-          sp = args;
-          *sp++ = std::move(r);
+          sp = popAndPush(args, sp, std::move(r));
         }
         NEXT;
       }
@@ -726,9 +733,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
           Value* args = sp - n - 1;
           SYNC();
           Value r = callMethodDynamic(P.strings[name], args, n + 1);
-          for (Value* p = args; p < sp; ++p) *p = Value();
-          sp = args;
-          *sp++ = std::move(r);
+          sp = popAndPush(args, sp, std::move(r));
         }
         NEXT;
       }
@@ -739,9 +744,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
           Value* args = sp - n;
           SYNC();
           Value r = callByName(P.strings[name], args, n);
-          for (Value* p = args; p < sp; ++p) *p = Value();
-          sp = args;
-          *sp++ = std::move(r);
+          sp = popAndPush(args, sp, std::move(r));
         }
         NEXT;
       }
@@ -821,9 +824,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
           SYNC();
           auto a = makeArray(dt, {n});
           for (int i = 0; i < n; ++i) a->set(i, items[i]);
-          for (Value* p = items; p < sp; ++p) *p = Value();
-          sp = items;
-          *sp++ = a.value();
+          sp = popAndPush(items, sp, a.value());
         }
         NEXT;
       }
@@ -833,9 +834,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
           Value* items = sp - n;
           SYNC();
           Value a = buildArrayDyn(items, n);
-          for (Value* p = items; p < sp; ++p) *p = Value();
-          sp = items;
-          *sp++ = std::move(a);
+          sp = popAndPush(items, sp, std::move(a));
         }
         NEXT;
       }
@@ -858,9 +857,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
           SYNC();
           auto t = makeTable();
           for (int i = 0; i < n; ++i) t->put(items[2 * i], std::move(items[2 * i + 1]));
-          for (Value* p = items; p < sp; ++p) *p = Value();
-          sp = items;
-          *sp++ = t.value();
+          sp = popAndPush(items, sp, t.value());
         }
         NEXT;
       }
@@ -890,9 +887,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
           Value* rows = sp - n;
           SYNC();
           Value m = stackRows(rows, n);
-          for (Value* p = rows; p < sp; ++p) *p = Value();
-          sp = rows;
-          *sp++ = std::move(m);
+          sp = popAndPush(rows, sp, std::move(m));
         }
         NEXT;
       }
@@ -902,9 +897,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
           Value* obj = sp - n - 1;
           SYNC();
           Value r = indexGet(*obj, obj + 1, n);
-          for (Value* p = obj; p < sp; ++p) *p = Value();
-          sp = obj;
-          *sp++ = std::move(r);
+          sp = popAndPush(obj, sp, std::move(r));
         }
         NEXT;
       }
@@ -914,8 +907,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
           Value* obj = sp - n - 2;
           SYNC();
           indexSet(*obj, obj + 1, n, std::move(sp[-1]));
-          for (Value* p = obj; p < sp; ++p) *p = Value();
-          sp = obj;
+          sp = popTo(obj, sp);
         }
         NEXT;
       }
@@ -964,9 +956,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
     SYNC();                                                                              \
     {                                                                                    \
       Value r = indexGet(*obj, obj + 1, n);                                              \
-      for (Value* p = obj; p < sp; ++p) *p = Value();                                    \
-      sp = obj;                                                                          \
-      *sp++ = std::move(r);                                                              \
+      sp = popAndPush(obj, sp, std::move(r));                                                              \
     }                                                                                    \
     NEXT;                                                                                \
   }
@@ -996,8 +986,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
     }                                                                                    \
     SYNC();                                                                              \
     indexSet(*obj, obj + 1, n, std::move(sp[-1]));                                       \
-    for (Value* p = obj; p < sp; ++p) *p = Value();                                      \
-    sp = obj;                                                                            \
+    sp = popTo(obj, sp);                                                                            \
     NEXT;                                                                                \
   }
       ASTORE(ASTORE_D, DType::Double, d, isDouble, asDouble)
@@ -1058,8 +1047,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
             line += formatValue(items[i]);
           }
           line += '\n';
-          for (Value* p = items; p < sp; ++p) *p = Value();
-          sp = items;
+          sp = popTo(items, sp);
           write(line);
         }
         NEXT;
