@@ -399,6 +399,13 @@ class Compiler {
           }
           return;
         }
+        if (t.type.is(TypeKind::String) && v.type.is(TypeKind::String)) {
+          // s = s + x: appends in place when s holds the only reference (linear, not quadratic)
+          expr(rhs);
+          em.at(v.range.begin);
+          em.emit(Op::CONCAT_TO_LOCAL, {t.slot}, -1);
+          return;
+        }
         if (t.type.is(TypeKind::Double) && v.type.is(TypeKind::Double)) {
           if (rhs.kind == ExprKind::Name && rhs.res == Res::Local && rhs.conv == Conv::None &&
               rhs.type.is(TypeKind::Double)) {

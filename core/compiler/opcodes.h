@@ -152,7 +152,8 @@ namespace tg {
   X(ADD_K_D, "K", "top + constant (double)")                                               \
   X(SUB_K_D, "K", "top - constant (double)")                                               \
   X(MUL_K_D, "K", "top * constant (double)")                                               \
-  X(DIV_K_D, "K", "top / constant (double)")
+  X(DIV_K_D, "K", "top / constant (double)")                                               \
+  X(CONCAT_TO_LOCAL, "L", "string local = local + pop (in place when the local holds the only reference)")
 
 enum class Op : int32_t {
 #define TG_OP_ENUM(name, operands, doc) name,

@@ -217,6 +217,23 @@ void indexSet(const Value& obj, const Value* idx, int n, Value&& v) {
   throwError(errc::Type, "cannot assign into an element of " + runtimeTypeName(obj));
 }
 
+// dst = dst + rhs as strings (either side may be any value: its printed form). Strings are
+// immutable, so dst's string is extended in place only when dst holds the only reference
+// to it; that makes `s = s + x` loops linear instead of quadratic.
+void concatInto(Value& dst, const Value& rhs) {
+  auto appendText = [](std::string& out, const Value& v) {
+    if (v.isKind(ObjKind::String)) out += stringOf(v);
+    else out += formatValue(v);
+  };
+  if (dst.isKind(ObjKind::String) && dst.as<StringObject>()->refs.load(std::memory_order_relaxed) == 1) {
+    appendText(dst.as<StringObject>()->str, rhs);
+    return;
+  }
+  std::string s = formatValue(dst);
+  appendText(s, rhs);
+  dst = makeString(std::move(s));
+}
+
 // The end of an opcode that consumed the operands [from, sp): clears them (slots above
 // sp never hold objects) and returns the new sp; popAndPush leaves its result in `from`.
 inline Value* popTo(Value* from, Value* sp) {
@@ -575,11 +592,16 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
       CASE(CONCAT) {
         {  // scoped: locals must be destroyed before the dispatch jump
           SYNC();
-          std::string s = formatValue(sp[-2]);
-          s += formatValue(sp[-1]);
-          sp[-1] = Value();
-          --sp;
-          sp[-1] = makeString(std::move(s));
+          concatInto(sp[-2], sp[-1]);  // a temporary left operand (a + b + c) grows in place
+          *--sp = Value();
+        }
+        NEXT;
+      }
+      CASE(CONCAT_TO_LOCAL) {
+        {  // scoped: locals must be destroyed before the dispatch jump
+          SYNC();
+          concatInto(base[*ip++], sp[-1]);
+          *--sp = Value();
         }
         NEXT;
       }

@@ -206,6 +206,14 @@ TEST(Compiler, TypedArrayElementAccess) {
   EXPECT_FALSE(hasAny(*get, kGeneric)) << listing(*get);
 }
 
+TEST(Compiler, StringAppendToALocalIsOneOpcode) {
+  Program p = compile("func f(int n) -> string { string s = \"\"; for i from 0 to n { s = s + \"x\"; } return s; }\n");
+  const FunctionProto* f = findFunction(p, "f");
+  ASSERT_TRUE(f);
+  EXPECT_TRUE(hasOp(*f, "CONCAT_TO_LOCAL")) << listing(*f);
+  EXPECT_FALSE(hasOp(*f, "CONCAT")) << listing(*f);
+}
+
 TEST(Compiler, DynamicValuesUseGenericOpsAndChecks) {
   Program p = compile(
       "func f(collection c) -> int { int x = c[0]; return x; }\n"
