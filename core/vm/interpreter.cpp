@@ -217,6 +217,17 @@ void indexSet(const Value& obj, const Value* idx, int n, Value&& v) {
   throwError(errc::Type, "cannot assign into an element of " + runtimeTypeName(obj));
 }
 
+// The slot of obj[k] when obj is a collection with 0 <= k < size or a dense table holding
+// key k; nullptr otherwise (the general path decides, and raises the errors).
+inline Value* fastElement(const Value& obj, int64_t k) {
+  if (obj.isKind(ObjKind::Collection)) {
+    std::vector<Value>& items = obj.as<CollectionObject>()->items;
+    return static_cast<uint64_t>(k) < items.size() ? &items[static_cast<size_t>(k)] : nullptr;
+  }
+  if (obj.isKind(ObjKind::Table)) return obj.as<TableObject>()->denseSlot(k);
+  return nullptr;
+}
+
 // dst = dst + rhs as strings (either side may be any value: its printed form). Strings are
 // immutable, so dst's string is extended in place only when dst holds the only reference
 // to it; that makes `s = s + x` loops linear instead of quadratic.
@@ -936,9 +947,14 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
       CASE(INDEX_GET_L) {
         {
           const Value& obj = base[*ip++];
-          SYNC();
-          Value r = indexGet(obj, sp - 1, 1);
-          sp[-1] = std::move(r);
+          const Value* fast = sp[-1].isInt() ? fastElement(obj, sp[-1].asInt()) : nullptr;
+          if (TG_LIKELY(fast != nullptr)) {
+            sp[-1] = *fast;  // the key was an int: nothing to release
+          } else {
+            SYNC();
+            Value r = indexGet(obj, sp - 1, 1);
+            sp[-1] = std::move(r);
+          }
         }
         NEXT;
       }
@@ -946,10 +962,18 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
         {
           const Value& obj = base[*ip++];
           SYNC();
-          indexSet(obj, sp - 2, 1, std::move(sp[-1]));
-          sp[-1] = Value();
-          sp[-2] = Value();
-          sp -= 2;
+          bool done = false;
+          if (sp[-2].isInt()) {
+            const int64_t k = sp[-2].asInt();
+            if (Value* slot = fastElement(obj, k)) {
+              *slot = std::move(sp[-1]);
+              done = true;
+            } else if (obj.isKind(ObjKind::Table)) {
+              done = obj.as<TableObject>()->appendDense(k, sp[-1]);
+            }
+          }
+          if (!done) indexSet(obj, sp - 2, 1, std::move(sp[-1]));
+          sp = popTo(sp - 2, sp);
         }
         NEXT;
       }

@@ -9,6 +9,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "vm/huge_pages.h"
 #include "vm/value.h"
 
 namespace tg {
@@ -154,6 +155,18 @@ struct TableObject : Object {
     return true;
   }
   size_t storedSlots() const { return dense_ ? values_.size() : entries_.size(); }  // incl. tombstones
+
+  // The interpreter's inlined fast paths (as Lua's luaH_getint): the value of int key k
+  // while the table is dense (nullptr otherwise), and appending key k == size() to a dense
+  // table (false when that is not the case; v is then untouched).
+  Value* denseSlot(int64_t k) {
+    return dense_ && static_cast<uint64_t>(k) < values_.size() ? &values_[static_cast<size_t>(k)] : nullptr;
+  }
+  bool appendDense(int64_t k, Value& v) {
+    if (!dense_ || k != static_cast<int64_t>(values_.size())) return false;
+    pushBackHuge(values_, std::move(v));
+    return true;
+  }
 
  private:
   struct Entry {
