@@ -947,27 +947,42 @@ Value mDivInPlace(NativeContext&, Value* a, int n) { return inPlace(a, n, BinOp:
 
 // ============================================================================ math overloads
 
-// Elementwise double -> double map. Large arrays are split over the context's workers
-// (each element is computed independently, so the result does not depend on the split).
+// Elementwise maps over at least four 2^15-element chunks are spread over the workers.
+constexpr int64_t kChunk = 1 << 15;
+bool worthSplitting(const NativeContext& ctx, int64_t len) { return len >= 4 * kChunk && ctx.threadCount() > 1; }
+
+// Runs body(lo, hi) over [0, len) in those fixed chunks on the context's workers, or as one
+// call when that is not worth it. Callers compute each element independently, so the
+// result does not depend on the split.
+template <class Body>
+void forChunks(NativeContext& ctx, int64_t len, const Body& body) {
+  if (!worthSplitting(ctx, len)) {
+    body(int64_t{0}, len);
+    return;
+  }
+  ctx.parallelFor((len + kChunk - 1) / kChunk, [&](NativeContext&, int64_t b, int64_t e) {
+    body(b * kChunk, std::min(len, e * kChunk));
+  });
+}
+
+// Elementwise double -> double map, in parallel chunks for large arrays.
 template <class F>
 Value mapToDouble(NativeContext& ctx, Value* a, int n, const char* what, F f) {
   Args g(a, n, what);
   const ArrayObject& x = *g.array(0);
   requireNumeric(x, what);
   const int64_t len = x.size();
-  constexpr int64_t kBlock = 1 << 15;
-  if (len >= 4 * kBlock && ctx.threadCount() > 1) {
+  if (worthSplitting(ctx, len)) {
     auto out = newArray(DType::Double, x.shape);
     double* o = out->d.data();
     const bool dbl = x.dtype == DType::Double;
     const double* pd = x.d.data();
     const int64_t* pi = x.i.data();
-    ctx.parallelFor((len + kBlock - 1) / kBlock, [&](NativeContext&, int64_t b, int64_t e) {
-      const int64_t hi = std::min(len, e * kBlock);
+    forChunks(ctx, len, [&](int64_t lo, int64_t hi) {
       if (dbl) {
-        for (int64_t k = b * kBlock; k < hi; ++k) o[k] = f(pd[k]);
+        for (int64_t k = lo; k < hi; ++k) o[k] = f(pd[k]);
       } else {
-        for (int64_t k = b * kBlock; k < hi; ++k) o[k] = f(static_cast<double>(pi[k]));
+        for (int64_t k = lo; k < hi; ++k) o[k] = f(static_cast<double>(pi[k]));
       }
     });
     return out.value();
@@ -995,15 +1010,7 @@ Value mapToDoubleBlocks(NativeContext& ctx, Value* a, int n, const char* what,
     for (int64_t k = 0; k < len; ++k) o[k] = static_cast<double>(x.i[k]);
     src = o;  // the block functions allow out == x
   }
-  constexpr int64_t kBlock = 1 << 15;
-  if (len >= 4 * kBlock && ctx.threadCount() > 1) {
-    ctx.parallelFor((len + kBlock - 1) / kBlock, [&](NativeContext&, int64_t b, int64_t e) {
-      const int64_t lo = b * kBlock, hi = std::min(len, e * kBlock);
-      block(src + lo, o + lo, static_cast<size_t>(hi - lo));
-    });
-  } else {
-    block(src, o, static_cast<size_t>(len));
-  }
+  forChunks(ctx, len, [&](int64_t lo, int64_t hi) { block(src + lo, o + lo, static_cast<size_t>(hi - lo)); });
   return out.value();
 }
 

@@ -1002,7 +1002,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
     SYNC();                                                                              \
     {                                                                                    \
       Value r = indexGet(*obj, obj + 1, n);                                              \
-      sp = popAndPush(obj, sp, std::move(r));                                                              \
+      sp = popAndPush(obj, sp, std::move(r));                                            \
     }                                                                                    \
     NEXT;                                                                                \
   }
@@ -1032,7 +1032,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
     }                                                                                    \
     SYNC();                                                                              \
     indexSet(*obj, obj + 1, n, std::move(sp[-1]));                                       \
-    sp = popTo(obj, sp);                                                                            \
+    sp = popTo(obj, sp);                                                                 \
     NEXT;                                                                                \
   }
       ASTORE(ASTORE_D, DType::Double, d, isDouble, asDouble)

@@ -201,10 +201,7 @@ void TableObject::leaveDenseMode() {
 
 Value* TableObject::find(const Value& key) {
   if (dense_) {
-    if (key.isInt()) {
-      const int64_t k = key.asInt();
-      return k >= 0 && static_cast<uint64_t>(k) < values_.size() ? &values_[k] : nullptr;
-    }
+    if (key.isInt()) return denseSlot(key.asInt());
     if (key.isKind(ObjKind::String)) return nullptr;
     badKey(key);
   }
@@ -232,10 +229,7 @@ void TableObject::put(const Value& key, Value value) {
     return;
   }
   if (dense_) {
-    if (key.isInt() && key.asInt() == static_cast<int64_t>(values_.size())) {
-      pushBackHuge(values_, std::move(value));
-      return;
-    }
+    if (key.isInt() && appendDense(key.asInt(), value)) return;
     leaveDenseMode();
   }
   const auto pos = static_cast<uint32_t>(entries_.size());
