@@ -75,6 +75,10 @@ if(EMSCRIPTEN)
   # in baseline-compiled code, about 0.2 s of every start-up.
   target_compile_options(tgcore PUBLIC -fwasm-exceptions -mbulk-memory)
   target_link_options(tgcore PUBLIC -mbulk-memory)
+  # SIMD128 only where the code is written for it (sin/cos: two lanes); elsewhere clang's
+  # auto-vectorised loops ran slower under V8 than the scalar ones.
+  set_source_files_properties("${CMAKE_CURRENT_SOURCE_DIR}/core/runtime/trig.cpp"
+    PROPERTIES COMPILE_OPTIONS -msimd128)
 else()
   find_package(Eigen3 3.3 NO_MODULE QUIET)
   if(TARGET Eigen3::Eigen)

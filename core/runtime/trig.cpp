@@ -1,6 +1,3 @@
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC optimize("O3")  // the array loops want the full vectoriser (see array_ops.cpp)
-#endif
 #include "runtime/trig.h"
 
 #include <algorithm>
@@ -8,122 +5,261 @@
 #include <cstdint>
 #include <cstring>
 
+// The scalar and vector forms must round identically: no a * b + c contracted to an FMA.
+#ifdef __clang__
+#pragma clang fp contract(off)
+#endif
+// The vector helpers are always inlined, so how a non-AVX call would pass 32-byte vectors
+// never matters.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wpsabi"
+#endif
+
 namespace tg::trig {
 
 namespace {
 
-constexpr double kMediumMax = 1.6e6;  // fdlibm's 3-part reduction is exact below 2^20 * pi/2
+constexpr double kMediumMax = 1.6e6;  // fdlibm's three rounds are enough below 2^20 * pi/2
 
-// pi/2 = P1 + P2 + P3 + P3t: three 33-bit parts and a tail (fdlibm's __rem_pio2 constants),
-// so n * part is exact for n < 2^20.
+// fdlibm's __rem_pio2 constants: pi/2 = P1 + P1t (round 1), = P1 + P2 + P2t (round 2),
+// = P1 + P2 + P3 + P3t (round 3). P1, P2, P3 have 33 bits, so n * Pk is exact for n < 2^20.
 constexpr double kInvPio2 = 6.36619772367581382433e-01;
 constexpr double kPio2_1 = 1.57079632673412561417e+00;
+constexpr double kPio2_1t = 6.07710050650619224932e-11;
 constexpr double kPio2_2 = 6.07710050630396597660e-11;
+constexpr double kPio2_2t = 2.02226624879595063154e-21;
 constexpr double kPio2_3 = 2.02226624871116645580e-21;
 constexpr double kPio2_3t = 8.47842766036889956997e-32;
 constexpr double kToInt = 6755399441055744.0;  // 1.5 * 2^52: x + kToInt - kToInt rounds to an integer
+constexpr uint64_t kSign = uint64_t{1} << 63;
 
-inline uint64_t bitsOf(double d) {
+// Lanes of the vector form: GCC/Clang vector extensions, so one source serves AVX2 (4 lanes;
+// SSE2 runs them as two halves) and wasm SIMD128 (2 lanes; the wasm build compiles this
+// file with -msimd128).
+#ifdef __EMSCRIPTEN__
+constexpr int kLanes = 2;
+#else
+constexpr int kLanes = 4;
+#endif
+typedef double VD __attribute__((vector_size(8 * kLanes)));
+typedef uint64_t VU __attribute__((vector_size(8 * kLanes)));
+typedef int64_t VI __attribute__((vector_size(8 * kLanes)));
+
+#define TG_INLINE inline __attribute__((always_inline))
+
+TG_INLINE uint64_t bitsOf(double d) {
   uint64_t u;
   std::memcpy(&u, &d, sizeof u);
   return u;
 }
-inline double fromBits(uint64_t u) {
+TG_INLINE double fromBits(uint64_t u) {
   double d;
   std::memcpy(&d, &u, sizeof d);
   return d;
 }
+// (a C-style cast between vector types of one size reinterprets the bits)
+TG_INLINE VU bitsOf(VD d) { return (VU)d; }
+TG_INLINE VD fromBits(VU u) { return (VD)u; }
+template <class T>
+TG_INLINE T load(const void* p) {
+  T v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+template <class T>
+TG_INLINE void store(void* p, T v) {
+  std::memcpy(p, &v, sizeof v);
+}
+TG_INLINE int64_t biasedExponent(uint64_t bits) { return static_cast<int64_t>((bits >> 52) & 0x7ff); }
+TG_INLINE VI biasedExponent(VU bits) { return (VI)((bits >> 52) & 0x7ff); }
 
 // fdlibm __kernel_sin(x, y, 1) and __kernel_cos(x, y) on [-pi/4, pi/4], x + y the argument.
-inline double kernelSin(double x, double y) {
+// D is double or a vector of doubles: the same operations in the same order either way.
+template <class D>
+TG_INLINE D kernelSin(D x, D y) {
   constexpr double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
                    S3 = -1.98412698298579493134e-04, S4 = 2.75573137070700676789e-06,
                    S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10;
-  const double z = x * x, w = z * z;
-  const double r = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
-  const double v = z * x;
+  const D z = x * x, w = z * z;
+  const D r = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
+  const D v = z * x;
   return x - ((z * (0.5 * y - v * r) - y) - v * S1);
 }
-inline double kernelCos(double x, double y) {
+template <class D>
+TG_INLINE D kernelCos(D x, D y) {
   constexpr double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03,
                    C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
                    C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
-  const double z = x * x, w = z * z;
-  const double r = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
-  const double hz = 0.5 * z, one = 1.0 - hz;
+  const D z = x * x, w = z * z;
+  const D r = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
+  const D hz = 0.5 * z, one = 1.0 - hz;
   return one + (((1.0 - one) - hz) + (z * r - x * y));
 }
 
-#ifdef __EMSCRIPTEN__
-constexpr bool kSelectByMask = false;
-#else
-constexpr bool kSelectByMask = true;
-#endif
-
-// s + e == a + b exactly (Knuth's TwoSum: no precondition on the magnitudes).
-inline void twoSum(double a, double b, double& s, double& e) {
-  s = a + b;
-  const double bb = s - a;
-  e = (a - (s - bb)) + (b - bb);
+// Round 1 of fdlibm's medium reduction of ax = |x|: n = round(ax * 2/pi) (in the low bits
+// of t's mantissa), r - w = ax - n*pi/2 good to about 85 bits, y0 = r - w. Unless the
+// remainder cancelled (the exponent `gap` between ax and y0 above 16), y0 + (r - y0) - w
+// is the reduced argument; otherwise refine() runs rounds 2 and 3.
+template <class D>
+struct Round1 {
+  D t, fn, r, w, y0;
+};
+template <class D>
+TG_INLINE Round1<D> round1(D ax) {
+  Round1<D> s;
+  s.t = ax * kInvPio2 + kToInt;
+  s.fn = s.t - kToInt;
+  s.r = ax - s.fn * kPio2_1;  // exact: n * P1 has 53 bits and cancels against ax (Sterbenz)
+  s.w = s.fn * kPio2_1t;
+  s.y0 = s.r - s.w;
+  return s;
 }
 
-// sin(x + shift * pi/2) for |x| < kMediumMax: shift 0 is sin, 1 is cos. Computed for |x|
-// (sin is odd, cos even), which also keeps the sign of sin(-0).
-inline double medium(double signedX, uint64_t shift) {
-  constexpr uint64_t kSign = uint64_t{1} << 63;
-  const uint64_t flip = shift == 0 ? bitsOf(signedX) & kSign : 0;
-  const double x = std::fabs(signedX);
-  const double t = x * kInvPio2 + kToInt;
-  const uint64_t q = bitsOf(t) + shift;  // the low bits of t's mantissa hold n = round(x * 2/pi)
-  const double fn = t - kToInt;
-  // y0 + y1 = x - n*pi/2 with pi/2 = P1 + P2 + P3 + P3t: n*P1, n*P2 and n*P3 are exact
-  // (33-bit parts, |n| < 2^20), x - n*P1 is exact (Sterbenz) and the TwoSums keep the rest
-  // exact, so this carries the ~150 bits of fdlibm's third round without its branches.
-  const double r1 = x - fn * kPio2_1;
-  double h1, e1, h2, e2;
-  twoSum(r1, -(fn * kPio2_2), h1, e1);
-  twoSum(h1, -(fn * kPio2_3), h2, e2);
-  const double tail = (e1 + e2) - fn * kPio2_3t;
-  const double y0 = h2 + tail;
-  const double y1 = (h2 - y0) + tail;
-  // quadrant n mod 4: sin, cos, -sin, -cos. Vector code computes both kernels and
-  // selects by mask; scalar code (the wasm build has no vector path) branches to one.
-  uint64_t bits;
-  if constexpr (kSelectByMask) {
-    const uint64_t odd = uint64_t{0} - (q & 1);
-    bits = (bitsOf(kernelSin(y0, y1)) & ~odd) | (bitsOf(kernelCos(y0, y1)) & odd);
-  } else {
-    bits = bitsOf((q & 1) ? kernelCos(y0, y1) : kernelSin(y0, y1));
+// Rounds 2 and 3 (fdlibm's, for the rare inputs next to a multiple of pi/2); scalar only,
+// as they are data-dependent.
+void refine(double ax, Round1<double>& s) {
+  const int64_t ex = biasedExponent(bitsOf(ax));
+  double t = s.r;
+  s.w = s.fn * kPio2_2;
+  s.r = t - s.w;
+  s.w = s.fn * kPio2_2t - ((t - s.r) - s.w);
+  s.y0 = s.r - s.w;
+  if (ex - biasedExponent(bitsOf(s.y0)) > 49) {
+    t = s.r;
+    s.w = s.fn * kPio2_3;
+    s.r = t - s.w;
+    s.w = s.fn * kPio2_3t - ((t - s.r) - s.w);
+    s.y0 = s.r - s.w;
   }
-  return fromBits(bits ^ ((q & 2) << 62) ^ flip);
 }
 
-inline bool isMedium(double x) { return std::fabs(x) < kMediumMax; }  // false for nan
+TG_INLINE bool needsRefining(double ax, double y0) {
+  return biasedExponent(bitsOf(ax)) - biasedExponent(bitsOf(y0)) > 16;
+}
+
+// The reduced argument y0 + y1 of |x| and the quadrant q (low two bits; `shift` 1 turns sin
+// into cos: cos(x) = sin(x + pi/2)).
+TG_INLINE void reduce(double ax, uint64_t shift, double& y0, double& y1, uint64_t& q) {
+  Round1<double> s = round1(ax);
+  if (needsRefining(ax, s.y0)) refine(ax, s);
+  y0 = s.y0;
+  y1 = (s.r - s.y0) - s.w;
+  q = bitsOf(s.t) + shift;
+}
+
+// sin(x + shift * pi/2) for |x| < kMediumMax from the reduced |x|: quadrant q mod 4 gives
+// sin, cos, -sin, -cos; sin is odd (the sign of x comes back, which keeps sin(-0) = -0),
+// cos even.
+TG_INLINE uint64_t signOf(double x, uint64_t shift) { return shift == 0 ? bitsOf(x) & kSign : 0; }
+TG_INLINE double finish(double k, uint64_t q, uint64_t flip) { return fromBits(bitsOf(k) ^ ((q & 2) << 62) ^ flip); }
+
+double medium(double x, uint64_t shift) {
+  double y0, y1;
+  uint64_t q;
+  reduce(std::fabs(x), shift, y0, y1, q);
+  return finish((q & 1) ? kernelCos(y0, y1) : kernelSin(y0, y1), q, signOf(x, shift));
+}
+
+TG_INLINE bool isMedium(double x) { return std::fabs(x) < kMediumMax; }  // false for nan
+
+double scalar(double x, uint64_t shift, double (*libm)(double)) { return isMedium(x) ? medium(x, shift) : libm(x); }
+
+// Which kernel a block of lanes needs: when every quadrant in it has the same parity
+// (nearly always for sampled curves and grids) only one kernel runs, else both and a
+// select. The result bits are the same either way.
+enum class Kernels { Sin, Cos, Both };
+
+template <Kernels K>
+TG_INLINE void kernelPass(const double* x, double* out, const double* y0s, const double* y1s, const uint64_t* qs,
+                          size_t m, uint64_t shift, bool anyLarge, double (*libm)(double)) {
+  const VD absMask = fromBits(VU{} + ~kSign);
+  for (size_t k = 0; k < m; k += kLanes) {
+    const VD y0 = load<VD>(y0s + k), y1 = load<VD>(y1s + k);
+    const VU q = load<VU>(qs + k);
+    const VD in = load<VD>(x + k);  // read before the store: x may be out
+    VU bits;
+    if constexpr (K == Kernels::Sin) {
+      bits = bitsOf(kernelSin(y0, y1));
+    } else if constexpr (K == Kernels::Cos) {
+      bits = bitsOf(kernelCos(y0, y1));
+    } else {
+      const VU odd = VU{} - (q & 1);
+      bits = (bitsOf(kernelSin(y0, y1)) & ~odd) | (bitsOf(kernelCos(y0, y1)) & odd);
+    }
+    const VU flip = shift == 0 ? bitsOf(in) & kSign : VU{};
+    VD r = fromBits(bits ^ ((q & 2) << 62) ^ flip);
+    if (anyLarge) {  // large, inf or nan lanes: libm's exact reduction
+      const VD ax = fromBits(bitsOf(in) & bitsOf(absMask));
+      for (int l = 0; l < kLanes; ++l)
+        if (!(ax[l] < kMediumMax)) r[l] = libm(in[l]);
+    }
+    store(out + k, r);
+  }
+}
 
 // On x86-64 Linux also an AVX2 clone, picked at load time: the same IEEE operations four
-// lanes wide (no FMA contraction), so the bits do not depend on which clone runs.
+// lanes wide in one register (no FMA), so the bits do not depend on which clone runs.
 #if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && !defined(__clang__)
 __attribute__((target_clones("avx2", "default")))
 #endif
 void map(const double* x, double* out, size_t n, uint64_t shift, double (*libm)(double)) {
   constexpr size_t kBlock = 256;
-  double copy[kBlock];  // when out is x, the inputs of a block are copied first
-  for (size_t b = 0; b < n; b += kBlock) {
-    const size_t m = std::min(kBlock, n - b);
+  alignas(64) double y0s[kBlock], y1s[kBlock];
+  alignas(64) uint64_t qs[kBlock];
+  const VD absMask = fromBits(VU{} + ~kSign);
+  size_t b = 0;
+  for (; b + kLanes <= n; b += kBlock) {
+    const size_t m = std::min(kBlock, (n - b) / kLanes * kLanes);
     const double* in = x + b;
-    if (x == out) in = static_cast<const double*>(std::memcpy(copy, x + b, m * sizeof(double)));
-    for (size_t k = 0; k < m; ++k) out[b + k] = medium(in[k], shift);  // vectorised natively
-    for (size_t k = 0; k < m; ++k)
-      if (!isMedium(in[k])) out[b + k] = libm(in[k]);
+    // round 1 for every lane; note which need refining and the quadrants' parities
+    VU refineAny{}, large{}, qOr{}, qAnd = VU{} + ~uint64_t{0};
+    for (size_t k = 0; k < m; k += kLanes) {
+      const VD ax = fromBits(bitsOf(load<VD>(in + k)) & bitsOf(absMask));
+      const VU med = (VU)(ax < kMediumMax);
+      const Round1<VD> s = round1(ax);
+      const VU q = bitsOf(s.t) + shift;
+      refineAny |= (VU)(biasedExponent(bitsOf(ax)) - biasedExponent(bitsOf(s.y0)) > 16) & med;
+      large |= ~med;
+      qOr |= q & med;
+      qAnd &= q | ~med;
+      store(y0s + k, s.y0);
+      store(y1s + k, (s.r - s.y0) - s.w);
+      store(qs + k, q);
+    }
+    uint64_t anyRefine = 0, anyLarge = 0, parityOr = 0, parityAnd = 1;
+    for (int l = 0; l < kLanes; ++l) {
+      anyRefine |= refineAny[l];
+      anyLarge |= large[l];
+      parityOr |= qOr[l] & 1;
+      parityAnd &= qAnd[l] & 1;
+    }
+    if (anyRefine) {
+      for (size_t k = 0; k < m; ++k) {
+        const double ax = std::fabs(in[k]);
+        if (ax < kMediumMax && needsRefining(ax, y0s[k])) reduce(ax, shift, y0s[k], y1s[k], qs[k]);
+      }
+    }
+    const bool mixed = parityOr != parityAnd;  // (no medium lane at all also counts as mixed)
+    if (mixed) kernelPass<Kernels::Both>(in, out + b, y0s, y1s, qs, m, shift, anyLarge, libm);
+    else if (parityAnd) kernelPass<Kernels::Cos>(in, out + b, y0s, y1s, qs, m, shift, anyLarge, libm);
+    else kernelPass<Kernels::Sin>(in, out + b, y0s, y1s, qs, m, shift, anyLarge, libm);
+    if (m < kBlock) {
+      b += m;
+      break;
+    }
   }
+  for (; b < n; ++b) out[b] = scalar(x[b], shift, libm);  // the last few, fewer than a vector
 }
+
+double libmSin(double v) { return std::sin(v); }
+double libmCos(double v) { return std::cos(v); }
 
 }  // namespace
 
-double sin(double x) { return isMedium(x) ? medium(x, 0) : std::sin(x); }
-double cos(double x) { return isMedium(x) ? medium(x, 1) : std::cos(x); }
+double sin(double x) { return scalar(x, 0, libmSin); }
+double cos(double x) { return scalar(x, 1, libmCos); }
 
-void sin(const double* x, double* out, size_t n) { map(x, out, n, 0, [](double v) { return std::sin(v); }); }
-void cos(const double* x, double* out, size_t n) { map(x, out, n, 1, [](double v) { return std::cos(v); }); }
+void sin(const double* x, double* out, size_t n) { map(x, out, n, 0, libmSin); }
+void cos(const double* x, double* out, size_t n) { map(x, out, n, 1, libmCos); }
 
 }  // namespace tg::trig

@@ -2,12 +2,13 @@
 //
 // libm differs between targets (glibc natively, musl in the wasm build) and may differ in
 // the last bit, and a libm call per element keeps array loops from vectorising. These
-// follow fdlibm (the algorithm musl uses) for |x| < 1.6e6: reduction by pi/2 split in
-// 33-bit parts (carried exactly with TwoSums instead of fdlibm's data-dependent extra
-// rounds), then fdlibm's sin/cos kernel polynomials; error within 1 ulp.
-// The quadrant is selected without branches, so the array forms are one vectorised loop.
-// Beyond 1.6e6 (and for inf/nan) they fall back to libm, whose exact reduction they would
-// otherwise have to repeat.
+// follow fdlibm (the algorithm musl uses) for |x| < 1.6e6: reduction by pi/2 in one round
+// (good to ~85 bits), with fdlibm's second and third rounds for the rare inputs whose
+// remainder cancels, then fdlibm's sin/cos kernel polynomials; error within 1 ulp.
+// The array forms run the same operations several lanes at a time (AVX2 natively, SIMD128
+// in the wasm build) and evaluate only the kernel a block of quadrants needs, so they
+// return the scalar forms' bits. Beyond 1.6e6 (and for inf/nan) both fall back to libm,
+// whose exact reduction they would otherwise have to repeat.
 #pragma once
 #include <cstddef>
 

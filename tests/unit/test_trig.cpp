@@ -77,6 +77,30 @@ TEST(Trig, ArrayFormsEqualTheScalarFormsBitForBit) {
   EXPECT_EQ(std::memcmp(inPlace.data(), s.data(), s.size() * sizeof(double)), 0);
 }
 
+// The array forms work in blocks of 256 and vectors of 2 or 4 lanes: every length and
+// alignment must give the scalar bits, with the quadrant parity uniform in a block (one
+// kernel runs), mixed (both run) and with lanes that take libm's fallback.
+TEST(Trig, ArrayFormsMatchForEveryLengthAndAlignment) {
+  std::vector<double> xs;
+  for (int k = 0; k < 1200; ++k) xs.push_back(0.3 + k * 1e-4);            // quadrant 0 only
+  for (int k = 0; k < 600; ++k) xs.push_back(1.6 + k * 1e-4);             // quadrant 1 only
+  for (int k = 0; k < 600; ++k) xs.push_back(k * 0.37 - 100.0);           // mixed
+  for (int k = 0; k < 300; ++k) xs.push_back(k % 7 == 0 ? 2e6 + k : k * 0.5);  // some libm lanes
+  for (size_t offset : {0, 1, 3}) {
+    for (size_t n : {0, 1, 2, 3, 5, 8, 255, 256, 257, 511, 1023, 2699}) {
+      const double* in = xs.data() + offset;
+      std::vector<double> s(n), c(n);
+      tg::trig::sin(in, s.data(), n);
+      tg::trig::cos(in, c.data(), n);
+      for (size_t k = 0; k < n; ++k) {
+        const double ss = tg::trig::sin(in[k]), cc = tg::trig::cos(in[k]);
+        ASSERT_EQ(std::memcmp(&s[k], &ss, sizeof ss), 0) << "sin(" << in[k] << "), n " << n << ", offset " << offset;
+        ASSERT_EQ(std::memcmp(&c[k], &cc, sizeof cc), 0) << "cos(" << in[k] << "), n " << n << ", offset " << offset;
+      }
+    }
+  }
+}
+
 TEST(Trig, SpecialValues) {
   EXPECT_EQ(tg::trig::sin(0.0), 0.0);
   EXPECT_TRUE(std::signbit(tg::trig::sin(-0.0)));
