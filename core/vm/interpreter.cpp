@@ -1,10 +1,11 @@
-// The instruction loop.
+// The instruction loop: every opcode the fast path (vm/fast_path.cpp) does not own, and the
+// full versions of the ones it hands back (see vm/interpreter_support.h for the split).
 //
 // Rule for every CASE: a named local with a destructor (Value, Ref, std::string, ...) must
 // live in an inner scope that closes before NEXT, because GCC runs no destructors on the
-// computed `goto *label` (the leak this would cause is tested in tests/unit/test_vm.cpp). Dispatch is a computed goto natively (one indirect jump per
-// instruction, better branch prediction) and a plain switch under Emscripten, where it is
-// faster. Typed opcodes work on raw scalar slots; only generic opcodes touch refcounts.
+// computed `goto *label` (the leak this would cause is tested in tests/unit/test_vm.cpp).
+// Dispatch is a computed goto natively (one indirect jump per instruction, better branch
+// prediction) and a plain switch under Emscripten, where it is faster.
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -13,6 +14,7 @@
 #include "runtime/compare.h"
 #include "runtime/errors.h"
 #include "runtime/format.h"
+#include "vm/interpreter_support.h"
 #include "vm/vm.h"
 
 #if defined(__GNUC__) && !defined(__clang__) && !defined(__EMSCRIPTEN__)
@@ -21,25 +23,25 @@
 #define TG_COMPUTED_GOTO 0
 #endif
 
-#define TG_LIKELY(x) __builtin_expect(!!(x), 1)
-#define TG_UNLIKELY(x) __builtin_expect(!!(x), 0)
+// The fast path is entered through a volatile pointer in the wasm build: Binaryen inlines
+// a function with one call site at link time, and inlined into execute() it would lose
+// what it is for.
+#ifdef __EMSCRIPTEN__
+#define TG_RUN_FAST_PATH(regs, depth) (this->*runFastPathEntry)(regs, depth)
+#else
+#define TG_RUN_FAST_PATH(regs, depth) runFastPath(regs, depth)
+#endif
 
 namespace tg {
 namespace {
 
-inline int64_t wrapAdd(int64_t a, int64_t b) { return static_cast<int64_t>(static_cast<uint64_t>(a) + static_cast<uint64_t>(b)); }
-inline int64_t wrapSub(int64_t a, int64_t b) { return static_cast<int64_t>(static_cast<uint64_t>(a) - static_cast<uint64_t>(b)); }
-inline int64_t wrapMul(int64_t a, int64_t b) { return static_cast<int64_t>(static_cast<uint64_t>(a) * static_cast<uint64_t>(b)); }
-
 int64_t intDiv(int64_t a, int64_t b) {
   if (b == 0) throwError(errc::Value, "integer division by zero");
-  if (a == INT64_MIN && b == -1) return INT64_MIN;
-  return a / b;
+  return divNonZero(a, b);
 }
 int64_t intMod(int64_t a, int64_t b) {
   if (b == 0) throwError(errc::Value, "integer division by zero");
-  if (b == -1) return 0;
-  return a % b;
+  return modNonZero(a, b);
 }
 int64_t intPow(int64_t a, int64_t b) {
   if (b < 0) throwError(errc::Value, "negative exponent " + std::to_string(b) + " in integer power (use a double base)");
@@ -217,17 +219,6 @@ void indexSet(const Value& obj, const Value* idx, int n, Value&& v) {
   throwError(errc::Type, "cannot assign into an element of " + runtimeTypeName(obj));
 }
 
-// The slot of obj[k] when obj is a collection with 0 <= k < size or a dense table holding
-// key k; nullptr otherwise (the general path decides, and raises the errors).
-inline Value* fastElement(const Value& obj, int64_t k) {
-  if (obj.isKind(ObjKind::Collection)) {
-    std::vector<Value>& items = obj.as<CollectionObject>()->items;
-    return static_cast<uint64_t>(k) < items.size() ? &items[static_cast<size_t>(k)] : nullptr;
-  }
-  if (obj.isKind(ObjKind::Table)) return obj.as<TableObject>()->denseSlot(k);
-  return nullptr;
-}
-
 // dst = dst + rhs as strings (either side may be any value: its printed form). Strings are
 // immutable, so dst's string is extended in place only when dst holds the only reference
 // to it; that makes `s = s + x` loops linear instead of quadratic.
@@ -243,26 +234,6 @@ void concatInto(Value& dst, const Value& rhs) {
   std::string s = formatValue(dst);
   appendText(s, rhs);
   dst = makeString(std::move(s));
-}
-
-// The end of an opcode that consumed the operands [from, sp): clears them (slots above
-// sp never hold objects) and returns the new sp; popAndPush leaves its result in `from`.
-inline Value* popTo(Value* from, Value* sp) {
-  for (Value* p = from; p < sp; ++p) *p = Value();
-  return from;
-}
-inline Value* popAndPush(Value* from, Value* sp, Value&& result) {
-  popTo(from, sp);
-  *from = std::move(result);
-  return from + 1;
-}
-
-ArrayObject* typedArray(const Value& v, DType dt) {
-  if (TG_LIKELY(v.isKind(ObjKind::Array))) {
-    ArrayObject* a = v.as<ArrayObject>();
-    if (TG_LIKELY(a->dtype == dt)) return a;
-  }
-  return nullptr;
 }
 
 Value iterView(Value&& v) {
@@ -377,6 +348,11 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
   Value* base = nullptr;
   int tick = 4096;
   Value retVal;
+#ifdef __EMSCRIPTEN__
+  static bool (VM::*volatile runFastPathEntry)(FastRegs&, size_t) = &VM::runFastPath;
+#endif
+  bool inFast = false;   // runFastPath is running (a native it called may throw)
+  bool runFull = false;  // the fast path handed back the opcode at ip: run its full version here
 
 #define LOAD_FRAME()     \
   do {                   \
@@ -384,6 +360,14 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
     ip = f->ip;          \
     code = f->code;      \
     base = f->base;      \
+  } while (0)
+
+// The opcodes the fast path owns start with this: dispatched normally, they go to the fast
+// path; handed back by it, they run here in full.
+#define FAST_FIRST()             \
+  do {                           \
+    if (!runFull) goto enter_fast; \
+    runFull = false;             \
   } while (0)
 
 #define SAVE_IP() (f->ip = ip)
@@ -406,6 +390,17 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
   const Program& P = prog_->program;
   std::vector<Value>& G = *globals_;
 
+  // A native called by the fast path threw: it synced sp_ and the frame's ip first. (A
+  // macro: a lambda capturing sp would take its address and keep it out of a register.)
+#define PICK_UP_FROM_FAST_PATH() \
+  do {                           \
+    inFast = false;              \
+    runFull = false;             \
+    sp = sp_;                    \
+    f = &frames_.back();         \
+    ip = f->ip;                  \
+  } while (0)
+
   for (;;) {
     try {
       if (frames_.size() <= entryDepth) {
@@ -420,28 +415,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
         switch (static_cast<Op>(*ip++)) {
 #endif
 
-      CASE(NOP) NEXT;
-      CASE(PUSH_NONE) { *sp++ = Value(); NEXT; }
-      CASE(PUSH_TRUE) { sp->setBoolRaw(true); ++sp; NEXT; }
-      CASE(PUSH_FALSE) { sp->setBoolRaw(false); ++sp; NEXT; }
-      CASE(PUSH_INT) { sp->setIntRaw(*ip++); ++sp; NEXT; }
-      CASE(PUSH_CONST) {
-        *sp++ = prog_->constValues[*ip++];
-        NEXT;
-      }
       CASE(PUSH_DEFAULT) { *sp++ = defaultValue(prog_->types[*ip++]); NEXT; }
-      CASE(POP) { *--sp = Value(); NEXT; }
-      CASE(DUP) { *sp = sp[-1]; ++sp; NEXT; }
-      CASE(LOAD_LOCAL) {
-        // the slot above sp holds no object (interpreter invariant): a raw copy suffices
-        const Value& v = base[*ip++];
-        if (v.isObject()) retain(v.asObject());
-        std::memcpy(static_cast<void*>(sp), &v, sizeof(Value));
-        ++sp;
-        NEXT;
-      }
-      CASE(STORE_LOCAL) { base[*ip++] = std::move(*--sp); NEXT; }
-      CASE(LOAD_GLOBAL) { *sp++ = G[*ip++]; NEXT; }
       CASE(STORE_GLOBAL) {
         int g = *ip++;
         if (TG_UNLIKELY(worker_)) {
@@ -462,120 +436,34 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
       }
 
       // ---- typed int
-      CASE(ADD_I) { sp[-2].intRef() = wrapAdd(sp[-2].asInt(), sp[-1].asInt()); --sp; NEXT; }
-      CASE(SUB_I) { sp[-2].intRef() = wrapSub(sp[-2].asInt(), sp[-1].asInt()); --sp; NEXT; }
-      CASE(MUL_I) { sp[-2].intRef() = wrapMul(sp[-2].asInt(), sp[-1].asInt()); --sp; NEXT; }
-      CASE(DIV_I) { SYNC(); sp[-2].intRef() = intDiv(sp[-2].asInt(), sp[-1].asInt()); --sp; NEXT; }
-      CASE(MOD_I) { SYNC(); sp[-2].intRef() = intMod(sp[-2].asInt(), sp[-1].asInt()); --sp; NEXT; }
+      CASE(DIV_I) { FAST_FIRST(); SYNC(); sp[-2].intRef() = intDiv(sp[-2].asInt(), sp[-1].asInt()); --sp; NEXT; }
+      CASE(MOD_I) { FAST_FIRST(); SYNC(); sp[-2].intRef() = intMod(sp[-2].asInt(), sp[-1].asInt()); --sp; NEXT; }
       CASE(POW_I) { SYNC(); sp[-2].intRef() = intPow(sp[-2].asInt(), sp[-1].asInt()); --sp; NEXT; }
-      CASE(NEG_I) { sp[-1].intRef() = wrapSub(0, sp[-1].asInt()); NEXT; }
       // ---- typed double
-      CASE(ADD_D) { sp[-2].doubleRef() = sp[-2].asDouble() + sp[-1].asDouble(); --sp; NEXT; }
-      CASE(SUB_D) { sp[-2].doubleRef() = sp[-2].asDouble() - sp[-1].asDouble(); --sp; NEXT; }
-      CASE(MUL_D) { sp[-2].doubleRef() = sp[-2].asDouble() * sp[-1].asDouble(); --sp; NEXT; }
-      CASE(DIV_D) { sp[-2].doubleRef() = sp[-2].asDouble() / sp[-1].asDouble(); --sp; NEXT; }
-      CASE(MOD_D) { sp[-2].doubleRef() = std::fmod(sp[-2].asDouble(), sp[-1].asDouble()); --sp; NEXT; }
-      CASE(POW_D) {
-        double y = sp[-1].asDouble();
-        double x = sp[-2].asDouble();
-        sp[-2].doubleRef() = y == 2.0 ? x * x : std::pow(x, y);
-        --sp;
-        NEXT;
-      }
-      CASE(NEG_D) { sp[-1].doubleRef() = -sp[-1].asDouble(); NEXT; }
-      CASE(I2D) { sp[-1].setDoubleRaw(static_cast<double>(sp[-1].asInt())); NEXT; }
-#define CMP(name, T, op)                                                    \
-  CASE(name) {                                                              \
-    bool r = sp[-2].as##T() op sp[-1].as##T();                              \
-    sp[-2].setBoolRaw(r);                                                   \
-    --sp;                                                                   \
-    NEXT;                                                                   \
-  }
-      CMP(LT_I, Int, <) CMP(LE_I, Int, <=) CMP(GT_I, Int, >) CMP(GE_I, Int, >=) CMP(EQ_I, Int, ==) CMP(NE_I, Int, !=)
-      CMP(LT_D, Double, <) CMP(LE_D, Double, <=) CMP(GT_D, Double, >) CMP(GE_D, Double, >=)
-      CMP(EQ_D, Double, ==) CMP(NE_D, Double, !=) CMP(EQ_B, Bool, ==) CMP(NE_B, Bool, !=)
-#undef CMP
-      CASE(NOT) { sp[-1].setBoolRaw(!sp[-1].asBool()); NEXT; }
 
       // ---- fused
-      CASE(ADD_LL_I) { sp->setIntRaw(wrapAdd(base[ip[0]].asInt(), base[ip[1]].asInt())); ++sp; ip += 2; NEXT; }
-      CASE(SUB_LL_I) { sp->setIntRaw(wrapSub(base[ip[0]].asInt(), base[ip[1]].asInt())); ++sp; ip += 2; NEXT; }
-      CASE(MUL_LL_I) { sp->setIntRaw(wrapMul(base[ip[0]].asInt(), base[ip[1]].asInt())); ++sp; ip += 2; NEXT; }
-      CASE(ADD_LK_I) { sp->setIntRaw(wrapAdd(base[ip[0]].asInt(), ip[1])); ++sp; ip += 2; NEXT; }
-      CASE(MUL_LK_I) { sp->setIntRaw(wrapMul(base[ip[0]].asInt(), ip[1])); ++sp; ip += 2; NEXT; }
-      CASE(MOD_LK_I) { sp->setIntRaw(intMod(base[ip[0]].asInt(), ip[1])); ++sp; ip += 2; NEXT; }
-      CASE(ADD_K_D) { sp[-1].doubleRef() = sp[-1].asDouble() + prog_->constValues[*ip++].asDouble(); NEXT; }
-      CASE(SUB_K_D) { sp[-1].doubleRef() = sp[-1].asDouble() - prog_->constValues[*ip++].asDouble(); NEXT; }
-      CASE(MUL_K_D) { sp[-1].doubleRef() = sp[-1].asDouble() * prog_->constValues[*ip++].asDouble(); NEXT; }
-      CASE(DIV_K_D) { sp[-1].doubleRef() = sp[-1].asDouble() / prog_->constValues[*ip++].asDouble(); NEXT; }
-      CASE(SUB_LK_I) { sp->setIntRaw(wrapSub(base[ip[0]].asInt(), ip[1])); ++sp; ip += 2; NEXT; }
-      CASE(ADD_LL_D) { sp->setDoubleRaw(base[ip[0]].asDouble() + base[ip[1]].asDouble()); ++sp; ip += 2; NEXT; }
-      CASE(SUB_LL_D) { sp->setDoubleRaw(base[ip[0]].asDouble() - base[ip[1]].asDouble()); ++sp; ip += 2; NEXT; }
-      CASE(MUL_LL_D) { sp->setDoubleRaw(base[ip[0]].asDouble() * base[ip[1]].asDouble()); ++sp; ip += 2; NEXT; }
-      CASE(INC_LOCAL_I) { base[ip[0]].intRef() = wrapAdd(base[ip[0]].asInt(), ip[1]); ip += 2; NEXT; }
-      CASE(ADD_TO_LOCAL_I) { --sp; base[*ip].intRef() = wrapAdd(base[*ip].asInt(), sp->asInt()); ++ip; NEXT; }
-      CASE(ADD_LOCAL_TO_LOCAL_I) { base[ip[0]].intRef() = wrapAdd(base[ip[0]].asInt(), base[ip[1]].asInt()); ip += 2; NEXT; }
-      CASE(ADD_LOCAL_TO_LOCAL_D) { base[ip[0]].doubleRef() += base[ip[1]].asDouble(); ip += 2; NEXT; }
-#define ALOAD_LL(name, DT, buf, setter)                                                  \
-  CASE(name) {                                                                           \
-    const Value& arr = base[ip[0]];                                                      \
-    int64_t k = base[ip[1]].asInt();                                                     \
-    ArrayObject* a = typedArray(arr, DT);                                                \
-    if (TG_LIKELY(a && a->rank() == 1 && static_cast<uint64_t>(k) < static_cast<uint64_t>(a->shape[0]))) { \
-      sp->setter(a->buf[k]);                                                             \
-      ++sp;                                                                              \
-      ip += 2;                                                                           \
-      NEXT;                                                                              \
-    }                                                                                    \
-    SYNC();                                                                              \
-    {                                                                                    \
-      Value idx = Value::integer(k);                                                     \
-      Value r = indexGet(arr, &idx, 1);                                                  \
-      ip += 2;                                                                           \
-      *sp++ = std::move(r);                                                              \
-    }                                                                                    \
-    NEXT;                                                                                \
-  }
-      ALOAD_LL(ALOAD_LL_D, DType::Double, d, setDoubleRaw)
-      ALOAD_LL(ALOAD_LL_I, DType::Int, i, setIntRaw)
-#undef ALOAD_LL
-#define ASTORE_LL(name, DT, buf, CHECK, GET)                                              \
-  CASE(name) {                                                                           \
-    const Value& arr = base[ip[0]];                                                      \
-    int64_t k = base[ip[1]].asInt();                                                     \
-    ArrayObject* a = typedArray(arr, DT);                                                \
-    if (TG_LIKELY(a && a->rank() == 1 && sp[-1].CHECK() &&                               \
-                  static_cast<uint64_t>(k) < static_cast<uint64_t>(a->shape[0]))) {      \
-      a->buf[k] = sp[-1].GET();                                                          \
-      --sp;                                                                              \
-      ip += 2;                                                                           \
-      NEXT;                                                                              \
-    }                                                                                    \
-    SYNC();                                                                              \
-    {                                                                                    \
-      Value idx = Value::integer(k);                                                     \
-      indexSet(arr, &idx, 1, std::move(sp[-1]));                                         \
-      *--sp = Value();                                                                   \
-      ip += 2;                                                                           \
-    }                                                                                    \
-    NEXT;                                                                                \
-  }
-      ASTORE_LL(ASTORE_LL_D, DType::Double, d, isDouble, asDouble)
-      ASTORE_LL(ASTORE_LL_I, DType::Int, i, isInt, asInt)
-#undef ASTORE_LL
-      CASE(ADD_TO_LOCAL_D) { --sp; base[*ip].doubleRef() = base[*ip].asDouble() + sp->asDouble(); ++ip; NEXT; }
-#define JCMP(name, op)                                            \
-  CASE(name) {                                                    \
-    if (!(base[ip[0]].asInt() op ip[1])) ip = code + ip[2];       \
-    else ip += 3;                                                 \
-    NEXT;                                                         \
-  }
-      JCMP(JUMP_IF_NOT_LT_LK_I, <) JCMP(JUMP_IF_NOT_LE_LK_I, <=) JCMP(JUMP_IF_NOT_GT_LK_I, >)
-      JCMP(JUMP_IF_NOT_GE_LK_I, >=) JCMP(JUMP_IF_NOT_EQ_LK_I, ==) JCMP(JUMP_IF_NOT_NE_LK_I, !=)
-#undef JCMP
-      CASE(JUMP_IF_NOT_LT_LL_I) {
-        if (!(base[ip[0]].asInt() < base[ip[1]].asInt())) ip = code + ip[2];
-        else ip += 3;
+      CASE(MOD_LK_I) { FAST_FIRST(); sp->setIntRaw(intMod(base[ip[0]].asInt(), ip[1])); ++sp; ip += 2; NEXT; }
+      // the fast path handed these back: not a rank-1 array of the type, or out of bounds
+      CASE(ALOAD_LL_D) CASE(ALOAD_LL_I) {
+        FAST_FIRST();
+        {  // scoped: locals must be destroyed before the dispatch jump
+          SYNC();
+          Value idx = base[ip[1]];
+          Value r = indexGet(base[ip[0]], &idx, 1);
+          ip += 2;
+          *sp++ = std::move(r);
+        }
+        NEXT;
+      }
+      CASE(ASTORE_LL_D) CASE(ASTORE_LL_I) {
+        FAST_FIRST();
+        {  // scoped: locals must be destroyed before the dispatch jump
+          SYNC();
+          Value idx = base[ip[1]];
+          indexSet(base[ip[0]], &idx, 1, std::move(sp[-1]));
+          *--sp = Value();
+          ip += 2;
+        }
         NEXT;
       }
 
@@ -617,6 +505,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
         NEXT;
       }
       CASE(TRUTH) {
+        FAST_FIRST();
         if (!sp[-1].isBool()) {
           SYNC();
           throwError(errc::Type, "condition must be bool, got " + runtimeTypeName(sp[-1]));
@@ -626,26 +515,16 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
 
       // ---- control flow
       CASE(JUMP) {
+        FAST_FIRST();
         const int32_t* target = code + *ip;
         bool back = target < ip;
         ip = target;
         if (back) TICK();
         NEXT;
       }
-      CASE(JUMP_IF_FALSE) {
-        --sp;
-        if (!sp->asBool()) ip = code + *ip;
-        else ++ip;
-        NEXT;
-      }
-      CASE(JUMP_IF_TRUE) {
-        --sp;
-        if (sp->asBool()) ip = code + *ip;
-        else ++ip;
-        NEXT;
-      }
 #define FOR_PREP_BODY(T, LT, GT)                                                        \
   {                                                                                     \
+    FAST_FIRST();                                                                       \
     Value* v = base + ip[0];                                                            \
     auto step = v[2].as##T();                                                           \
     if (TG_UNLIKELY(step == 0)) {                                                       \
@@ -658,6 +537,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
   }
 #define FOR_LOOP_BODY(T, REF, LT, GT)                                                   \
   {                                                                                     \
+    FAST_FIRST();                                                                       \
     Value* v = base + ip[0];                                                            \
     auto step = v[2].as##T();                                                           \
     v[0].REF() += step;                                                                 \
@@ -711,6 +591,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
 
       // ---- calls
       CASE(CALL) {
+        FAST_FIRST();
         int fn = ip[0], n = ip[1];
         ip += 2;
         const FunctionProto& fp = P.functions[fn];
@@ -748,17 +629,6 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
         TICK();
         NEXT;
       }
-      CASE(CALL_NATIVE) {
-        {  // scoped: locals must be destroyed before the dispatch jump
-          int k = ip[0], n = ip[1];
-          ip += 2;
-          Value* args = sp - n;
-          SYNC();
-          Value r = prog_->natives[k](*this, args, n);
-          sp = popAndPush(args, sp, std::move(r));
-        }
-        NEXT;
-      }
       CASE(CALL_METHOD) {
         {  // scoped: locals must be destroyed before the dispatch jump
           int name = ip[0], n = ip[1];
@@ -782,11 +652,13 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
         NEXT;
       }
       CASE(RETURN) {
+        FAST_FIRST();
         retVal = std::move(sp[-1]);
         --sp;
         goto do_return;
       }
       CASE(RETURN_NONE) {
+        FAST_FIRST();
         retVal = Value();
         goto do_return;
       }
@@ -807,6 +679,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
         NEXT;
       }
       CASE(FIELD_GET) {
+        FAST_FIRST();
         {  // scoped: locals must be destroyed before the dispatch jump
           int i = *ip++;
           if (TG_UNLIKELY(!sp[-1].isKind(ObjKind::Special))) {
@@ -819,6 +692,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
         NEXT;
       }
       CASE(FIELD_SET) {
+        FAST_FIRST();
         int i = *ip++;
         if (TG_UNLIKELY(!sp[-2].isKind(ObjKind::Special))) {
           SYNC();
@@ -944,35 +818,22 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
         }
         NEXT;
       }
+      // the fast path handed these back: not a collection or dense table, a key out of
+      // range, or a table that is not dense
       CASE(INDEX_GET_L) {
-        {
-          const Value& obj = base[*ip++];
-          const Value* fast = sp[-1].isInt() ? fastElement(obj, sp[-1].asInt()) : nullptr;
-          if (TG_LIKELY(fast != nullptr)) {
-            sp[-1] = *fast;  // the key was an int: nothing to release
-          } else {
-            SYNC();
-            Value r = indexGet(obj, sp - 1, 1);
-            sp[-1] = std::move(r);
-          }
+        FAST_FIRST();
+        {  // scoped: locals must be destroyed before the dispatch jump
+          SYNC();
+          Value r = indexGet(base[*ip++], sp - 1, 1);
+          sp[-1] = std::move(r);
         }
         NEXT;
       }
       CASE(INDEX_SET_L) {
-        {
-          const Value& obj = base[*ip++];
+        FAST_FIRST();
+        {  // scoped: locals must be destroyed before the dispatch jump
           SYNC();
-          bool done = false;
-          if (sp[-2].isInt()) {
-            const int64_t k = sp[-2].asInt();
-            if (Value* slot = fastElement(obj, k)) {
-              *slot = std::move(sp[-1]);
-              done = true;
-            } else if (obj.isKind(ObjKind::Table)) {
-              done = obj.as<TableObject>()->appendDense(k, sp[-1]);
-            }
-          }
-          if (!done) indexSet(obj, sp - 2, 1, std::move(sp[-1]));
+          indexSet(base[*ip++], sp - 2, 1, std::move(sp[-1]));
           sp = popTo(sp - 2, sp);
         }
         NEXT;
@@ -1119,6 +980,23 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
         base = f->base;
         NEXT;
       }
+      // ---- the fast path (vm/fast_path.cpp)
+#define TG_ENTER_FAST(name) CASE(name)
+      TG_FAST_ONLY_OPS(TG_ENTER_FAST)
+#undef TG_ENTER_FAST
+      enter_fast: {
+        FastRegs r{ip - 1, sp, base, code, tick};
+        inFast = true;
+        runFull = TG_RUN_FAST_PATH(r, entryDepth);
+        inFast = false;
+        ip = r.ip;
+        sp = r.sp;
+        base = r.base;
+        code = r.code;
+        tick = r.tick;
+        f = &frames_.back();
+        NEXT;
+      }
       CASE(COUNT_) {
         SYNC();
         throwError(errc::Runtime, "invalid opcode");
@@ -1132,6 +1010,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
       }
 #endif
     } catch (ThrownError& e) {
+      if (inFast) PICK_UP_FROM_FAST_PATH();
       // handleError takes a copy: taking `sp`'s address would keep it out of a register
       if (f) f->ip = ip;
       Value* top = sp;
@@ -1139,6 +1018,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
       sp = top;
       if (!handled) throw;
     } catch (std::bad_alloc&) {
+      if (inFast) PICK_UP_FROM_FAST_PATH();
       if (f) f->ip = ip;
       ThrownError e(make<ErrorObject>(errc::Runtime, "out of memory"));
       Value* top = sp;
@@ -1146,6 +1026,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
       sp = top;
       if (!handled) throw e;
     } catch (std::length_error&) {
+      if (inFast) PICK_UP_FROM_FAST_PATH();
       if (f) f->ip = ip;
       ThrownError e(make<ErrorObject>(errc::Runtime, "out of memory (allocation too large)"));
       Value* top = sp;

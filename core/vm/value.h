@@ -120,7 +120,14 @@ class Value {
   Object* asObject() const { return u_.o; }
   template <class T> T* as() const { return static_cast<T*>(u_.o); }
 
-  // Raw access for the interpreter's typed fast paths; only valid on scalar slots.
+  // Raw access for the interpreter's typed fast paths; only valid on scalar slots (or, for
+  // copyIntoEmpty and setNoneRaw, on slots that hold no object).
+  void copyIntoEmpty(const Value& v) {
+    if (v.isObject()) retain(v.u_.o);
+    type_ = v.type_;
+    u_ = v.u_;
+  }
+  void setNoneRaw() { type_ = ValueType::None; }
   void setIntRaw(int64_t i) { type_ = ValueType::Int; u_.i = i; }
   void setDoubleRaw(double d) { type_ = ValueType::Double; u_.d = d; }
   void setBoolRaw(bool b) { type_ = ValueType::Bool; u_.b = b; }

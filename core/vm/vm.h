@@ -53,6 +53,8 @@ struct VMOptions {
   std::atomic<bool>* interrupt = nullptr;     // host-owned stop flag, polled at back-edges
 };
 
+struct FastRegs;  // vm/interpreter_support.h
+
 class VM final : public NativeContext {
  public:
   VM(std::shared_ptr<const LinkedProgram> prog, VMOptions opts);
@@ -110,6 +112,9 @@ class VM final : public NativeContext {
   // Runs until the frame count drops to `entryDepth` (returns true) or the budget runs
   // out (returns false; only when budgeted).
   bool execute(size_t entryDepth, int64_t* budget);
+  // The fast path (vm/fast_path.cpp): true when it handed back an opcode of its own for
+  // execute() to run in full, false when it stopped at an opcode that is not its own.
+  bool runFastPath(FastRegs& regs, size_t entryDepth);
   static constexpr int64_t kCallSlice = int64_t{1} << 20;  // budget per execute() entry in call() under wasm
   bool handleError(ThrownError& e, size_t entryDepth, Value*& sp);
   void captureTrace(ErrorObject& e);

@@ -1,0 +1,296 @@
+// The fast path (see vm/interpreter_support.h): the opcodes of hot loops, in their common
+// case, in a loop small enough for a wasm engine to keep its registers in registers.
+// `HAND_BACK()` returns to execute() with the current opcode unrun, for its full version;
+// an opcode that is not ours returns to execute() too. Natives are called from here, so
+// before a call that may throw or re-enter the VM, sp_ and the frame's ip are synced, as
+// execute()'s SYNC() does; execute() picks them up if the call throws.
+#include <cmath>
+#include <cstring>
+
+#include "vm/interpreter_support.h"
+#include "vm/vm.h"
+
+namespace tg {
+
+bool VM::runFastPath(FastRegs& r, size_t entryDepth) {
+  const int32_t* ip = r.ip;
+  Value* sp = r.sp;
+  Value* base = r.base;
+  const int32_t* code = r.code;
+  int tick = r.tick;
+  const Value* K = prog_->constValues.data();
+  const int32_t* at = ip;  // the opcode being run, to hand back unrun
+  bool handedBack = false;
+
+#define HAND_BACK() goto hand_back
+// A loop's back-edge or a call: execute() polls the interrupt flag and the slice budget
+// when the count runs out, so the last one is handed back.
+#define COUNT_TICK()          \
+  do {                        \
+    if (tick <= 1) HAND_BACK(); \
+    --tick;                   \
+  } while (0)
+
+  for (;;) {
+    at = ip;
+    switch (static_cast<Op>(*ip++)) {
+      case Op::NOP: break;
+      case Op::PUSH_NONE: sp->setNoneRaw(); ++sp; break;  // slots above sp hold no object
+      case Op::PUSH_TRUE: sp->setBoolRaw(true); ++sp; break;
+      case Op::PUSH_FALSE: sp->setBoolRaw(false); ++sp; break;
+      case Op::PUSH_INT: sp->setIntRaw(*ip++); ++sp; break;
+      case Op::PUSH_CONST: sp->copyIntoEmpty(K[*ip++]); ++sp; break;
+      case Op::POP: *--sp = Value(); break;
+      case Op::DUP: sp->copyIntoEmpty(sp[-1]); ++sp; break;
+      case Op::LOAD_LOCAL: sp->copyIntoEmpty(base[*ip++]); ++sp; break;
+      case Op::STORE_LOCAL: base[*ip++] = std::move(*--sp); break;
+      case Op::LOAD_GLOBAL: sp->copyIntoEmpty((*globals_)[*ip++]); ++sp; break;
+
+      // ---- typed int and double
+      case Op::ADD_I: sp[-2].intRef() = wrapAdd(sp[-2].asInt(), sp[-1].asInt()); --sp; break;
+      case Op::SUB_I: sp[-2].intRef() = wrapSub(sp[-2].asInt(), sp[-1].asInt()); --sp; break;
+      case Op::MUL_I: sp[-2].intRef() = wrapMul(sp[-2].asInt(), sp[-1].asInt()); --sp; break;
+      case Op::DIV_I:
+        if (sp[-1].asInt() == 0) HAND_BACK();
+        sp[-2].intRef() = divNonZero(sp[-2].asInt(), sp[-1].asInt());
+        --sp;
+        break;
+      case Op::MOD_I:
+        if (sp[-1].asInt() == 0) HAND_BACK();
+        sp[-2].intRef() = modNonZero(sp[-2].asInt(), sp[-1].asInt());
+        --sp;
+        break;
+      case Op::NEG_I: sp[-1].intRef() = wrapSub(0, sp[-1].asInt()); break;
+      case Op::ADD_D: sp[-2].doubleRef() = sp[-2].asDouble() + sp[-1].asDouble(); --sp; break;
+      case Op::SUB_D: sp[-2].doubleRef() = sp[-2].asDouble() - sp[-1].asDouble(); --sp; break;
+      case Op::MUL_D: sp[-2].doubleRef() = sp[-2].asDouble() * sp[-1].asDouble(); --sp; break;
+      case Op::DIV_D: sp[-2].doubleRef() = sp[-2].asDouble() / sp[-1].asDouble(); --sp; break;
+      case Op::MOD_D: sp[-2].doubleRef() = std::fmod(sp[-2].asDouble(), sp[-1].asDouble()); --sp; break;
+      case Op::POW_D: {
+        const double x = sp[-2].asDouble(), y = sp[-1].asDouble();
+        sp[-2].doubleRef() = y == 2.0 ? x * x : std::pow(x, y);
+        --sp;
+        break;
+      }
+      case Op::NEG_D: sp[-1].doubleRef() = -sp[-1].asDouble(); break;
+      case Op::I2D: sp[-1].setDoubleRaw(static_cast<double>(sp[-1].asInt())); break;
+#define CMP(name, T, op)                                  \
+  case Op::name:                                          \
+    sp[-2].setBoolRaw(sp[-2].as##T() op sp[-1].as##T()); \
+    --sp;                                                 \
+    break;
+      CMP(LT_I, Int, <) CMP(LE_I, Int, <=) CMP(GT_I, Int, >) CMP(GE_I, Int, >=) CMP(EQ_I, Int, ==) CMP(NE_I, Int, !=)
+      CMP(LT_D, Double, <) CMP(LE_D, Double, <=) CMP(GT_D, Double, >) CMP(GE_D, Double, >=)
+      CMP(EQ_D, Double, ==) CMP(NE_D, Double, !=) CMP(EQ_B, Bool, ==) CMP(NE_B, Bool, !=)
+#undef CMP
+      case Op::NOT: sp[-1].setBoolRaw(!sp[-1].asBool()); break;
+      case Op::TRUTH:
+        if (!sp[-1].isBool()) HAND_BACK();  // execute() raises the type error
+        break;
+
+      // ---- fused: operands in locals or in the instruction
+      case Op::ADD_LL_I: sp->setIntRaw(wrapAdd(base[ip[0]].asInt(), base[ip[1]].asInt())); ++sp; ip += 2; break;
+      case Op::SUB_LL_I: sp->setIntRaw(wrapSub(base[ip[0]].asInt(), base[ip[1]].asInt())); ++sp; ip += 2; break;
+      case Op::MUL_LL_I: sp->setIntRaw(wrapMul(base[ip[0]].asInt(), base[ip[1]].asInt())); ++sp; ip += 2; break;
+      case Op::ADD_LK_I: sp->setIntRaw(wrapAdd(base[ip[0]].asInt(), ip[1])); ++sp; ip += 2; break;
+      case Op::SUB_LK_I: sp->setIntRaw(wrapSub(base[ip[0]].asInt(), ip[1])); ++sp; ip += 2; break;
+      case Op::MUL_LK_I: sp->setIntRaw(wrapMul(base[ip[0]].asInt(), ip[1])); ++sp; ip += 2; break;
+      case Op::MOD_LK_I:
+        if (ip[1] == 0) HAND_BACK();
+        sp->setIntRaw(modNonZero(base[ip[0]].asInt(), ip[1]));
+        ++sp;
+        ip += 2;
+        break;
+      case Op::ADD_LL_D: sp->setDoubleRaw(base[ip[0]].asDouble() + base[ip[1]].asDouble()); ++sp; ip += 2; break;
+      case Op::SUB_LL_D: sp->setDoubleRaw(base[ip[0]].asDouble() - base[ip[1]].asDouble()); ++sp; ip += 2; break;
+      case Op::MUL_LL_D: sp->setDoubleRaw(base[ip[0]].asDouble() * base[ip[1]].asDouble()); ++sp; ip += 2; break;
+      case Op::ADD_K_D: sp[-1].doubleRef() = sp[-1].asDouble() + K[*ip++].asDouble(); break;
+      case Op::SUB_K_D: sp[-1].doubleRef() = sp[-1].asDouble() - K[*ip++].asDouble(); break;
+      case Op::MUL_K_D: sp[-1].doubleRef() = sp[-1].asDouble() * K[*ip++].asDouble(); break;
+      case Op::DIV_K_D: sp[-1].doubleRef() = sp[-1].asDouble() / K[*ip++].asDouble(); break;
+      case Op::INC_LOCAL_I: base[ip[0]].intRef() = wrapAdd(base[ip[0]].asInt(), ip[1]); ip += 2; break;
+      case Op::ADD_TO_LOCAL_I: --sp; base[*ip].intRef() = wrapAdd(base[*ip].asInt(), sp->asInt()); ++ip; break;
+      case Op::ADD_TO_LOCAL_D: --sp; base[*ip].doubleRef() = base[*ip].asDouble() + sp->asDouble(); ++ip; break;
+      case Op::ADD_LOCAL_TO_LOCAL_I: base[ip[0]].intRef() = wrapAdd(base[ip[0]].asInt(), base[ip[1]].asInt()); ip += 2; break;
+      case Op::ADD_LOCAL_TO_LOCAL_D: base[ip[0]].doubleRef() += base[ip[1]].asDouble(); ip += 2; break;
+
+      // ---- elements: rank-1 typed arrays, collections and dense tables held in locals
+#define ALOAD_LL(name, DT, buf, setter)                                                        \
+  case Op::name: {                                                                             \
+    const ArrayObject* a = typedArray(base[ip[0]], DT);                                        \
+    const int64_t k = base[ip[1]].asInt();                                                     \
+    if (!(a && a->rank() == 1 && static_cast<uint64_t>(k) < static_cast<uint64_t>(a->shape[0]))) \
+      HAND_BACK();                                                                             \
+    sp->setter(a->buf[k]);                                                                     \
+    ++sp;                                                                                      \
+    ip += 2;                                                                                   \
+    break;                                                                                     \
+  }
+      ALOAD_LL(ALOAD_LL_D, DType::Double, d, setDoubleRaw)
+      ALOAD_LL(ALOAD_LL_I, DType::Int, i, setIntRaw)
+#undef ALOAD_LL
+#define ASTORE_LL(name, DT, buf, CHECK, GET)                                                   \
+  case Op::name: {                                                                             \
+    ArrayObject* a = typedArray(base[ip[0]], DT);                                              \
+    const int64_t k = base[ip[1]].asInt();                                                     \
+    if (!(a && a->rank() == 1 && sp[-1].CHECK() &&                                             \
+          static_cast<uint64_t>(k) < static_cast<uint64_t>(a->shape[0])))                      \
+      HAND_BACK();                                                                             \
+    a->buf[k] = sp[-1].GET();                                                                  \
+    --sp;                                                                                      \
+    ip += 2;                                                                                   \
+    break;                                                                                     \
+  }
+      ASTORE_LL(ASTORE_LL_D, DType::Double, d, isDouble, asDouble)
+      ASTORE_LL(ASTORE_LL_I, DType::Int, i, isInt, asInt)
+#undef ASTORE_LL
+      case Op::INDEX_GET_L: {
+        const Value* e = sp[-1].isInt() ? fastElement(base[*ip], sp[-1].asInt()) : nullptr;
+        if (!e) HAND_BACK();
+        sp[-1] = *e;  // the key was an int: nothing to release
+        ++ip;
+        break;
+      }
+      case Op::INDEX_SET_L: {
+        const Value& obj = base[*ip];
+        if (!sp[-2].isInt()) HAND_BACK();
+        const int64_t k = sp[-2].asInt();
+        if (Value* slot = fastElement(obj, k)) {
+          *slot = std::move(sp[-1]);
+        } else {
+          if (!obj.isKind(ObjKind::Table)) HAND_BACK();
+          sp_ = sp;  // appending may run out of memory
+          frames_.back().ip = ip + 1;
+          if (!obj.as<TableObject>()->appendDense(k, sp[-1])) HAND_BACK();
+        }
+        sp = popTo(sp - 2, sp);
+        ++ip;
+        break;
+      }
+      case Op::FIELD_GET: {
+        if (!sp[-1].isKind(ObjKind::Special)) HAND_BACK();
+        Value v = sp[-1].as<SpecialObject>()->fields[*ip++];
+        sp[-1] = std::move(v);
+        break;
+      }
+      case Op::FIELD_SET:
+        if (!sp[-2].isKind(ObjKind::Special)) HAND_BACK();
+        sp[-2].as<SpecialObject>()->fields[*ip++] = std::move(sp[-1]);
+        sp[-2] = Value();
+        sp -= 2;
+        break;
+
+      // ---- control flow
+#define JCMP(name, op)                                    \
+  case Op::name:                                          \
+    ip = base[ip[0]].asInt() op ip[1] ? ip + 3 : code + ip[2]; \
+    break;
+      JCMP(JUMP_IF_NOT_LT_LK_I, <) JCMP(JUMP_IF_NOT_LE_LK_I, <=) JCMP(JUMP_IF_NOT_GT_LK_I, >)
+      JCMP(JUMP_IF_NOT_GE_LK_I, >=) JCMP(JUMP_IF_NOT_EQ_LK_I, ==) JCMP(JUMP_IF_NOT_NE_LK_I, !=)
+#undef JCMP
+      case Op::JUMP_IF_NOT_LT_LL_I:
+        ip = base[ip[0]].asInt() < base[ip[1]].asInt() ? ip + 3 : code + ip[2];
+        break;
+      case Op::JUMP: {
+        const int32_t* target = code + *ip;
+        if (target < ip) COUNT_TICK();
+        ip = target;
+        break;
+      }
+      case Op::JUMP_IF_FALSE: --sp; ip = sp->asBool() ? ip + 1 : code + *ip; break;
+      case Op::JUMP_IF_TRUE: --sp; ip = sp->asBool() ? code + *ip : ip + 1; break;
+#define FOR_PREP(name, T, LT, GT)                                                               \
+  case Op::name: {                                                                              \
+    const Value* v = base + ip[0];                                                              \
+    const auto step = v[2].as##T();                                                             \
+    if (step == 0) HAND_BACK();                                                                 \
+    const bool run = step > 0 ? (v[0].as##T() LT v[1].as##T()) : (v[0].as##T() GT v[1].as##T()); \
+    ip = run ? ip + 2 : code + ip[1];                                                           \
+    break;                                                                                      \
+  }
+#define FOR_LOOP(name, T, REF, LT, GT)                                                          \
+  case Op::name: {                                                                              \
+    COUNT_TICK();                                                                               \
+    Value* v = base + ip[0];                                                                    \
+    const auto step = v[2].as##T();                                                             \
+    v[0].REF() += step;                                                                         \
+    const bool run = step > 0 ? (v[0].as##T() LT v[1].as##T()) : (v[0].as##T() GT v[1].as##T()); \
+    ip = run ? code + ip[1] : ip + 2;                                                           \
+    break;                                                                                      \
+  }
+      FOR_PREP(FOR_PREP, Int, <, >) FOR_LOOP(FOR_LOOP, Int, intRef, <, >)
+      FOR_PREP(FOR_PREP_INCL, Int, <=, >=) FOR_LOOP(FOR_LOOP_INCL, Int, intRef, <=, >=)
+      FOR_PREP(FOR_PREP_D, Double, <, >) FOR_LOOP(FOR_LOOP_D, Double, doubleRef, <, >)
+      FOR_PREP(FOR_PREP_INCL_D, Double, <=, >=) FOR_LOOP(FOR_LOOP_INCL_D, Double, doubleRef, <=, >=)
+#undef FOR_PREP
+#undef FOR_LOOP
+
+      // ---- calls: tgLang functions without a result cache, and natives
+      case Op::CALL: {
+        const int fn = ip[0], n = ip[1];
+        const FunctionProto& fp = prog_->program.functions[fn];
+        Value* nb = sp - n;
+        if (fp.cached || static_cast<int>(frames_.size()) >= opts_.maxFrames ||
+            nb + fp.numLocals + fp.maxStack + 8 > stackEnd_)
+          HAND_BACK();  // execute() caches, or raises the stack overflow
+        COUNT_TICK();
+        frames_.back().ip = ip + 2;
+        frames_.push_back(Frame{&fp, fp.code.data(), fp.code.data(), nb, fn, nullptr});
+        code = fp.code.data();
+        ip = code;
+        base = nb;
+        sp = nb + fp.numLocals;
+        break;
+      }
+      case Op::RETURN:
+      case Op::RETURN_NONE: {
+        const size_t depth = frames_.size();
+        // execute() returns from the entry frame, stores cached results and drops the
+        // handlers of a try block the return leaves
+        if (depth - 1 <= entryDepth || frames_.back().cacheKey != nullptr ||
+            (!handlers_.empty() && handlers_.back().frame >= depth - 1))
+          HAND_BACK();
+        Value result;
+        if (static_cast<Op>(*at) == Op::RETURN) result = std::move(*--sp);
+        for (Value* p = base; p < sp; ++p) *p = Value();
+        frames_.pop_back();
+        *base = std::move(result);
+        sp = base + 1;
+        const Frame& caller = frames_.back();
+        ip = caller.ip;
+        code = caller.code;
+        base = caller.base;
+        break;
+      }
+      case Op::CALL_NATIVE: {
+        const int k = ip[0], n = ip[1];
+        ip += 2;
+        Value* args = sp - n;
+        sp_ = sp;  // natives may throw or call back into the VM
+        frames_.back().ip = ip;
+        Value result = prog_->natives[k](*this, args, n);
+        sp = popAndPush(args, sp, std::move(result));
+        break;
+      }
+
+      default:  // not ours
+        ip = at;
+        goto leave;
+    }
+  }
+#undef COUNT_TICK
+#undef HAND_BACK
+
+hand_back:
+  ip = at;
+  handedBack = true;
+leave:
+  r.ip = ip;
+  r.sp = sp;
+  r.base = base;
+  r.code = code;
+  r.tick = tick;
+  return handedBack;
+}
+
+}  // namespace tg

@@ -1,0 +1,91 @@
+// What the two instruction loops share: the fast path's interface and the opcodes it
+// owns (vm/fast_path.cpp), and the small inline helpers both loops use.
+//
+// The fast path runs the opcodes of hot loops, in their common case, in a function small
+// enough that a wasm engine keeps ip, sp and the frame in registers: V8 spills them in
+// VM::execute's few hundred cases (a three-opcode loop ran 1.7x faster in a small loop).
+// It hands back to execute() at any other opcode, and at an uncommon case of its own
+// opcodes (an error to raise, a slice that ends, a frame limit), which execute() then runs
+// in full.
+#pragma once
+#include <cstdint>
+
+#include "vm/objects.h"
+#include "vm/value.h"
+
+#define TG_LIKELY(x) __builtin_expect(!!(x), 1)
+#define TG_UNLIKELY(x) __builtin_expect(!!(x), 0)
+
+namespace tg {
+
+// Opcodes only the fast path implements: it always runs them in full.
+#define TG_FAST_ONLY_OPS(X)                                                                  \
+  X(NOP) X(PUSH_NONE) X(PUSH_TRUE) X(PUSH_FALSE) X(PUSH_INT) X(PUSH_CONST) X(POP) X(DUP)       \
+  X(LOAD_LOCAL) X(STORE_LOCAL) X(LOAD_GLOBAL)                                                \
+  X(ADD_I) X(SUB_I) X(MUL_I) X(NEG_I) X(ADD_D) X(SUB_D) X(MUL_D) X(DIV_D) X(MOD_D) X(POW_D)   \
+  X(NEG_D) X(I2D)                                                                            \
+  X(LT_I) X(LE_I) X(GT_I) X(GE_I) X(EQ_I) X(NE_I) X(LT_D) X(LE_D) X(GT_D) X(GE_D) X(EQ_D)     \
+  X(NE_D) X(EQ_B) X(NE_B) X(NOT)                                                             \
+  X(ADD_LL_I) X(SUB_LL_I) X(MUL_LL_I) X(ADD_LK_I) X(SUB_LK_I) X(MUL_LK_I) X(ADD_LL_D)        \
+  X(SUB_LL_D) X(MUL_LL_D) X(ADD_K_D) X(SUB_K_D) X(MUL_K_D) X(DIV_K_D) X(INC_LOCAL_I)         \
+  X(ADD_TO_LOCAL_I) X(ADD_LOCAL_TO_LOCAL_I) X(ADD_LOCAL_TO_LOCAL_D) X(ADD_TO_LOCAL_D)        \
+  X(JUMP_IF_NOT_LT_LL_I) X(JUMP_IF_NOT_LT_LK_I) X(JUMP_IF_NOT_LE_LK_I) X(JUMP_IF_NOT_GT_LK_I) \
+  X(JUMP_IF_NOT_GE_LK_I) X(JUMP_IF_NOT_EQ_LK_I) X(JUMP_IF_NOT_NE_LK_I) X(JUMP_IF_FALSE)      \
+  X(JUMP_IF_TRUE) X(CALL_NATIVE)
+
+// Opcodes the fast path runs in their common case; execute() has their full version.
+#define TG_FAST_FIRST_OPS(X)                                                                 \
+  X(DIV_I) X(MOD_I) X(MOD_LK_I) X(TRUTH) X(JUMP) X(FOR_PREP) X(FOR_LOOP) X(FOR_PREP_INCL)     \
+  X(FOR_LOOP_INCL) X(FOR_PREP_D) X(FOR_LOOP_D) X(FOR_PREP_INCL_D) X(FOR_LOOP_INCL_D)         \
+  X(ALOAD_LL_D) X(ALOAD_LL_I) X(ASTORE_LL_D) X(ASTORE_LL_I) X(INDEX_GET_L) X(INDEX_SET_L)    \
+  X(FIELD_GET) X(FIELD_SET) X(CALL) X(RETURN) X(RETURN_NONE)
+
+// The interpreter registers handed between execute() and the fast path.
+struct FastRegs {
+  const int32_t* ip;    // at the next opcode
+  Value* sp;
+  Value* base;
+  const int32_t* code;
+  int tick;             // back-edges and calls until execute() polls (see TICK in interpreter.cpp)
+};
+
+inline int64_t wrapAdd(int64_t a, int64_t b) { return static_cast<int64_t>(static_cast<uint64_t>(a) + static_cast<uint64_t>(b)); }
+inline int64_t wrapSub(int64_t a, int64_t b) { return static_cast<int64_t>(static_cast<uint64_t>(a) - static_cast<uint64_t>(b)); }
+inline int64_t wrapMul(int64_t a, int64_t b) { return static_cast<int64_t>(static_cast<uint64_t>(a) * static_cast<uint64_t>(b)); }
+
+// a / b and a % b for b != 0, as tgLang defines them (INT64_MIN / -1 wraps, x % -1 is 0).
+inline int64_t divNonZero(int64_t a, int64_t b) { return b == -1 ? wrapSub(0, a) : a / b; }
+inline int64_t modNonZero(int64_t a, int64_t b) { return b == -1 ? 0 : a % b; }
+
+inline ArrayObject* typedArray(const Value& v, DType dt) {
+  if (TG_LIKELY(v.isKind(ObjKind::Array))) {
+    ArrayObject* a = v.as<ArrayObject>();
+    if (TG_LIKELY(a->dtype == dt)) return a;
+  }
+  return nullptr;
+}
+
+// The slot of obj[k] when obj is a collection with 0 <= k < size or a dense table holding
+// key k; nullptr otherwise (the general path decides, and raises the errors).
+inline Value* fastElement(const Value& obj, int64_t k) {
+  if (obj.isKind(ObjKind::Collection)) {
+    std::vector<Value>& items = obj.as<CollectionObject>()->items;
+    return static_cast<uint64_t>(k) < items.size() ? &items[static_cast<size_t>(k)] : nullptr;
+  }
+  if (obj.isKind(ObjKind::Table)) return obj.as<TableObject>()->denseSlot(k);
+  return nullptr;
+}
+
+// The end of an opcode that consumed the operands [from, sp): clears them (slots above
+// sp never hold objects) and returns the new sp; popAndPush leaves its result in `from`.
+inline Value* popTo(Value* from, Value* sp) {
+  for (Value* p = from; p < sp; ++p) *p = Value();
+  return from;
+}
+inline Value* popAndPush(Value* from, Value* sp, Value&& result) {
+  popTo(from, sp);
+  *from = std::move(result);
+  return from + 1;
+}
+
+}  // namespace tg
