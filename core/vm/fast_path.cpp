@@ -266,6 +266,22 @@ bool VM::runFastPath(FastRegs& r, size_t entryDepth) {
         const int k = ip[0], n = ip[1];
         ip += 2;
         Value* args = sp - n;
+        // collection.append and size, inline when the receiver is a collection
+        const LinkedProgram::Inline in = prog_->inlineNatives[k];
+        if (in != LinkedProgram::Inline::None && args[0].isKind(ObjKind::Collection)) {
+          std::vector<Value>& items = args[0].as<CollectionObject>()->items;
+          if (in == LinkedProgram::Inline::CollectionAppend && n == 2 && items.size() < items.capacity()) {
+            items.push_back(std::move(args[1]));
+            args[0] = Value();
+            sp = args + 1;  // the result: none (args[1] was moved from)
+            break;
+          }
+          if (in == LinkedProgram::Inline::CollectionSize && n == 1) {
+            args[0] = Value::integer(static_cast<int64_t>(items.size()));
+            sp = args + 1;
+            break;
+          }
+        }
         sp_ = sp;  // natives may throw or call back into the VM
         frames_.back().ip = ip;
         Value result = prog_->natives[k](*this, args, n);

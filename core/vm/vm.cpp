@@ -21,6 +21,11 @@ std::shared_ptr<const LinkedProgram> linkProgram(Program p, const Registry& r) {
     int i = r.indexOfKey(key);
     if (i < 0) throw std::runtime_error("this runtime does not provide the native '" + key + "'");
     lp->natives.push_back(r.functions()[i].fn);
+    const NativeFunction& nf = r.functions()[i];
+    LinkedProgram::Inline in = LinkedProgram::Inline::None;
+    if (nf.receiver == "collection" && nf.name == "append") in = LinkedProgram::Inline::CollectionAppend;
+    else if (nf.receiver == "collection" && nf.name == "size") in = LinkedProgram::Inline::CollectionSize;
+    lp->inlineNatives.push_back(in);
   }
   for (const Constant& k : p.constants) {
     switch (k.kind) {

@@ -28,6 +28,10 @@ struct LinkedProgram {
   Program program;
   const Registry* registry = nullptr;
   std::vector<NativeFn> natives;
+  // Natives the fast path runs inline in their common case (see vm/fast_path.cpp), by
+  // native index; the key names the registry function they stand for.
+  enum class Inline : uint8_t { None, CollectionAppend, CollectionSize };
+  std::vector<Inline> inlineNatives;
   std::vector<Value> constValues;  // the constant pool as Values (strings made once)
   std::vector<Type> types;
   std::vector<std::shared_ptr<const SpecialLayout>> layouts;
