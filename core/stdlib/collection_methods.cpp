@@ -110,13 +110,14 @@ Value cCopy(NativeContext&, Value* a, int n) {
 
 Value cJoin(NativeContext&, Value* a, int n) {
   Args g(a, n, "collection.join", true);
-  const CollectionObject* c = g.collection(0);
-  const std::string& sep = g.str(1);
-  // One pass for the length, one copy pass. Items are typically short: copying them byte
-  // by byte beats a std::string append (a libc++ call, slow under wasm) per item.
-  std::vector<std::string> printed;  // the printed form of each item that is not a string
-  size_t bytes = c->items.empty() ? 0 : sep.size() * (c->items.size() - 1);
-  for (const Value& v : c->items) {
+  const std::vector<Value>& items = g.collection(0)->items;
+  const std::string_view sep = g.str(1);
+  const size_t count = items.size();
+  // One pass for the length, one copy pass. Strings are used as they are; other items by
+  // their printed form.
+  std::vector<std::string> printed;
+  size_t bytes = count ? sep.size() * (count - 1) : 0;
+  for (const Value& v : items) {
     if (v.isKind(ObjKind::String)) {
       bytes += stringOf(v).size();
     } else {
@@ -125,20 +126,20 @@ Value cJoin(NativeContext&, Value* a, int n) {
     }
   }
   std::string out(bytes, '\0');
-  char* dst = out.data();
-  auto put = [&dst](const std::string& s) {
-    if (s.size() <= 16) {
-      for (char ch : s) *dst++ = ch;
-    } else {
-      std::memcpy(dst, s.data(), s.size());
-      dst += s.size();
-    }
+  // Items are typically short: copying them byte by byte beats a memcpy call per item
+  // (slow under wasm). Everything the loop reads is in locals, as a char store may alias
+  // anything and would force reloads.
+  auto put = [](char* dst, std::string_view s) {
+    if (s.size() > 16) return static_cast<char*>(std::memcpy(dst, s.data(), s.size())) + s.size();
+    for (char ch : s) *dst++ = ch;
+    return dst;
   };
-  size_t nextPrinted = 0;
-  for (size_t k = 0; k < c->items.size(); ++k) {
-    if (k) put(sep);
-    const Value& v = c->items[k];
-    put(v.isKind(ObjKind::String) ? stringOf(v) : printed[nextPrinted++]);
+  char* dst = out.data();
+  const Value* item = items.data();
+  const std::string* nextPrinted = printed.data();
+  for (size_t k = 0; k < count; ++k) {
+    if (k && !sep.empty()) dst = put(dst, sep);
+    dst = put(dst, item[k].isKind(ObjKind::String) ? std::string_view(stringOf(item[k])) : std::string_view(*nextPrinted++));
   }
   return makeString(std::move(out));
 }
