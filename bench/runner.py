@@ -279,8 +279,8 @@ def main():
     ap.add_argument("--quick", action="store_true", help="1 repetition, sizes / 10")
     ap.add_argument("--write", action="store_true", help="write bench/RESULTS.md")
     ap.add_argument("--no-wasm", action="store_true", help="skip the wasm build")
-    ap.add_argument("--wasm-reps", type=int, default=3,
-                    help="repetitions of the wasm runs (default 3, at most --reps)")
+    ap.add_argument("--wasm-reps", type=int, default=5,
+                    help="repetitions of the wasm runs (default 5, at most --reps)")
     ap.add_argument("--no-wasm-tf", action="store_true",
                     help="skip the second wasm run under node --no-liftoff")
     ap.add_argument("--only", default="", help="comma-separated workload names")
