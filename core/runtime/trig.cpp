@@ -171,12 +171,11 @@ enum class Kernels { Sin, Cos, Both };
 
 template <Kernels K>
 TG_INLINE void kernelPass(const double* x, double* out, const double* y0s, const double* y1s, const uint64_t* qs,
-                          size_t m, uint64_t shift, bool anyLarge, double (*libm)(double)) {
+                          size_t m, bool anyLarge, double (*libm)(double)) {
   const VD absMask = fromBits(VU{} + ~kSign);
   for (size_t k = 0; k < m; k += kLanes) {
     const VD y0 = load<VD>(y0s + k), y1 = load<VD>(y1s + k);
     const VU q = load<VU>(qs + k);
-    const VD in = load<VD>(x + k);  // read before the store: x may be out
     VU bits;
     if constexpr (K == Kernels::Sin) {
       bits = bitsOf(kernelSin(y0, y1));
@@ -186,9 +185,9 @@ TG_INLINE void kernelPass(const double* x, double* out, const double* y0s, const
       const VU odd = VU{} - (q & 1);
       bits = (bitsOf(kernelSin(y0, y1)) & ~odd) | (bitsOf(kernelCos(y0, y1)) & odd);
     }
-    const VU flip = shift == 0 ? bitsOf(in) & kSign : VU{};
-    VD r = fromBits(bits ^ ((q & 2) << 62) ^ flip);
+    VD r = fromBits(bits ^ ((q & 2) << 62) ^ (q & kSign));
     if (anyLarge) {  // large, inf or nan lanes: libm's exact reduction
+      const VD in = load<VD>(x + k);  // read before the store: x may be out
       const VD ax = fromBits(bitsOf(in) & bitsOf(absMask));
       for (int l = 0; l < kLanes; ++l)
         if (!(ax[l] < kMediumMax)) r[l] = libm(in[l]);
@@ -211,20 +210,22 @@ void map(const double* x, double* out, size_t n, uint64_t shift, double (*libm)(
   for (; b + kLanes <= n; b += kBlock) {
     const size_t m = std::min(kBlock, (n - b) / kLanes * kLanes);
     const double* in = x + b;
-    // round 1 for every lane; note which need refining and the quadrants' parities
+    // Round 1 for every lane; note which lanes need refining or libm and the quadrants'
+    // parities. (Large lanes make these notes noise, which only costs time: those lanes are
+    // redone in the end.) The sign sin must get back rides in q's top bit, free as t > 0.
     VU refineAny{}, large{}, qOr{}, qAnd = VU{} + ~uint64_t{0};
     for (size_t k = 0; k < m; k += kLanes) {
-      const VD ax = fromBits(bitsOf(load<VD>(in + k)) & bitsOf(absMask));
-      const VU med = (VU)(ax < kMediumMax);
+      const VU xBits = bitsOf(load<VD>(in + k));
+      const VD ax = fromBits(xBits & bitsOf(absMask));
       const Round1<VD> s = round1(ax);
       const VU q = bitsOf(s.t) + shift;
-      refineAny |= (VU)(biasedExponent(bitsOf(ax)) - biasedExponent(bitsOf(s.y0)) > 16) & med;
-      large |= ~med;
-      qOr |= q & med;
-      qAnd &= q | ~med;
+      refineAny |= (VU)(biasedExponent(bitsOf(ax)) - biasedExponent(bitsOf(s.y0)) > 16);
+      large |= ~(VU)(ax < kMediumMax);
+      qOr |= q;
+      qAnd &= q;
       store(y0s + k, s.y0);
       store(y1s + k, (s.r - s.y0) - s.w);
-      store(qs + k, q);
+      store(qs + k, shift == 0 ? q | (xBits & kSign) : q);
     }
     uint64_t anyRefine = 0, anyLarge = 0, parityOr = 0, parityAnd = 1;
     for (int l = 0; l < kLanes; ++l) {
@@ -236,13 +237,16 @@ void map(const double* x, double* out, size_t n, uint64_t shift, double (*libm)(
     if (anyRefine) {
       for (size_t k = 0; k < m; ++k) {
         const double ax = std::fabs(in[k]);
-        if (ax < kMediumMax && needsRefining(ax, y0s[k])) reduce(ax, shift, y0s[k], y1s[k], qs[k]);
+        if (ax < kMediumMax && needsRefining(ax, y0s[k])) {
+          reduce(ax, shift, y0s[k], y1s[k], qs[k]);
+          qs[k] |= signOf(in[k], shift);
+        }
       }
     }
-    const bool mixed = parityOr != parityAnd;  // (no medium lane at all also counts as mixed)
-    if (mixed) kernelPass<Kernels::Both>(in, out + b, y0s, y1s, qs, m, shift, anyLarge, libm);
-    else if (parityAnd) kernelPass<Kernels::Cos>(in, out + b, y0s, y1s, qs, m, shift, anyLarge, libm);
-    else kernelPass<Kernels::Sin>(in, out + b, y0s, y1s, qs, m, shift, anyLarge, libm);
+    const bool mixed = parityOr != parityAnd;
+    if (mixed) kernelPass<Kernels::Both>(in, out + b, y0s, y1s, qs, m, anyLarge, libm);
+    else if (parityAnd) kernelPass<Kernels::Cos>(in, out + b, y0s, y1s, qs, m, anyLarge, libm);
+    else kernelPass<Kernels::Sin>(in, out + b, y0s, y1s, qs, m, anyLarge, libm);
     if (m < kBlock) {
       b += m;
       break;
