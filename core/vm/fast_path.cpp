@@ -23,6 +23,8 @@ bool VM::runFastPath(FastRegs& r, size_t entryDepth) {
   bool handedBack = false;
 
 #define HAND_BACK() goto hand_back
+// Before a call that may throw or re-enter the VM (execute()'s SYNC).
+#define SYNC_FOR_CALL() (sp_ = sp, frames_.back().ip = ip)
 // A loop's back-edge or a call: execute() polls the interrupt flag and the slice budget
 // when the count runs out, so the last one is handed back.
 #define COUNT_TICK()          \
@@ -159,8 +161,8 @@ bool VM::runFastPath(FastRegs& r, size_t entryDepth) {
           *slot = std::move(sp[-1]);
         } else {
           if (!obj.isKind(ObjKind::Table)) HAND_BACK();
-          sp_ = sp;  // appending may run out of memory
-          frames_.back().ip = ip + 1;
+          frames_.back().ip = ip + 1;  // appending may run out of memory
+          sp_ = sp;
           if (!obj.as<TableObject>()->appendDense(k, sp[-1])) HAND_BACK();
         }
         sp = popTo(sp - 2, sp);
@@ -282,10 +284,65 @@ bool VM::runFastPath(FastRegs& r, size_t entryDepth) {
             break;
           }
         }
-        sp_ = sp;  // natives may throw or call back into the VM
-        frames_.back().ip = ip;
+        SYNC_FOR_CALL();  // natives may throw or call back into the VM
         Value result = prog_->natives[k](*this, args, n);
         sp = popAndPush(args, sp, std::move(result));
+        break;
+      }
+
+      // ---- runtime-typed values and `for x : v`; the calls may throw
+      case Op::BINARY: {
+        const BinOp op = static_cast<BinOp>(*ip++);
+        SYNC_FOR_CALL();
+        Value b = std::move(sp[-1]);
+        Value a = std::move(sp[-2]);
+        --sp;
+        sp[-1] = genericBinary(op, std::move(a), std::move(b));
+        break;
+      }
+      case Op::CHECK_TYPE: {
+        const Type& t = prog_->types[*ip++];
+        SYNC_FOR_CALL();
+        Value v = std::move(sp[-1]);
+        sp[-1] = checkType(std::move(v), t);
+        break;
+      }
+      case Op::CONCAT:
+        SYNC_FOR_CALL();
+        concatInto(sp[-2], sp[-1]);  // a temporary left operand (a + b + c) grows in place
+        *--sp = Value();
+        break;
+      case Op::CONCAT_TO_LOCAL:
+        SYNC_FOR_CALL();
+        concatInto(base[*ip++], sp[-1]);
+        *--sp = Value();
+        break;
+      case Op::ITER_LEN: {
+        const Value& v = base[*ip++];
+        int64_t n;
+        if (v.isKind(ObjKind::Collection)) {
+          n = static_cast<int64_t>(v.as<CollectionObject>()->items.size());
+        } else {
+          SYNC_FOR_CALL();
+          n = iterLength(v);
+        }
+        sp->setIntRaw(n);
+        ++sp;
+        break;
+      }
+      case Op::ITER_GET: {
+        const Value& v = base[ip[0]];
+        const int64_t i = base[ip[1]].asInt();  // 0 <= i < the length: the compiled loop checks
+        ip += 2;
+        if (v.isKind(ObjKind::Collection)) {
+          sp->copyIntoEmpty(v.as<CollectionObject>()->items[static_cast<size_t>(i)]);
+        } else if (const ArrayObject* a = typedArray(v, DType::Double); a && a->rank() == 1) {
+          sp->setDoubleRaw(a->d[static_cast<size_t>(i)]);
+        } else {
+          SYNC_FOR_CALL();
+          *sp = iterItem(v, i);
+        }
+        ++sp;
         break;
       }
 
@@ -295,6 +352,7 @@ bool VM::runFastPath(FastRegs& r, size_t entryDepth) {
     }
   }
 #undef COUNT_TICK
+#undef SYNC_FOR_CALL
 #undef HAND_BACK
 
 hand_back:

@@ -55,85 +55,6 @@ int64_t intPow(int64_t a, int64_t b) {
 }
 
 
-// Binary operator on runtime-typed operands (strings, arrays, values from collections).
-Value genericBinary(BinOp op, Value&& a, Value&& b) {
-  if (a.isKind(ObjKind::Array) || b.isKind(ObjKind::Array)) {
-    if (op == BinOp::Eq || op == BinOp::Ne) {
-      if (!(a.isKind(ObjKind::Array) || a.isNumber() || a.isBool()) || !(b.isKind(ObjKind::Array) || b.isNumber() || b.isBool())) {
-        bool eq = valuesEqual(a, b);
-        return Value::boolean(op == BinOp::Eq ? eq : !eq);
-      }
-    }
-    return arrayBinaryConsume(op, std::move(a), std::move(b));
-  }
-  if (a.isNumber() && b.isNumber()) {
-    if (a.isInt() && b.isInt()) {
-      int64_t x = a.asInt(), y = b.asInt();
-      switch (op) {
-        case BinOp::Add: return Value::integer(wrapAdd(x, y));
-        case BinOp::Sub: return Value::integer(wrapSub(x, y));
-        case BinOp::Mul: return Value::integer(wrapMul(x, y));
-        case BinOp::Div: return Value::integer(intDiv(x, y));
-        case BinOp::Mod: return Value::integer(intMod(x, y));
-        case BinOp::Pow: return Value::integer(intPow(x, y));
-        case BinOp::Eq: return Value::boolean(x == y);
-        case BinOp::Ne: return Value::boolean(x != y);
-        case BinOp::Lt: return Value::boolean(x < y);
-        case BinOp::Le: return Value::boolean(x <= y);
-        case BinOp::Gt: return Value::boolean(x > y);
-        case BinOp::Ge: return Value::boolean(x >= y);
-        default: break;
-      }
-    } else {
-      double x = a.toDouble(), y = b.toDouble();
-      switch (op) {
-        case BinOp::Add: return Value::number(x + y);
-        case BinOp::Sub: return Value::number(x - y);
-        case BinOp::Mul: return Value::number(x * y);
-        case BinOp::Div: return Value::number(x / y);
-        case BinOp::Mod: return Value::number(std::fmod(x, y));
-        case BinOp::Pow: return Value::number(std::pow(x, y));
-        case BinOp::Eq: return Value::boolean(x == y);
-        case BinOp::Ne: return Value::boolean(x != y);
-        case BinOp::Lt: return Value::boolean(x < y);
-        case BinOp::Le: return Value::boolean(x <= y);
-        case BinOp::Gt: return Value::boolean(x > y);
-        case BinOp::Ge: return Value::boolean(x >= y);
-        default: break;
-      }
-    }
-  }
-  if (a.isBool() && b.isBool()) {
-    bool x = a.asBool(), y = b.asBool();
-    switch (op) {
-      case BinOp::And: return Value::boolean(x && y);
-      case BinOp::Or: return Value::boolean(x || y);
-      case BinOp::Eq: return Value::boolean(x == y);
-      case BinOp::Ne: return Value::boolean(x != y);
-      default: break;
-    }
-  }
-  bool as = a.isKind(ObjKind::String), bs = b.isKind(ObjKind::String);
-  if (op == BinOp::Add && (as || bs)) return makeString(formatValue(a) + formatValue(b));
-  if (as && bs) {
-    int c = stringOf(a).compare(stringOf(b));
-    switch (op) {
-      case BinOp::Eq: return Value::boolean(c == 0);
-      case BinOp::Ne: return Value::boolean(c != 0);
-      case BinOp::Lt: return Value::boolean(c < 0);
-      case BinOp::Le: return Value::boolean(c <= 0);
-      case BinOp::Gt: return Value::boolean(c > 0);
-      case BinOp::Ge: return Value::boolean(c >= 0);
-      default: break;
-    }
-  }
-  if (op == BinOp::Eq || op == BinOp::Ne) {
-    bool eq = valuesEqual(a, b);
-    return Value::boolean(op == BinOp::Eq ? eq : !eq);
-  }
-  throwError(errc::Type, std::string("unsupported operand types for ") + binOpName(op) + ": " +
-                             runtimeTypeName(a) + " and " + runtimeTypeName(b));
-}
 
 Value genericUnary(UnOp op, Value&& a) {
   if (a.isKind(ObjKind::Array)) return arrayUnary(op, a);
@@ -219,22 +140,6 @@ void indexSet(const Value& obj, const Value* idx, int n, Value&& v) {
   throwError(errc::Type, "cannot assign into an element of " + runtimeTypeName(obj));
 }
 
-// dst = dst + rhs as strings (either side may be any value: its printed form). Strings are
-// immutable, so dst's string is extended in place only when dst holds the only reference
-// to it; that makes `s = s + x` loops linear instead of quadratic.
-void concatInto(Value& dst, const Value& rhs) {
-  auto appendText = [](std::string& out, const Value& v) {
-    if (v.isKind(ObjKind::String)) out += stringOf(v);
-    else out += formatValue(v);
-  };
-  if (dst.isKind(ObjKind::String) && dst.as<StringObject>()->refs.load(std::memory_order_relaxed) == 1) {
-    appendText(dst.as<StringObject>()->str, rhs);
-    return;
-  }
-  std::string s = formatValue(dst);
-  appendText(s, rhs);
-  dst = makeString(std::move(s));
-}
 
 Value iterView(Value&& v) {
   if (v.isKind(ObjKind::Table)) {
@@ -250,35 +155,7 @@ Value iterView(Value&& v) {
   throwError(errc::Type, "cannot iterate over " + runtimeTypeName(v));
 }
 
-int64_t iterLength(const Value& v) {
-  if (v.isKind(ObjKind::Array)) {
-    const ArrayObject& a = *v.as<ArrayObject>();
-    return a.rank() <= 1 ? a.size() : a.shape[0];
-  }
-  if (v.isKind(ObjKind::Collection)) return static_cast<int64_t>(v.as<CollectionObject>()->items.size());
-  if (v.isKind(ObjKind::String)) return static_cast<int64_t>(stringOf(v).size());
-  if (v.isKind(ObjKind::Native)) return v.as<NativeObject>()->iterLength();
-  return 0;
-}
 
-Value iterItem(const Value& v, int64_t i) {
-  if (v.isKind(ObjKind::Array)) {
-    const ArrayObject& a = *v.as<ArrayObject>();
-    if (a.rank() <= 1) return a.get(i);
-    std::vector<int64_t> sub(a.shape.begin() + 1, a.shape.end());
-    auto row = makeArray(a.dtype, sub);
-    int64_t per = row->size();
-    switch (a.dtype) {
-      case DType::Double: std::memcpy(row->d.data(), a.d.data() + i * per, per * sizeof(double)); break;
-      case DType::Int: std::memcpy(row->i.data(), a.i.data() + i * per, per * sizeof(int64_t)); break;
-      case DType::Bool: std::memcpy(row->b.data(), a.b.data() + i * per, per); break;
-    }
-    return row.value();
-  }
-  if (v.isKind(ObjKind::Collection)) return v.as<CollectionObject>()->items[i];
-  if (v.isKind(ObjKind::String)) return makeString(std::string(1, stringOf(v)[i]));
-  return v.as<NativeObject>()->iterItem(i);
-}
 
 Value buildArrayDyn(Value* items, int n) {
   bool allBool = true, allInt = true, allNum = true;
@@ -325,6 +202,135 @@ Value stackRows(Value* rows, int n) {
 }
 
 }  // namespace
+
+// ---- shared with the fast path (declared in vm/interpreter_support.h)
+
+// Binary operator on runtime-typed operands (strings, arrays, values from collections).
+Value genericBinary(BinOp op, Value&& a, Value&& b) {
+  if (a.isKind(ObjKind::Array) || b.isKind(ObjKind::Array)) {
+    if (op == BinOp::Eq || op == BinOp::Ne) {
+      if (!(a.isKind(ObjKind::Array) || a.isNumber() || a.isBool()) || !(b.isKind(ObjKind::Array) || b.isNumber() || b.isBool())) {
+        bool eq = valuesEqual(a, b);
+        return Value::boolean(op == BinOp::Eq ? eq : !eq);
+      }
+    }
+    return arrayBinaryConsume(op, std::move(a), std::move(b));
+  }
+  if (a.isNumber() && b.isNumber()) {
+    if (a.isInt() && b.isInt()) {
+      int64_t x = a.asInt(), y = b.asInt();
+      switch (op) {
+        case BinOp::Add: return Value::integer(wrapAdd(x, y));
+        case BinOp::Sub: return Value::integer(wrapSub(x, y));
+        case BinOp::Mul: return Value::integer(wrapMul(x, y));
+        case BinOp::Div: return Value::integer(intDiv(x, y));
+        case BinOp::Mod: return Value::integer(intMod(x, y));
+        case BinOp::Pow: return Value::integer(intPow(x, y));
+        case BinOp::Eq: return Value::boolean(x == y);
+        case BinOp::Ne: return Value::boolean(x != y);
+        case BinOp::Lt: return Value::boolean(x < y);
+        case BinOp::Le: return Value::boolean(x <= y);
+        case BinOp::Gt: return Value::boolean(x > y);
+        case BinOp::Ge: return Value::boolean(x >= y);
+        default: break;
+      }
+    } else {
+      double x = a.toDouble(), y = b.toDouble();
+      switch (op) {
+        case BinOp::Add: return Value::number(x + y);
+        case BinOp::Sub: return Value::number(x - y);
+        case BinOp::Mul: return Value::number(x * y);
+        case BinOp::Div: return Value::number(x / y);
+        case BinOp::Mod: return Value::number(std::fmod(x, y));
+        case BinOp::Pow: return Value::number(std::pow(x, y));
+        case BinOp::Eq: return Value::boolean(x == y);
+        case BinOp::Ne: return Value::boolean(x != y);
+        case BinOp::Lt: return Value::boolean(x < y);
+        case BinOp::Le: return Value::boolean(x <= y);
+        case BinOp::Gt: return Value::boolean(x > y);
+        case BinOp::Ge: return Value::boolean(x >= y);
+        default: break;
+      }
+    }
+  }
+  if (a.isBool() && b.isBool()) {
+    bool x = a.asBool(), y = b.asBool();
+    switch (op) {
+      case BinOp::And: return Value::boolean(x && y);
+      case BinOp::Or: return Value::boolean(x || y);
+      case BinOp::Eq: return Value::boolean(x == y);
+      case BinOp::Ne: return Value::boolean(x != y);
+      default: break;
+    }
+  }
+  bool as = a.isKind(ObjKind::String), bs = b.isKind(ObjKind::String);
+  if (op == BinOp::Add && (as || bs)) return makeString(formatValue(a) + formatValue(b));
+  if (as && bs) {
+    int c = stringOf(a).compare(stringOf(b));
+    switch (op) {
+      case BinOp::Eq: return Value::boolean(c == 0);
+      case BinOp::Ne: return Value::boolean(c != 0);
+      case BinOp::Lt: return Value::boolean(c < 0);
+      case BinOp::Le: return Value::boolean(c <= 0);
+      case BinOp::Gt: return Value::boolean(c > 0);
+      case BinOp::Ge: return Value::boolean(c >= 0);
+      default: break;
+    }
+  }
+  if (op == BinOp::Eq || op == BinOp::Ne) {
+    bool eq = valuesEqual(a, b);
+    return Value::boolean(op == BinOp::Eq ? eq : !eq);
+  }
+  throwError(errc::Type, std::string("unsupported operand types for ") + binOpName(op) + ": " +
+                             runtimeTypeName(a) + " and " + runtimeTypeName(b));
+}
+
+// dst = dst + rhs as strings (either side may be any value: its printed form). Strings are
+// immutable, so dst's string is extended in place only when dst holds the only reference
+// to it; that makes `s = s + x` loops linear instead of quadratic.
+void concatInto(Value& dst, const Value& rhs) {
+  auto appendText = [](std::string& out, const Value& v) {
+    if (v.isKind(ObjKind::String)) out += stringOf(v);
+    else out += formatValue(v);
+  };
+  if (dst.isKind(ObjKind::String) && dst.as<StringObject>()->refs.load(std::memory_order_relaxed) == 1) {
+    appendText(dst.as<StringObject>()->str, rhs);
+    return;
+  }
+  std::string s = formatValue(dst);
+  appendText(s, rhs);
+  dst = makeString(std::move(s));
+}
+
+int64_t iterLength(const Value& v) {
+  if (v.isKind(ObjKind::Array)) {
+    const ArrayObject& a = *v.as<ArrayObject>();
+    return a.rank() <= 1 ? a.size() : a.shape[0];
+  }
+  if (v.isKind(ObjKind::Collection)) return static_cast<int64_t>(v.as<CollectionObject>()->items.size());
+  if (v.isKind(ObjKind::String)) return static_cast<int64_t>(stringOf(v).size());
+  if (v.isKind(ObjKind::Native)) return v.as<NativeObject>()->iterLength();
+  return 0;
+}
+
+Value iterItem(const Value& v, int64_t i) {
+  if (v.isKind(ObjKind::Array)) {
+    const ArrayObject& a = *v.as<ArrayObject>();
+    if (a.rank() <= 1) return a.get(i);
+    std::vector<int64_t> sub(a.shape.begin() + 1, a.shape.end());
+    auto row = makeArray(a.dtype, sub);
+    int64_t per = row->size();
+    switch (a.dtype) {
+      case DType::Double: std::memcpy(row->d.data(), a.d.data() + i * per, per * sizeof(double)); break;
+      case DType::Int: std::memcpy(row->i.data(), a.i.data() + i * per, per * sizeof(int64_t)); break;
+      case DType::Bool: std::memcpy(row->b.data(), a.b.data() + i * per, per); break;
+    }
+    return row.value();
+  }
+  if (v.isKind(ObjKind::Collection)) return v.as<CollectionObject>()->items[i];
+  if (v.isKind(ObjKind::String)) return makeString(std::string(1, stringOf(v)[i]));
+  return v.as<NativeObject>()->iterItem(i);
+}
 
 bool VM::execute(size_t entryDepth, int64_t* budget) {
 #if TG_COMPUTED_GOTO
@@ -435,13 +441,10 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
         NEXT;
       }
 
-      // ---- typed int
+      // ---- typed arithmetic (the fast path hands DIV_I/MOD_I/MOD_LK_I back for a zero divisor)
       CASE(DIV_I) { FAST_FIRST(); SYNC(); sp[-2].intRef() = intDiv(sp[-2].asInt(), sp[-1].asInt()); --sp; NEXT; }
       CASE(MOD_I) { FAST_FIRST(); SYNC(); sp[-2].intRef() = intMod(sp[-2].asInt(), sp[-1].asInt()); --sp; NEXT; }
       CASE(POW_I) { SYNC(); sp[-2].intRef() = intPow(sp[-2].asInt(), sp[-1].asInt()); --sp; NEXT; }
-      // ---- typed double
-
-      // ---- fused
       CASE(MOD_LK_I) { FAST_FIRST(); sp->setIntRaw(intMod(base[ip[0]].asInt(), ip[1])); ++sp; ip += 2; NEXT; }
       // the fast path handed these back: not a rank-1 array of the type, or out of bounds
       CASE(ALOAD_LL_D) CASE(ALOAD_LL_I) {
@@ -468,39 +471,12 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
       }
 
       // ---- generic
-      CASE(BINARY) {
-        {  // scoped: locals must be destroyed before the dispatch jump
-          BinOp op = static_cast<BinOp>(*ip++);
-          SYNC();
-          Value b = std::move(sp[-1]);
-          Value a = std::move(sp[-2]);
-          --sp;
-          sp[-1] = genericBinary(op, std::move(a), std::move(b));
-        }
-        NEXT;
-      }
       CASE(UNARY) {
         {  // scoped: locals must be destroyed before the dispatch jump
           UnOp op = static_cast<UnOp>(*ip++);
           SYNC();
           Value a = std::move(sp[-1]);
           sp[-1] = genericUnary(op, std::move(a));
-        }
-        NEXT;
-      }
-      CASE(CONCAT) {
-        {  // scoped: locals must be destroyed before the dispatch jump
-          SYNC();
-          concatInto(sp[-2], sp[-1]);  // a temporary left operand (a + b + c) grows in place
-          *--sp = Value();
-        }
-        NEXT;
-      }
-      CASE(CONCAT_TO_LOCAL) {
-        {  // scoped: locals must be destroyed before the dispatch jump
-          SYNC();
-          concatInto(base[*ip++], sp[-1]);
-          *--sp = Value();
         }
         NEXT;
       }
@@ -566,14 +542,6 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
           Value v = std::move(sp[-1]);
           sp[-1] = iterView(std::move(v));
         }
-        NEXT;
-      }
-      CASE(ITER_LEN) { sp->setIntRaw(iterLength(base[*ip++])); ++sp; NEXT; }
-      CASE(ITER_GET) {
-        SYNC();
-        *sp = iterItem(base[ip[0]], base[ip[1]].asInt());
-        ++sp;
-        ip += 2;
         NEXT;
       }
       CASE(PARFOR) {
@@ -900,15 +868,6 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
       ASTORE(ASTORE_I, DType::Int, i, isInt, asInt)
       ASTORE(ASTORE_B, DType::Bool, b, isBool, asBool)
 #undef ASTORE
-      CASE(CHECK_TYPE) {
-        {  // scoped: locals must be destroyed before the dispatch jump
-          const Type& t = prog_->types[*ip++];
-          SYNC();
-          Value v = std::move(sp[-1]);
-          sp[-1] = checkType(std::move(v), t);
-        }
-        NEXT;
-      }
 
       // ---- errors
       CASE(TRY) {

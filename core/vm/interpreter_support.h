@@ -10,6 +10,7 @@
 #pragma once
 #include <cstdint>
 
+#include "compiler/opcodes.h"
 #include "vm/objects.h"
 #include "vm/value.h"
 
@@ -31,7 +32,8 @@ namespace tg {
   X(ADD_TO_LOCAL_I) X(ADD_LOCAL_TO_LOCAL_I) X(ADD_LOCAL_TO_LOCAL_D) X(ADD_TO_LOCAL_D)        \
   X(JUMP_IF_NOT_LT_LL_I) X(JUMP_IF_NOT_LT_LK_I) X(JUMP_IF_NOT_LE_LK_I) X(JUMP_IF_NOT_GT_LK_I) \
   X(JUMP_IF_NOT_GE_LK_I) X(JUMP_IF_NOT_EQ_LK_I) X(JUMP_IF_NOT_NE_LK_I) X(JUMP_IF_FALSE)      \
-  X(JUMP_IF_TRUE) X(CALL_NATIVE)
+  X(JUMP_IF_TRUE) X(CALL_NATIVE) X(BINARY) X(CHECK_TYPE) X(CONCAT) X(CONCAT_TO_LOCAL)             \
+  X(ITER_LEN) X(ITER_GET)
 
 // Opcodes the fast path runs in their common case; execute() has their full version.
 #define TG_FAST_FIRST_OPS(X)                                                                 \
@@ -48,6 +50,12 @@ struct FastRegs {
   const int32_t* code;
   int tick;             // back-edges and calls until execute() polls (see TICK in interpreter.cpp)
 };
+
+// Runtime-typed operations both loops call (vm/interpreter.cpp). They may throw.
+Value genericBinary(BinOp op, Value&& a, Value&& b);
+void concatInto(Value& dst, const Value& rhs);  // dst = dst + rhs as strings, in place when dst's string is unshared
+int64_t iterLength(const Value& v);             // what `for x : v` walks
+Value iterItem(const Value& v, int64_t i);
 
 inline int64_t wrapAdd(int64_t a, int64_t b) { return static_cast<int64_t>(static_cast<uint64_t>(a) + static_cast<uint64_t>(b)); }
 inline int64_t wrapSub(int64_t a, int64_t b) { return static_cast<int64_t>(static_cast<uint64_t>(a) - static_cast<uint64_t>(b)); }
