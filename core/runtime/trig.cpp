@@ -11,7 +11,9 @@
 #endif
 // The vector helpers are always inlined, so how a non-AVX call would pass 32-byte vectors
 // never matters.
-#if defined(__GNUC__) && !defined(__clang__)
+#if defined(__clang__)
+#pragma clang diagnostic ignored "-Wpsabi"
+#elif defined(__GNUC__)
 #pragma GCC diagnostic ignored "-Wpsabi"
 #endif
 
