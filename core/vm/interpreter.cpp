@@ -54,8 +54,6 @@ int64_t intPow(int64_t a, int64_t b) {
   return r;
 }
 
-
-
 Value genericUnary(UnOp op, Value&& a) {
   if (a.isKind(ObjKind::Array)) return arrayUnary(op, a);
   if (op == UnOp::Neg) {
@@ -140,7 +138,6 @@ void indexSet(const Value& obj, const Value* idx, int n, Value&& v) {
   throwError(errc::Type, "cannot assign into an element of " + runtimeTypeName(obj));
 }
 
-
 Value iterView(Value&& v) {
   if (v.isKind(ObjKind::Table)) {
     TableObject& t = *v.as<TableObject>();
@@ -154,8 +151,6 @@ Value iterView(Value&& v) {
   if (v.isNone()) throwError(errc::Type, "cannot iterate over none");
   throwError(errc::Type, "cannot iterate over " + runtimeTypeName(v));
 }
-
-
 
 Value buildArrayDyn(Value* items, int n) {
   bool allBool = true, allInt = true, allNum = true;

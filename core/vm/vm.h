@@ -28,8 +28,8 @@ struct LinkedProgram {
   Program program;
   const Registry* registry = nullptr;
   std::vector<NativeFn> natives;
-  // Natives the fast path runs inline in their common case (see vm/fast_path.cpp), by
-  // native index; the key names the registry function they stand for.
+  // Per native index: whether the fast path runs it inline in its common case
+  // (vm/fast_path.cpp); set by linkProgram from the registry function's receiver and name.
   enum class Inline : uint8_t { None, CollectionAppend, CollectionSize };
   std::vector<Inline> inlineNatives;
   std::vector<Value> constValues;  // the constant pool as Values (strings made once)
