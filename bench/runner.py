@@ -56,11 +56,14 @@ WORKLOADS = [
     Workload("fib30", "scalar", 30, 25, "recursive fib(30)"),
     Workload("int_loop", "scalar", 10_000_000, 1_000_000, "nested int loop, 1e7 adds"),
     Workload("scalar_madd", "scalar", 5_000_000, 500_000, "5e6 scalar a[i]*b[i] madds"),
-    Workload("array_expr", "array", 5_000_000, 500_000, "(a * b).sum(), 5e6"),
+    # array workloads also at 1 thread: the CLI splits element-wise maps over the cores,
+    # the wasm build has no threads, so that row compares the two at equal thread counts
+    Workload("array_expr", "array", 5_000_000, 500_000, "(a * b).sum(), 5e6", threads=(None, 1)),
     Workload("table_insert", "scalar", 1_000_000, 100_000, "1e6 int-key inserts"),
     Workload("string_build", "scalar", 1_000_000, 100_000, "1e6-part string (join)"),
     Workload("method_calls", "scalar", 1_000_000, 100_000, "1e6 method calls"),
-    Workload("thesis_array_math", "array", 5_000_000, 500_000, "ch6_array_math, 5e6"),
+    Workload("thesis_array_math", "array", 5_000_000, 500_000, "ch6_array_math, 5e6",
+             threads=(None, 1)),
     Workload("parfor_sum", "parfor", 10_000_000, 1_000_000, "parfor a[i]=f(i), sum, 1e7",
              threads=(1, 2)),
 ]

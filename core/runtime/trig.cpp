@@ -198,20 +198,74 @@ TG_INLINE void kernelPass(const double* x, double* out, const double* y0s, const
   }
 }
 
+// The block plan GuessFirst: one loop for a block whose lanes all need kernel K and none
+// needs refining or libm (nearly every block of a sampled curve or grid): round 1, the
+// kernel and the sign, with no per-lane notes stored. Returns whether every lane met that
+// guess; if not, `out` holds garbage for the two passes to overwrite. The checks are
+// conservative (a lane may fail one the two passes would not refine), never the reverse.
+template <Kernels K, uint64_t kShift>
+TG_INLINE bool guessedPass(const double* in, double* out, size_t m) {
+  const VU absMask = VU{} + ~kSign;
+  VU qOr{}, qAnd = VU{} + ~uint64_t{0}, gapOr{};
+  for (size_t k = 0; k < m; k += kLanes) {
+    const VU xBits = bitsOf(load<VD>(in + k));
+    const VU axBits = xBits & absMask;
+    const Round1<VD> s = round1(fromBits(axBits));
+    const VU q = bitsOf(s.t) + kShift;
+    qOr |= q;
+    if constexpr (K == Kernels::Cos) qAnd &= q;
+    // The exponent gap is at most 15 where the bits' difference is below 16 << 52 (or the
+    // difference of doubles a few ulps apart is negative): an OR over the lanes shows it,
+    // with plain bit operations (SIMD128 has no unsigned 64-bit compare).
+    gapOr |= axBits - (bitsOf(s.y0) & absMask);
+    const VD y1 = (s.r - s.y0) - s.w;
+    const VU bits = K == Kernels::Sin ? bitsOf(kernelSin(s.y0, y1)) : bitsOf(kernelCos(s.y0, y1));
+    const VU sign = kShift == 0 ? (xBits & kSign) : VU{};
+    store(out + k, fromBits(bits ^ ((q & 2) << 62) ^ sign));
+  }
+  uint64_t o = 0, a = ~uint64_t{0}, gaps = 0;
+  for (int l = 0; l < kLanes; ++l) {
+    o |= qOr[l];
+    a &= qAnd[l];
+    gaps |= gapOr[l];
+  }
+  // Every t = kToInt + n with n < 2^19 (no lane large, inf or nan: those change t's high
+  // bits; the gap test below would catch all but nan too), every exponent gap at most 15
+  // (no lane to refine), every parity K's.
+  constexpr uint64_t kHigh = ~((uint64_t{1} << 19) - 1);
+  const bool parityMet = K == Kernels::Cos ? (a & 1) == 1 : (o & 1) == 0;
+  return (o & kHigh) == (bitsOf(kToInt) & kHigh) && (gaps >> 56) == 0 && parityMet;
+}
+
 // On x86-64 Linux also an AVX2 clone, picked at load time: the same IEEE operations four
 // lanes wide in one register (no FMA), so the bits do not depend on which clone runs.
 #if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && !defined(__clang__)
 __attribute__((target_clones("avx2", "default")))
 #endif
-void map(const double* x, double* out, size_t n, uint64_t shift, double (*libm)(double)) {
+void map(const double* x, double* out, size_t n, uint64_t shift, double (*libm)(double), BlockPlan plan) {
   constexpr size_t kBlock = 256;
-  alignas(64) double y0s[kBlock], y1s[kBlock];
+  alignas(64) double y0s[kBlock], y1s[kBlock], guessed[kBlock];
   alignas(64) uint64_t qs[kBlock];
   const VD absMask = fromBits(VU{} + ~kSign);
+  bool guess = plan == BlockPlan::GuessFirst;  // off after a mixed block, on after a uniform one
   size_t b = 0;
   for (; b + kLanes <= n; b += kBlock) {
     const size_t m = std::min(kBlock, (n - b) / kLanes * kLanes);
     const double* in = x + b;
+    if (guess) {  // the kernel of the block's first lane
+      double* dst = out == x ? guessed : out + b;  // in place, a failed guess must keep x
+      const bool odd = (bitsOf(std::fabs(in[0]) * kInvPio2 + kToInt) + shift) & 1;
+      const bool met = shift == 0 ? (odd ? guessedPass<Kernels::Cos, 0>(in, dst, m) : guessedPass<Kernels::Sin, 0>(in, dst, m))
+                                  : (odd ? guessedPass<Kernels::Cos, 1>(in, dst, m) : guessedPass<Kernels::Sin, 1>(in, dst, m));
+      if (met) {
+        if (dst == guessed) std::memcpy(out + b, guessed, m * sizeof(double));
+        if (m < kBlock) {
+          b += m;
+          break;
+        }
+        continue;
+      }
+    }
     // Round 1 for every lane; note which lanes need refining or libm and the quadrants'
     // parities. (Large lanes make these notes noise, which only costs time: those lanes are
     // redone in the end.) The sign sin must get back rides in q's top bit, free as t > 0.
@@ -246,6 +300,7 @@ void map(const double* x, double* out, size_t n, uint64_t shift, double (*libm)(
       }
     }
     const bool mixed = parityOr != parityAnd;
+    guess = plan == BlockPlan::GuessFirst && !mixed;
     if (mixed) kernelPass<Kernels::Both>(in, out + b, y0s, y1s, qs, m, anyLarge, libm);
     else if (parityAnd) kernelPass<Kernels::Cos>(in, out + b, y0s, y1s, qs, m, anyLarge, libm);
     else kernelPass<Kernels::Sin>(in, out + b, y0s, y1s, qs, m, anyLarge, libm);
@@ -265,7 +320,9 @@ double libmCos(double v) { return std::cos(v); }
 double sin(double x) { return scalar(x, 0, libmSin); }
 double cos(double x) { return scalar(x, 1, libmCos); }
 
-void sin(const double* x, double* out, size_t n) { map(x, out, n, 0, libmSin); }
-void cos(const double* x, double* out, size_t n) { map(x, out, n, 1, libmCos); }
+void sin(const double* x, double* out, size_t n, BlockPlan plan) { map(x, out, n, 0, libmSin, plan); }
+void cos(const double* x, double* out, size_t n, BlockPlan plan) { map(x, out, n, 1, libmCos, plan); }
+void sin(const double* x, double* out, size_t n) { sin(x, out, n, kTargetPlan); }
+void cos(const double* x, double* out, size_t n) { cos(x, out, n, kTargetPlan); }
 
 }  // namespace tg::trig

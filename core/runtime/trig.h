@@ -21,4 +21,22 @@ double cos(double x);
 void sin(const double* x, double* out, size_t n);
 void cos(const double* x, double* out, size_t n);
 
+// How the array forms run a block of 256 elements; both give the same bits. TwoPass: round
+// 1 for every lane, noting which need refining or libm and the quadrants' parities, then
+// the kernel(s) the block needs. GuessFirst: first one loop with the kernel the block's
+// first element needs, checking as it goes that every lane needs that kernel and nothing
+// else, and TwoPass only when that guess fails (it stops guessing after a mixed block).
+// GuessFirst stores and reloads nothing per lane, which under V8 (two lanes, registers
+// spilled between the passes) is ~15 % faster; natively GCC's two AVX2 passes are ~12 %
+// faster than its one loop. The plain overloads take the target's faster plan; the tests
+// run both on every target.
+enum class BlockPlan { TwoPass, GuessFirst };
+#ifdef __EMSCRIPTEN__
+constexpr BlockPlan kTargetPlan = BlockPlan::GuessFirst;
+#else
+constexpr BlockPlan kTargetPlan = BlockPlan::TwoPass;
+#endif
+void sin(const double* x, double* out, size_t n, BlockPlan plan);
+void cos(const double* x, double* out, size_t n, BlockPlan plan);
+
 }  // namespace tg::trig

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "runtime/trig.h"
@@ -59,22 +60,57 @@ TEST(Trig, WithinOneUlpOfLongDoubleLibm) {
   EXPECT_LE(worstCos, 1);
 }
 
+using tg::trig::BlockPlan;
+constexpr BlockPlan kPlans[] = {BlockPlan::TwoPass, BlockPlan::GuessFirst};
+const char* planName(BlockPlan p) { return p == BlockPlan::TwoPass ? "TwoPass" : "GuessFirst"; }
+
+// out[k] against the scalar form of in[k], bit for bit, under one plan.
+void expectScalarBits(const double* in, size_t n, BlockPlan plan, const char* where) {
+  std::vector<double> s(n), c(n);
+  tg::trig::sin(in, s.data(), n, plan);
+  tg::trig::cos(in, c.data(), n, plan);
+  for (size_t k = 0; k < n; ++k) {
+    const double ss = tg::trig::sin(in[k]), cc = tg::trig::cos(in[k]);
+    ASSERT_EQ(std::memcmp(&s[k], &ss, sizeof ss), 0) << "sin(" << in[k] << "), " << where << ", " << planName(plan);
+    ASSERT_EQ(std::memcmp(&c[k], &cc, sizeof cc), 0) << "cos(" << in[k] << "), " << where << ", " << planName(plan);
+  }
+  std::vector<double> inPlace(in, in + n);  // out == x is allowed
+  tg::trig::sin(inPlace.data(), inPlace.data(), n, plan);
+  EXPECT_EQ(std::memcmp(inPlace.data(), s.data(), n * sizeof(double)), 0) << where << ", in place, " << planName(plan);
+}
+
 TEST(Trig, ArrayFormsEqualTheScalarFormsBitForBit) {
   std::vector<double> xs = inputs();
   xs.push_back(1e7);  // beyond the fast range: the libm fallback, in both forms
   xs.push_back(-3e300);
   xs.push_back(std::numeric_limits<double>::infinity());
-  std::vector<double> s(xs.size()), c(xs.size());
+  for (BlockPlan plan : kPlans) expectScalarBits(xs.data(), xs.size(), plan, "inputs()");
+  std::vector<double> s(xs.size());  // the plain overload is one of the plans
   tg::trig::sin(xs.data(), s.data(), xs.size());
-  tg::trig::cos(xs.data(), c.data(), xs.size());
-  for (size_t k = 0; k < xs.size(); ++k) {
-    const double ss = tg::trig::sin(xs[k]), cc = tg::trig::cos(xs[k]);
-    ASSERT_EQ(std::memcmp(&s[k], &ss, sizeof ss), 0) << "sin(" << xs[k] << ")";
-    ASSERT_EQ(std::memcmp(&c[k], &cc, sizeof cc), 0) << "cos(" << xs[k] << ")";
+  std::vector<double> p(xs.size());
+  tg::trig::sin(xs.data(), p.data(), xs.size(), tg::trig::kTargetPlan);
+  EXPECT_EQ(std::memcmp(s.data(), p.data(), s.size() * sizeof(double)), 0);
+}
+
+// GuessFirst must notice each way a block can break its guess: one lane of the other
+// parity, one lane to refine (the double nearest a multiple of pi/2), one lane for libm
+// (large, inf or nan), in the first lane or the last; and carry on guessing after.
+TEST(Trig, GuessFirstFallsBackOnEveryBrokenGuess) {
+  const double nearPi = 3.141592653589793, nearHalfPi = 1.5707963267948966;
+  const double breakers[] = {nearPi - 1.0,  // quadrant 1 among quadrant 2 (parity)
+                             nearPi,        // quadrant 2, remainder cancels (refine)
+                             1.7e6, -1.7e6, 8.5e5, 1e10, -3e12, std::numeric_limits<double>::infinity(),
+                             std::numeric_limits<double>::quiet_NaN()};
+  for (double base : {nearPi + 0.01, nearHalfPi + 0.01, 0.01}) {
+    for (double breaker : breakers) {
+      for (size_t at : {size_t{0}, size_t{1}, size_t{255}, size_t{300}}) {
+        std::vector<double> xs;
+        for (int k = 0; k < 768; ++k) xs.push_back(base + k * 1e-6);
+        xs[at] = breaker;
+        for (BlockPlan plan : kPlans) expectScalarBits(xs.data(), xs.size(), plan, "broken guess");
+      }
+    }
   }
-  std::vector<double> inPlace = xs;  // out == x is allowed
-  tg::trig::sin(inPlace.data(), inPlace.data(), inPlace.size());
-  EXPECT_EQ(std::memcmp(inPlace.data(), s.data(), s.size() * sizeof(double)), 0);
 }
 
 // The array forms work in blocks of 256 and vectors of 2 or 4 lanes: every length and
@@ -88,15 +124,8 @@ TEST(Trig, ArrayFormsMatchForEveryLengthAndAlignment) {
   for (int k = 0; k < 300; ++k) xs.push_back(k % 7 == 0 ? 2e6 + k : k * 0.5);  // some libm lanes
   for (size_t offset : {0, 1, 3}) {
     for (size_t n : {0, 1, 2, 3, 5, 8, 255, 256, 257, 511, 1023, 2699}) {
-      const double* in = xs.data() + offset;
-      std::vector<double> s(n), c(n);
-      tg::trig::sin(in, s.data(), n);
-      tg::trig::cos(in, c.data(), n);
-      for (size_t k = 0; k < n; ++k) {
-        const double ss = tg::trig::sin(in[k]), cc = tg::trig::cos(in[k]);
-        ASSERT_EQ(std::memcmp(&s[k], &ss, sizeof ss), 0) << "sin(" << in[k] << "), n " << n << ", offset " << offset;
-        ASSERT_EQ(std::memcmp(&c[k], &cc, sizeof cc), 0) << "cos(" << in[k] << "), n " << n << ", offset " << offset;
-      }
+      const std::string where = "n " + std::to_string(n) + ", offset " + std::to_string(offset);
+      for (BlockPlan plan : kPlans) expectScalarBits(xs.data() + offset, n, plan, where.c_str());
     }
   }
 }
