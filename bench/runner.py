@@ -6,14 +6,15 @@ the Lua 5.4 program and the Python program (plain Python for scalar workloads, N
 for array workloads), plus the same .tg on the wasm build under Node, R times each,
 interleaved. Every program times its own kernel after an untimed warm-up (the kernel
 repeated for --warmup-ms, 250 by default, and --wasm-warmup-ms, 1500, for the wasm runs;
-at least once) and prints
+at least once), then times --timed-runs more runs and prints
 
+    time_ms=<float>      (one line per timed run)
     result=<checksum>
-    time_ms=<float>
 
 so interpreter start-up, compilation and set-up are excluded. The runner checks that
-all implementations (and all repetitions) print the same checksum, takes the median
-time_ms and prints a table. `--write` also stores it in bench/RESULTS.md.
+all implementations (and all repetitions) print the same checksum, takes the median of
+each process's timed runs as its sample and the median of the samples, and prints a
+table. `--write` also stores it in bench/RESULTS.md.
 
 Usually started through bench/run, which installs Lua/NumPy, builds what is missing and
 compiles the Lua wall-clock helper; see bench/README.md.
@@ -78,11 +79,16 @@ class BenchError(Exception):
 # ---------------------------------------------------------------- running programs
 
 def parse_output(text: str) -> dict:
-    out = {}
+    """result=, clock= (last one wins) and every time_ms= line (one per timed run)."""
+    out = {"time_ms": []}
     for line in text.splitlines():
         for key in ("result", "time_ms", "clock"):
             if line.startswith(key + "="):
-                out[key] = line[len(key) + 1:].strip()
+                value = line[len(key) + 1:].strip()
+                if key == "time_ms":
+                    out[key].append(value)
+                else:
+                    out[key] = value
     return out
 
 
@@ -112,13 +118,14 @@ def run_program(cmd: list, env: dict, timeout: float, key: str = "?") -> dict:
         raise BenchError(f"exit code {p.returncode}: {' '.join(cmd)}\n"
                          f"--- stdout\n{p.stdout[-2000:]}--- stderr\n{p.stderr[-2000:]}")
     out = parse_output(p.stdout)
-    if "result" not in out or "time_ms" not in out:
+    if "result" not in out or not out["time_ms"]:
         raise BenchError(f"no result=/time_ms= line: {' '.join(cmd)}\n"
                          f"--- stdout\n{p.stdout[-2000:]}--- stderr\n{p.stderr[-2000:]}")
     try:
-        out["ms"] = float(out["time_ms"])
+        runs = [float(v) for v in out["time_ms"]]
     except ValueError:
-        raise BenchError(f"bad time_ms={out['time_ms']!r}: {' '.join(cmd)}")
+        raise BenchError(f"bad time_ms= line in {out['time_ms']!r}: {' '.join(cmd)}")
+    out["ms"] = statistics.median(runs)  # the process's sample: the median of its timed runs
     return out
 
 
@@ -159,6 +166,7 @@ class Impls:
         # --quick is a smoke test: no time for steady states
         self.warmup_ms = 0 if args.quick else args.warmup_ms
         self.wasm_warmup_ms = 0 if args.quick else args.wasm_warmup_ms
+        self.timed_runs = str(1 if args.quick else max(1, args.timed_runs))
         self.wasm_tf = not args.no_wasm_tf
         self.env = dict(os.environ)
         self.env.pop("TG_THREADS", None)
@@ -182,7 +190,8 @@ class Impls:
 
     def tg(self, w, n, threads):
         t = [] if threads is None else ["--threads", str(threads)]
-        return [self.native, "run"] + t + [w.name + ".tg", str(n), str(self.warmup_ms)]
+        return [self.native, "run"] + t + [w.name + ".tg", str(n), str(self.warmup_ms),
+                                           self.timed_runs]
 
     def tg_wasm(self, w, n, node_flags=()):
         # --stack-size as the build's pre-js would set it (TG_NODE_STACK_KB, default
@@ -190,13 +199,13 @@ class Impls:
         kb = os.environ.get("TG_NODE_STACK_KB", "4000")
         stack = [f"--stack-size={kb}"] if kb not in ("", "0") else []
         return [self.node, *stack, *node_flags, self.wasm, "run", w.name + ".tg", str(n),
-                str(self.wasm_warmup_ms)]
+                str(self.wasm_warmup_ms), self.timed_runs]
 
     def lua_cmd(self, w, n):
-        return [self.lua, w.name + ".lua", str(n), str(self.warmup_ms)]
+        return [self.lua, w.name + ".lua", str(n), str(self.warmup_ms), self.timed_runs]
 
     def py_cmd(self, w, n):
-        return [self.python, w.name + ".py", str(n), str(self.warmup_ms)]
+        return [self.python, w.name + ".py", str(n), str(self.warmup_ms), self.timed_runs]
 
 
 # ---------------------------------------------------------------- formatting
@@ -279,6 +288,9 @@ def main():
     ap.add_argument("--wasm-warmup-ms", type=int, default=1500,
                     help="the same for the wasm runs: V8 needs about a second to finish optimising "
                          "the interpreter loop (default 1500)")
+    ap.add_argument("--timed-runs", type=int, default=5,
+                    help="timed kernel runs per process after the warm-up; the process's "
+                         "sample is their median (default 5)")
     ap.add_argument("--quick", action="store_true", help="1 repetition, sizes / 10")
     ap.add_argument("--write", action="store_true", help="write bench/RESULTS.md")
     ap.add_argument("--no-wasm", action="store_true", help="skip the wasm build")
@@ -315,7 +327,8 @@ def main():
         return 2
 
     info = machine_info()
-    print(f"# tgLang benchmarks: {reps} rep(s) ({wasm_reps} for wasm)"
+    print(f"# tgLang benchmarks: {reps} rep(s) ({wasm_reps} for wasm) of "
+          f"{impls.timed_runs} timed run(s) each"
           f"{' (quick sizes)' if args.quick else ''}, "
           f"{info['nproc']} cores, {info['cpu']}, load {info['load']}", flush=True)
     started = time.monotonic()
@@ -336,7 +349,7 @@ def main():
             cmds[("wasm", None)] = impls.tg_wasm(w, n)
             if impls.wasm_tf:
                 cmds[("wasmtf", None)] = impls.tg_wasm(w, n, ["--no-liftoff"])
-        samples = {k: [] for k in cmds}
+        samples = {k: [] for k in cmds}  # per process: the median of its timed runs
         ref = None  # (checksum, key)
         bad = False
         for rep in range(reps):
@@ -424,11 +437,10 @@ def render_notes(rows, cpu_clock_lua, failures, args):
         out.append(f"parfor_sum speed-up 1 -> 2 threads: {s:.2f}x "
                    f"(target: near 2x on 2 cores)")
     for key, label in (("wasm", "wasm/native"), ("wasmtf", "wasm-TF/native")):
-        r = [(m[key] / m["tg"]) for w, t, m, _ in rows if m[key] and m["tg"]]
-        if r:
-            over = [row_name(w, t) for w, t, m, _ in rows
-                    if m[key] and m["tg"] and m[key] / m["tg"] > 1.5]
-            out.append(f"{label}: median {statistics.median(r):.2f}x "
+        pairs = [(row_name(w, t), m[key] / m["tg"]) for w, t, m, _ in rows if m[key] and m["tg"]]
+        if pairs:
+            over = [f"{name} {x:.2f}" for name, x in pairs if x > 1.5]
+            out.append(f"{label}: median {statistics.median(x for _, x in pairs):.2f}x "
                        f"(target <= 1.5x; above it: {', '.join(over) if over else 'none'})")
     if not args.no_wasm:
         try:
@@ -473,16 +485,16 @@ def write_results(table, notes, rows, info, reps, wasm_reps, args, elapsed):
                          "'NumPy', numpy.__version__)"])
     node_v = tool_version([args.node, "--version"])
     samples = []
-    for w, t, m, s in rows:
+    for w, t, _, s in rows:
         parts = [f"{k} " + ", ".join(fmt_ms(x) for x in v) for k, v in s.items() if v]
         samples.append(f"- {row_name(w, t)}: " + "; ".join(parts))
     text = f"""# Benchmark results
 
 Written by `bench/run --write` (see [README.md](README.md) for what each workload
-does and how it is timed). Times are medians of {reps} run(s) ({wasm_reps} for each
-wasm column) of each program's own timed kernel, in milliseconds, after an untimed
-warm-up inside the program (the kernel repeated for {args.warmup_ms} ms, {args.wasm_warmup_ms} ms for
-the wasm runs; at least once).
+does and how it is timed). Times are medians over {reps} process run(s) ({wasm_reps} for
+each wasm column), in milliseconds; a process's sample is the median of its
+{args.timed_runs} timed kernel run(s), which follow an untimed warm-up inside the program (the
+kernel repeated for {args.warmup_ms} ms, {args.wasm_warmup_ms} ms for the wasm runs; at least once).
 "Python" is plain Python for scalar workloads and NumPy for array workloads; the
 target column compares tgVM with the issue's baseline for the workload (Lua 5.4 for
 scalar workloads, NumPy for array workloads).
@@ -499,7 +511,7 @@ scalar workloads, NumPy for array workloads).
 
 {notes}
 
-Samples (ms, in run order):
+Samples (ms, one per process, in run order):
 
 {chr(10).join(samples)}
 """

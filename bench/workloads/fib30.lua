@@ -16,8 +16,12 @@ local warm_ms = tonumber(arg[2] or "250")
 local w0 = now_ms()
 local r = fib(n)
 while now_ms() - w0 < warm_ms do r = fib(n) end
-local t0 = now_ms()
-r = fib(n)
-local t1 = now_ms()
+-- timed: argument 3 runs (default 1), each printed; the runner takes their median
+local runs = math.tointeger(tonumber(arg[3] or "1"))
+for _ = 1, runs do
+  local t0 = now_ms()
+  r = fib(n)
+  local t1 = now_ms()
+  print(string.format("time_ms=%.3f", t1 - t0))
+end
 print("result=" .. r)
-print(string.format("time_ms=%.3f", t1 - t0))

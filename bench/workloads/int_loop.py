@@ -23,11 +23,14 @@ def main():
     r = kernel(outer, inner)
     while time.perf_counter() - w0 < warm_s:
         r = kernel(outer, inner)
-    t0 = time.perf_counter()
-    r = kernel(outer, inner)
-    t1 = time.perf_counter()
+    # timed: argument 3 runs (default 1), each printed; the runner takes their median
+    runs = int(sys.argv[3]) if len(sys.argv) > 3 else 1
+    for _ in range(runs):
+        t0 = time.perf_counter()
+        r = kernel(outer, inner)
+        t1 = time.perf_counter()
+        print(f"time_ms={(t1 - t0) * 1e3:.3f}")
     print(f"result={r}")
-    print(f"time_ms={(t1 - t0) * 1e3:.3f}")
 
 
 main()

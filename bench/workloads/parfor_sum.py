@@ -21,11 +21,14 @@ def main():
     r = kernel(a, n)
     while time.perf_counter() - w0 < warm_s:
         r = kernel(a, n)
-    t0 = time.perf_counter()
-    r = kernel(a, n)
-    t1 = time.perf_counter()
+    # timed: argument 3 runs (default 1), each printed; the runner takes their median
+    runs = int(sys.argv[3]) if len(sys.argv) > 3 else 1
+    for _ in range(runs):
+        t0 = time.perf_counter()
+        r = kernel(a, n)
+        t1 = time.perf_counter()
+        print(f"time_ms={(t1 - t0) * 1e3:.3f}")
     print(f"result={float(r)!r}")
-    print(f"time_ms={(t1 - t0) * 1e3:.3f}")
 
 
 main()

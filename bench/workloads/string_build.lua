@@ -20,8 +20,14 @@ local warm_ms = tonumber(arg[2] or "250")
 local w0 = now_ms()
 local w = kernel(n)
 while now_ms() - w0 < warm_ms do w = kernel(n) end
-local t0 = now_ms()
-local s = kernel(n)
-local t1 = now_ms()
+-- timed: argument 3 runs (default 1), each printed; the runner takes their median
+local runs = math.tointeger(tonumber(arg[3] or "1"))
+local s
+for _ = 1, runs do
+  s = nil  -- the last run's string is garbage before the clock starts
+  local t0 = now_ms()
+  s = kernel(n)
+  local t1 = now_ms()
+  print(string.format("time_ms=%.3f", t1 - t0))
+end
 print("result=" .. #s)
-print(string.format("time_ms=%.3f", t1 - t0))

@@ -20,11 +20,15 @@ def main():
     w = kernel(n)
     while time.perf_counter() - w0 < warm_s:
         w = kernel(n)
-    t0 = time.perf_counter()
-    s = kernel(n)
-    t1 = time.perf_counter()
+    # timed: argument 3 runs (default 1), each printed; the runner takes their median
+    runs = int(sys.argv[3]) if len(sys.argv) > 3 else 1
+    for _ in range(runs):
+        s = None  # frees the last run's string before the clock starts
+        t0 = time.perf_counter()
+        s = kernel(n)
+        t1 = time.perf_counter()
+        print(f"time_ms={(t1 - t0) * 1e3:.3f}")
     print(f"result={len(s)}")
-    print(f"time_ms={(t1 - t0) * 1e3:.3f}")
 
 
 main()

@@ -20,10 +20,16 @@ local w0 = now_ms()
 local w = kernel(n)
 while now_ms() - w0 < warm_ms do w = kernel(n) end
 w = nil
-local t0 = now_ms()
-local t = kernel(n)
-local t1 = now_ms()
+-- timed: argument 3 runs (default 1), each printed; the runner takes their median
+local runs = math.tointeger(tonumber(arg[3] or "1"))
+local t
+for _ = 1, runs do
+  t = nil  -- the last run's table is garbage before the clock starts
+  local t0 = now_ms()
+  t = kernel(n)
+  local t1 = now_ms()
+  print(string.format("time_ms=%.3f", t1 - t0))
+end
 local count = 0
 for _ in pairs(t) do count = count + 1 end
 print("result=" .. (count + t[n - 1]))
-print(string.format("time_ms=%.3f", t1 - t0))

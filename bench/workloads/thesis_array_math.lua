@@ -30,8 +30,14 @@ local w0 = now_ms()
 local w = kernel(x, N)
 while now_ms() - w0 < warm_ms do w = kernel(x, N) end
 w = nil
-local t0 = now_ms()
-local y = kernel(x, N)
-local t1 = now_ms()
+-- timed: argument 3 runs (default 1), each printed; the runner takes their median
+local runs = math.tointeger(tonumber(arg[3] or "1"))
+local y
+for _ = 1, runs do
+  y = nil  -- the last run's table is garbage before the clock starts
+  local t0 = now_ms()
+  y = kernel(x, N)
+  local t1 = now_ms()
+  print(string.format("time_ms=%.3f", t1 - t0))
+end
 print(string.format("result=%.17g", y[N // 2 + 1]))
-print(string.format("time_ms=%.3f", t1 - t0))

@@ -24,11 +24,15 @@ def main():
     while time.perf_counter() - w0 < warm_s:
         w = kernel(x)
     del w
-    t0 = time.perf_counter()
-    y = kernel(x)
-    t1 = time.perf_counter()
+    # timed: argument 3 runs (default 1), each printed; the runner takes their median
+    runs = int(sys.argv[3]) if len(sys.argv) > 3 else 1
+    for _ in range(runs):
+        y = None  # frees the last run's array before the clock starts
+        t0 = time.perf_counter()
+        y = kernel(x)
+        t1 = time.perf_counter()
+        print(f"time_ms={(t1 - t0) * 1e3:.3f}")
     print(f"result={float(y[n // 2])!r}")
-    print(f"time_ms={(t1 - t0) * 1e3:.3f}")
 
 
 main()
