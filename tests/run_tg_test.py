@@ -14,6 +14,7 @@ Contract for a test file foo.tg (directives are whole lines, anywhere in the fil
     // args: a b c               extra arguments after the file name (shell-like quoting)
     // expect-exit: N            expected exit code (default 0)
     // expect-stderr: some text  stderr must contain this substring (repeatable)
+    // env: NAME=value            set in the program's environment (repeatable)
 
 The driver cds to the file's directory and runs `<exe> <mode> foo.tg [args]`.
 Expected stdout is foo.out next to foo.tg (missing file = empty stdout); stdout is
@@ -44,7 +45,7 @@ import sys
 import time
 
 SKIP = 77
-DIRECTIVE_RE = re.compile(r"^\s*(?://\s*)?(mode|args|expect-exit|expect-stderr|expect-stdout-re)\s*:(.*)$")
+DIRECTIVE_RE = re.compile(r"^\s*(?://\s*)?(mode|args|expect-exit|expect-stderr|expect-stdout-re|env)\s*:(.*)$")
 MODES = ("run", "test", "check", "module")
 
 
@@ -54,6 +55,7 @@ class Spec:
         self.args = []
         self.exit = 0
         self.stderr = []
+        self.env = {}
 
 
 def parse_directives(text, spec, require_comment=True):
@@ -75,6 +77,11 @@ def parse_directives(text, spec, require_comment=True):
         elif key == "expect-stderr":
             if value:
                 spec.stderr.append(value)
+        elif key == "env":
+            name, sep, val = value.partition("=")
+            if not sep or not name.strip():
+                raise ValueError("env directive needs NAME=value, got %r" % value)
+            spec.env[name.strip()] = val.strip()
         elif key == "expect-stdout-re":
             # for output with run-dependent parts (timings): stdout must match fully
             spec.stdout_re = value
@@ -90,13 +97,14 @@ def norm(s):
     return s.replace("\r\n", "\n")
 
 
-def run_cmd(cmd, cwd, timeout):
+def run_cmd(cmd, cwd, timeout, env=None):
     """Returns (exit_code or None on timeout, stdout, stderr, seconds)."""
     t0 = time.monotonic()
     try:
         # Own process group, so a timeout kills the whole tree (e.g. node and children).
         p = subprocess.Popen(cmd, cwd=cwd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
-                             stderr=subprocess.PIPE, start_new_session=True)
+                             stderr=subprocess.PIPE, start_new_session=True,
+                             env=dict(os.environ, **env) if env else None)
     except OSError as e:
         return 127, "", "cannot run %s: %s\n" % (cmd[0], e), 0.0
     try:
@@ -172,12 +180,12 @@ def run_one(exe, path, opts, log):
             return "skip"
         # compile to a .tgb first: the bytecode file must behave exactly like the source
         tgb = os.path.join(tempfile.mkdtemp(prefix="tgb-"), stem + ".tgb")
-        ccode, cout, cerr, _ = run_cmd(exe + ["compile", target, "-o", tgb], cwd, opts.timeout)
+        ccode, cout, cerr, _ = run_cmd(exe + ["compile", target, "-o", tgb], cwd, opts.timeout, spec.env)
         if ccode != 0:
             log.write("FAIL %s\n  - compile to .tgb failed (exit %s)\n  stderr:\n%s" % (shown(path), ccode, show_stderr(cerr)))
             return "fail"
         cmd = exe + [spec.mode, tgb] + spec.args
-    code, out, err, secs = run_cmd(cmd, cwd, opts.timeout)
+    code, out, err, secs = run_cmd(cmd, cwd, opts.timeout, spec.env)
     problems = []
     if code is None:
         problems.append("timed out after %g s" % opts.timeout)

@@ -11,6 +11,10 @@
 #if defined(__GLIBC__) && !defined(__EMSCRIPTEN__)
 #include <malloc.h>
 #endif
+#if defined(__linux__) && !defined(__EMSCRIPTEN__)
+#include <sys/resource.h>
+#include <unistd.h>
+#endif
 
 #include "compiler/compiler.h"
 #include "lang/lexer.h"
@@ -197,12 +201,44 @@ BuildResult buildFile(const std::string& path, const BuildOptions& opts) {
   return buildSource(path, text, opts);
 }
 
+namespace {
+
+#if defined(__SANITIZE_ADDRESS__)
+#define TG_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(memory_sanitizer)
+#define TG_SANITIZED 1
+#endif
+#endif
+
+// The address-space cap: TG_MAX_MEMORY_MB if set (0: none), else the machine's RAM.
+// Linux lets a process reserve far more than it can touch, and the kernel's OOM killer
+// then ends it without a word; under the cap an allocation that cannot be backed fails at
+// once, which the VM turns into a catchable "out of memory" tgRuntimeError with the
+// statement's location. (Sanitizers reserve terabytes of shadow memory: no cap for them.)
+void capAddressSpace() {
+#if defined(__linux__) && !defined(__EMSCRIPTEN__) && !defined(TG_SANITIZED)
+  uint64_t cap = static_cast<uint64_t>(sysconf(_SC_PHYS_PAGES)) * static_cast<uint64_t>(sysconf(_SC_PAGESIZE));
+  if (const char* mb = std::getenv("TG_MAX_MEMORY_MB")) cap = std::strtoull(mb, nullptr, 10) << 20;
+  if (cap == 0) return;
+  rlimit lim{};
+  if (getrlimit(RLIMIT_AS, &lim) != 0) return;
+  if (lim.rlim_max != RLIM_INFINITY && cap > lim.rlim_max) cap = lim.rlim_max;
+  if (lim.rlim_cur != RLIM_INFINITY && lim.rlim_cur <= cap) return;  // already tighter
+  lim.rlim_cur = static_cast<rlim_t>(cap);
+  (void)setrlimit(RLIMIT_AS, &lim);
+#endif
+}
+
+}  // namespace
+
 void configureProcessHeap() {
 #if defined(__GLIBC__) && !defined(__EMSCRIPTEN__)
   mallopt(M_MMAP_MAX, 0);
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
   mallopt(M_TOP_PAD, 16 << 20);
 #endif
+  capAddressSpace();
 }
 
 int defaultThreadCount() {

@@ -65,6 +65,9 @@ int runTests(const Program& program, const RunOptions& opts);
 int defaultThreadCount();
 
 // Process-wide heap policy for a host that runs programs (the CLI calls it first thing).
+// It also caps the address space at the machine's RAM (TG_MAX_MEMORY_MB overrides, 0 for
+// no cap), so a runaway allocation is an "out of memory" tgRuntimeError, not the kernel's
+// OOM killer.
 // tgLang programs allocate and drop big buffers all the time (every array expression makes
 // a temporary); glibc serves blocks over 32 MiB with fresh mmaps, so each one is a
 // munmap, an mmap and a page fault per page, which cost more than the arithmetic. Here

@@ -402,6 +402,18 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
     ip = f->ip;                  \
   } while (0)
 
+  // The frame's handler (if any) takes error e: the loop goes on there; otherwise `rethrow`.
+  // (handleError takes a copy of sp: taking `sp`'s address would keep it out of a register.)
+#define HANDLE_OR(e, rethrow)                                \
+  do {                                                       \
+    if (inFast) PICK_UP_FROM_FAST_PATH();                    \
+    if (f) f->ip = ip;                                       \
+    Value* top = sp;                                         \
+    const bool handled = handleError(e, entryDepth, top);    \
+    sp = top;                                                \
+    if (!handled) rethrow;                                   \
+  } while (0)
+
   for (;;) {
     try {
       if (frames_.size() <= entryDepth) {
@@ -964,31 +976,17 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
       }
 #endif
     } catch (ThrownError& e) {
-      if (inFast) PICK_UP_FROM_FAST_PATH();
-      // handleError takes a copy: taking `sp`'s address would keep it out of a register
-      if (f) f->ip = ip;
-      Value* top = sp;
-      bool handled = handleError(e, entryDepth, top);
-      sp = top;
-      if (!handled) throw;
+      HANDLE_OR(e, throw);
     } catch (std::bad_alloc&) {
-      if (inFast) PICK_UP_FROM_FAST_PATH();
-      if (f) f->ip = ip;
       ThrownError e(make<ErrorObject>(errc::Runtime, "out of memory"));
-      Value* top = sp;
-      bool handled = handleError(e, entryDepth, top);
-      sp = top;
-      if (!handled) throw e;
+      HANDLE_OR(e, throw e);
     } catch (std::length_error&) {
-      if (inFast) PICK_UP_FROM_FAST_PATH();
-      if (f) f->ip = ip;
       ThrownError e(make<ErrorObject>(errc::Runtime, "out of memory (allocation too large)"));
-      Value* top = sp;
-      bool handled = handleError(e, entryDepth, top);
-      sp = top;
-      if (!handled) throw e;
+      HANDLE_OR(e, throw e);
     }
   }
+#undef HANDLE_OR
+#undef PICK_UP_FROM_FAST_PATH
 #undef CASE
 #undef NEXT
 #undef DISPATCH
