@@ -214,9 +214,10 @@ TG_INLINE bool guessedPass(const double* in, double* out, size_t m) {
     const VU q = bitsOf(s.t) + kShift;
     qOr |= q;
     if constexpr (K == Kernels::Cos) qAnd &= q;
-    // The exponent gap is at most 15 where the bits' difference is below 16 << 52 (or the
-    // difference of doubles a few ulps apart is negative): an OR over the lanes shows it,
-    // with plain bit operations (SIMD128 has no unsigned 64-bit compare).
+    // No lane to refine (exponent gap at most 15) while every difference of the bits of
+    // |x| and |y0| is below 16 << 52: an OR over the lanes shows it, in plain bit
+    // operations (SIMD128 has no unsigned 64-bit compare). A negative difference (|y0| a
+    // few ulps above |x|) sets the top bits too, so it fails safe.
     gapOr |= axBits - (bitsOf(s.y0) & absMask);
     const VD y1 = (s.r - s.y0) - s.w;
     const VU bits = K == Kernels::Sin ? bitsOf(kernelSin(s.y0, y1)) : bitsOf(kernelCos(s.y0, y1));
@@ -235,6 +236,10 @@ TG_INLINE bool guessedPass(const double* in, double* out, size_t m) {
   constexpr uint64_t kHigh = ~((uint64_t{1} << 19) - 1);
   const bool parityMet = K == Kernels::Cos ? (a & 1) == 1 : (o & 1) == 0;
   return (o & kHigh) == (bitsOf(kToInt) & kHigh) && (gaps >> 56) == 0 && parityMet;
+}
+template <uint64_t kShift>
+TG_INLINE bool guessedBlock(const double* in, double* out, size_t m, bool odd) {
+  return odd ? guessedPass<Kernels::Cos, kShift>(in, out, m) : guessedPass<Kernels::Sin, kShift>(in, out, m);
 }
 
 // On x86-64 Linux also an AVX2 clone, picked at load time: the same IEEE operations four
@@ -255,9 +260,7 @@ void map(const double* x, double* out, size_t n, uint64_t shift, double (*libm)(
     if (guess) {  // the kernel of the block's first lane
       double* dst = out == x ? guessed : out + b;  // in place, a failed guess must keep x
       const bool odd = (bitsOf(std::fabs(in[0]) * kInvPio2 + kToInt) + shift) & 1;
-      const bool met = shift == 0 ? (odd ? guessedPass<Kernels::Cos, 0>(in, dst, m) : guessedPass<Kernels::Sin, 0>(in, dst, m))
-                                  : (odd ? guessedPass<Kernels::Cos, 1>(in, dst, m) : guessedPass<Kernels::Sin, 1>(in, dst, m));
-      if (met) {
+      if (shift == 0 ? guessedBlock<0>(in, dst, m, odd) : guessedBlock<1>(in, dst, m, odd)) {
         if (dst == guessed) std::memcpy(out + b, guessed, m * sizeof(double));
         if (m < kBlock) {
           b += m;
