@@ -254,18 +254,14 @@ void map(const double* x, double* out, size_t n, uint64_t shift, double (*libm)(
   const VD absMask = fromBits(VU{} + ~kSign);
   bool guess = plan == BlockPlan::GuessFirst;  // off after a mixed block, on after a uniform one
   size_t b = 0;
-  for (; b + kLanes <= n; b += kBlock) {
-    const size_t m = std::min(kBlock, (n - b) / kLanes * kLanes);
+  for (size_t m; b + kLanes <= n; b += m) {
+    m = std::min(kBlock, (n - b) / kLanes * kLanes);  // whole vectors: a short block is the last
     const double* in = x + b;
     if (guess) {  // the kernel of the block's first lane
       double* dst = out == x ? guessed : out + b;  // in place, a failed guess must keep x
-      const bool odd = (bitsOf(std::fabs(in[0]) * kInvPio2 + kToInt) + shift) & 1;
+      const bool odd = (bitsOf(round1(std::fabs(in[0])).t) + shift) & 1;
       if (shift == 0 ? guessedBlock<0>(in, dst, m, odd) : guessedBlock<1>(in, dst, m, odd)) {
         if (dst == guessed) std::memcpy(out + b, guessed, m * sizeof(double));
-        if (m < kBlock) {
-          b += m;
-          break;
-        }
         continue;
       }
     }
@@ -307,10 +303,6 @@ void map(const double* x, double* out, size_t n, uint64_t shift, double (*libm)(
     if (mixed) kernelPass<Kernels::Both>(in, out + b, y0s, y1s, qs, m, anyLarge, libm);
     else if (parityAnd) kernelPass<Kernels::Cos>(in, out + b, y0s, y1s, qs, m, anyLarge, libm);
     else kernelPass<Kernels::Sin>(in, out + b, y0s, y1s, qs, m, anyLarge, libm);
-    if (m < kBlock) {
-      b += m;
-      break;
-    }
   }
   for (; b < n; ++b) out[b] = scalar(x[b], shift, libm);  // the last few, fewer than a vector
 }
