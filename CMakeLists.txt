@@ -17,33 +17,72 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-# ---------------------------------------------------------------- sources
-file(GLOB_RECURSE TG_CORE_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp")
-file(GLOB_RECURSE TG_CLI_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/core/cli/*.cpp")
-if(TG_CLI_SOURCES)
-  list(REMOVE_ITEM TG_CORE_SOURCES ${TG_CLI_SOURCES})
-endif()
-if(NOT TG_CORE_SOURCES)
-  # Keeps the build configurable before the first core source exists.
-  set(_tg_stub "${CMAKE_CURRENT_BINARY_DIR}/tgcore_empty.cpp")
-  file(WRITE "${_tg_stub}" "// generated: core/ has no .cpp files yet\n")
-  set(TG_CORE_SOURCES "${_tg_stub}")
-endif()
-
-if(TG_FUZZ)
-  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-    message(FATAL_ERROR "TG_FUZZ=ON needs clang++ (-DCMAKE_CXX_COMPILER=clang++)")
-  endif()
-  # Asserts stay on (no NDEBUG) whatever the build type.
-  foreach(_cfg DEBUG RELEASE RELWITHDEBINFO MINSIZEREL)
-    set(CMAKE_CXX_FLAGS_${_cfg} "-O1 -gline-tables-only")
+# ---------------------------------------------------------------- layers
+# core/ is one static library per component (docs/architecture.md draws the graph). Each
+# layer sees only the headers of the layers it may use: its include path is a folder of
+# symlinks (build/<tree>/layers/<layer>/) holding itself and its dependencies, transitively,
+# so a back-edge (say vm/ including lang/) fails to compile instead of growing silently.
+# tg_layer(NAME [DEPS ...]): target tg_NAME from core/NAME/*.cpp (INTERFACE if none yet).
+add_library(tg_config INTERFACE)  # flags every layer shares (targets, threads)
+set(TG_LAYER_ROOT "${CMAKE_CURRENT_BINARY_DIR}/layers")
+# tg_layer_includes(TARGET NAME DEPS...): TARGET compiles with the headers of NAME and the
+# closure of DEPS (each dep must be a layer declared before).
+function(tg_layer_includes target name)
+  set(_closure ${name})
+  foreach(_d ${ARGN})
+    list(APPEND _closure ${_d} ${TG_LAYER_CLOSURE_${_d}})
   endforeach()
-  add_compile_options(-fsanitize=fuzzer-no-link,address -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address)
-endif()
+  list(REMOVE_DUPLICATES _closure)
+  set(TG_LAYER_CLOSURE_${name} ${_closure} PARENT_SCOPE)
+  set(_inc "${TG_LAYER_ROOT}/${name}")
+  file(MAKE_DIRECTORY "${_inc}")
+  foreach(_d ${_closure})
+    if(NOT EXISTS "${_inc}/${_d}")
+      file(CREATE_LINK "${CMAKE_CURRENT_SOURCE_DIR}/core/${_d}" "${_inc}/${_d}" SYMBOLIC)
+    endif()
+  endforeach()
+  if(target)
+    target_include_directories(${target} PRIVATE "${_inc}")
+  endif()
+  file(APPEND "${CMAKE_CURRENT_BINARY_DIR}/layers.txt" "${name}: ${ARGN}\n")
+endfunction()
 
-add_library(tgcore STATIC ${TG_CORE_SOURCES})
-target_include_directories(tgcore PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/core")
+function(tg_layer name)
+  cmake_parse_arguments(L "" "" "DEPS" ${ARGN})
+  file(GLOB _src CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/core/${name}/*.cpp")
+  set(_deps "")
+  foreach(_d ${L_DEPS})
+    list(APPEND _deps tg_${_d})
+  endforeach()
+  if(_src)
+    add_library(tg_${name} STATIC ${_src})
+    target_link_libraries(tg_${name} PUBLIC tg_config ${_deps})
+    tg_layer_includes(tg_${name} ${name} ${L_DEPS})
+  else()
+    add_library(tg_${name} INTERFACE)
+    target_link_libraries(tg_${name} INTERFACE tg_config ${_deps})
+    tg_layer_includes("" ${name} ${L_DEPS})
+  endif()
+  set(TG_LAYER_CLOSURE_${name} ${TG_LAYER_CLOSURE_${name}} PARENT_SCOPE)
+endfunction()
+file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/layers.txt" "")
+
+tg_layer(util)
+tg_layer(types DEPS util)                   # static types: checker, type descriptors, VM checks
+tg_layer(lang DEPS util types)              # lexer, parser, AST, checker
+tg_layer(bytecode DEPS util)                # opcode table, Program, .tgb (CBOR), verifier, disasm
+tg_layer(compiler DEPS lang bytecode)       # typed AST -> Program
+tg_layer(object DEPS util)                  # values, heap objects, errors, printing, equality
+tg_layer(runtime DEPS object)               # registry, native interface, array kernels, sin/cos
+tg_layer(geom DEPS util)                    # geometry kernels: plain C++, nothing of the VM
+tg_layer(vm DEPS bytecode object runtime types)  # linking and running a Program
+tg_layer(stdlib DEPS runtime geom)          # library modules and types (bindings)
+tg_layer(api DEPS compiler vm stdlib)       # the embedding API: build, run, test, REPL
+# Everything (for tests, fuzzers and tools, which may see every layer).
+add_library(tgcore INTERFACE)
+target_link_libraries(tgcore INTERFACE tg_api)
+target_include_directories(tgcore INTERFACE "${CMAKE_CURRENT_SOURCE_DIR}/core")
+file(GLOB TG_CLI_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/core/cli/*.cpp")
 
 # ---------------------------------------------------------------- dependencies
 if(EMSCRIPTEN)
@@ -68,13 +107,13 @@ if(EMSCRIPTEN)
   if(NOT EXISTS "${TG_SYSDEPS}/Eigen")
     message(WARNING "Eigen not found at /usr/include/eigen3 (apt-get install libeigen3-dev)")
   endif()
-  target_include_directories(tgcore SYSTEM PUBLIC "${TG_SYSDEPS}")
-  target_compile_definitions(tgcore PUBLIC TG_WASM=1 TG_HAVE_THREADS=0)
+  target_include_directories(tg_config SYSTEM INTERFACE "${TG_SYSDEPS}")
+  target_compile_definitions(tg_config INTERFACE TG_WASM=1 TG_HAVE_THREADS=0)
   # -mbulk-memory: memset/memcpy as single memory.fill/memory.copy instructions (every
   # current engine has them); without it the VM stack's 16 MiB calloc runs as a byte loop
   # in baseline-compiled code, about 0.2 s of every start-up.
-  target_compile_options(tgcore PUBLIC -fwasm-exceptions -mbulk-memory)
-  target_link_options(tgcore PUBLIC -mbulk-memory)
+  target_compile_options(tg_config INTERFACE -fwasm-exceptions -mbulk-memory)
+  target_link_options(tg_config INTERFACE -mbulk-memory)
   # SIMD128 only where the code is written for it (sin/cos: two lanes); elsewhere clang's
   # auto-vectorised loops ran slower under V8 than the scalar ones.
   set_source_files_properties("${CMAKE_CURRENT_SOURCE_DIR}/core/runtime/trig.cpp"
@@ -82,16 +121,16 @@ if(EMSCRIPTEN)
 else()
   find_package(Eigen3 3.3 NO_MODULE QUIET)
   if(TARGET Eigen3::Eigen)
-    target_link_libraries(tgcore PUBLIC Eigen3::Eigen)
+    target_link_libraries(tg_config INTERFACE Eigen3::Eigen)
   elseif(EXISTS /usr/include/eigen3)
-    target_include_directories(tgcore SYSTEM PUBLIC /usr/include/eigen3)
+    target_include_directories(tg_config SYSTEM INTERFACE /usr/include/eigen3)
   else()
     message(WARNING "Eigen3 not found (apt-get install libeigen3-dev)")
   endif()
   set(THREADS_PREFER_PTHREAD_FLAG ON)
   find_package(Threads REQUIRED)
-  target_link_libraries(tgcore PUBLIC Threads::Threads)
-  target_compile_definitions(tgcore PUBLIC TG_HAVE_THREADS=1)
+  target_link_libraries(tg_config INTERFACE Threads::Threads)
+  target_compile_definitions(tg_config INTERFACE TG_HAVE_THREADS=1)
 endif()
 
 # ---------------------------------------------------------------- fuzzing build
@@ -103,7 +142,8 @@ endif()
 # ---------------------------------------------------------------- CLI
 if(TG_CLI_SOURCES)
   add_executable(tglang ${TG_CLI_SOURCES})
-  target_link_libraries(tglang PRIVATE tgcore)
+  tg_layer_includes(tglang cli api)
+  target_link_libraries(tglang PRIVATE tg_api)
   set_target_properties(tglang PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
   if(EMSCRIPTEN)
     # build/wasm/tglang.js + tglang.wasm; `node build/wasm/tglang.js run f.tg` acts like

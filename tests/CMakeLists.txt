@@ -113,3 +113,10 @@ foreach(_tg ${TG_EXAMPLES})
     set_tests_properties("example/${_name}" PROPERTIES TIMEOUT 120 LABELS example)
   endif()
 endforeach()
+
+# ---------------------------------------------------------------- layer graph
+# core/'s layers include only what they may use (docs/architecture.md, "Layers").
+add_test(NAME "layers/graph"
+         COMMAND Python3::Interpreter "${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py"
+                 --build "${CMAKE_BINARY_DIR}" --source "${CMAKE_SOURCE_DIR}" --cxx "${CMAKE_CXX_COMPILER}")
+set_tests_properties("layers/graph" PROPERTIES TIMEOUT 120)

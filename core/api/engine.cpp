@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <mutex>
 #include <sstream>
 #include <thread>
 
@@ -19,16 +20,33 @@
 #include "compiler/compiler.h"
 #include "lang/lexer.h"
 #include "lang/parser.h"
-#include "runtime/errors.h"
-#include "runtime/format.h"
+#include "object/errors.h"
+#include "object/format.h"
+#include "stdlib/stdlib.h"
 #include "vm/vm.h"
 
 namespace tg {
 
 namespace fs = std::filesystem;
 
+static NativeTypeTest nativeTypeTest(const Registry& r) {
+  return [&r](const std::string& family) { return r.findType(family) != nullptr; };
+}
+
 LibraryInterface makeLibraryInterface(const Registry& r) {
   LibraryInterface li;
+  const NativeTypeTest isNative = nativeTypeTest(r);
+  for (const NativeTypeDecl& d : r.types()) {
+    NativeTypeSig t;
+    t.family = d.family;
+    t.params = d.params;
+    t.doc = d.doc;
+    if (!d.iterItem.empty()) {
+      t.iterable = parseTypeString(d.iterItem, t.iterItem, isNative);
+      if (!t.iterable) std::cerr << "internal: bad iteration type '" << d.iterItem << "' of " << d.family << "\n";
+    }
+    li.types.push_back(std::move(t));
+  }
   for (const NativeFunction& f : r.functions()) {
     NativeSig s;
     s.module = f.module;
@@ -36,7 +54,7 @@ LibraryInterface makeLibraryInterface(const Registry& r) {
     s.name = f.name;
     s.key = Registry::keyOf(f);
     s.doc = f.doc;
-    if (!parseSignature(f.signature, s.sig)) {
+    if (!parseSignature(f.signature, s.sig, isNative)) {
       std::cerr << "internal: bad native signature " << s.key << "\n";
       continue;
     }
@@ -47,7 +65,7 @@ LibraryInterface makeLibraryInterface(const Registry& r) {
     NativeConstSig s;
     s.module = c.module;
     s.name = c.name;
-    if (!parseTypeString(c.type, s.type)) continue;
+    if (!parseTypeString(c.type, s.type, isNative)) continue;
     s.index = static_cast<int>(i);
     if (c.value.isInt()) s.ival = c.value.asInt();
     if (c.value.isDouble()) s.dval = c.value.asDouble();
@@ -59,10 +77,18 @@ LibraryInterface makeLibraryInterface(const Registry& r) {
   return li;
 }
 
-const LibraryInterface& standardLibraryInterface() {
-  static const LibraryInterface li = makeLibraryInterface(Registry::standard());
-  return li;
+const LibraryInterface& libraryInterfaceOf(const Registry& r) {
+  // Node-based so references stay valid as entries are added; registries are few (the
+  // standard one and an embedder's own), so entries are never dropped.
+  static std::mutex mutex;
+  static std::map<const Registry*, std::unique_ptr<LibraryInterface>> cache;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto& slot = cache[&r];
+  if (!slot) slot = std::make_unique<LibraryInterface>(makeLibraryInterface(r));
+  return *slot;
 }
+
+const Registry& registryOrStandard(const Registry* r) { return r ? *r : standardRegistry(); }
 
 std::string BuildResult::formatDiagnostics(bool withFile) const {
   std::string out;
@@ -171,7 +197,7 @@ BuildResult buildSource(const std::string& path, const std::string& source, cons
   for (auto& a : loader.asts) in.files.push_back(a.get());
   in.fileOrder = order;
   in.fileImports = loader.fileImports;
-  in.library = &standardLibraryInterface();
+  in.library = &libraryInterfaceOf(registryOrStandard(opts.registry));
   in.previousGlobals = opts.previousGlobals;
   in.sharedNamespace = opts.replMode;
   CheckedProgram checked = checkProgram(in, diags);
@@ -182,7 +208,7 @@ BuildResult buildSource(const std::string& path, const std::string& source, cons
   res.globals = checked.globals;
   CompileOptions co;
   co.optimize = opts.optimize;
-  res.program = compileProgram(checked, standardLibraryInterface(), res.files, co);
+  res.program = compileProgram(checked, *in.library, res.files, co);
   return res;
 }
 
@@ -273,7 +299,7 @@ std::unique_ptr<VM> makeVM(const Program& program, const RunOptions& opts,
   ok = false;
   std::shared_ptr<const LinkedProgram> lp;
   try {
-    lp = linkProgram(program, Registry::standard());
+    lp = linkProgram(program, registryOrStandard(opts.registry));
   } catch (std::exception& e) {
     err(std::string("error: ") + e.what() + "\n");
     return nullptr;

@@ -9,7 +9,7 @@
 #include <string_view>
 #include <vector>
 
-#include "compiler/bytecode.h"
+#include "bytecode/bytecode.h"
 #include "lang/checker.h"
 #include "lang/source.h"
 #include "runtime/registry.h"
@@ -18,11 +18,18 @@ namespace tg {
 
 struct LinkedProgram;
 
-// The library as the front end sees it (from the runtime registry).
-const LibraryInterface& standardLibraryInterface();
+// The library as the front end sees it (from a runtime registry). libraryInterfaceOf builds
+// it once per registry and keeps it for the life of the process.
 LibraryInterface makeLibraryInterface(const Registry& r);
+const LibraryInterface& libraryInterfaceOf(const Registry& r);
+
+// The registry a host runs with: the one it passed, else the standard library.
+const Registry& registryOrStandard(const Registry* r);
 
 struct BuildOptions {
+  // The library the program is checked against; nullptr = standardRegistry(). An embedder
+  // (the Studio, tests) passes its own to add or hide modules.
+  const Registry* registry = nullptr;
   bool optimize = true;
   // REPL: share one namespace across all inputs and keep earlier globals.
   bool replMode = false;
@@ -47,6 +54,8 @@ BuildResult buildSource(const std::string& path, const std::string& source, cons
 BuildResult buildFile(const std::string& path, const BuildOptions& opts);
 
 struct RunOptions {
+  // The library the program links against (natives by key); nullptr = standardRegistry().
+  const Registry* registry = nullptr;
   std::vector<std::string> args;  // args[0] is the script path
   int threads = 1;
   std::function<void(std::string_view)> out;  // stdout; default std::cout

@@ -5,13 +5,14 @@
 
 #include "api/engine.h"
 #include "lang/lexer.h"
-#include "runtime/errors.h"
+#include "object/errors.h"
 #include "vm/vm.h"
 
 namespace tg {
 
-ReplSession::ReplSession(std::function<void(std::string_view)> out, int threads)
-    : out_(std::move(out)), threads_(threads) {}
+ReplSession::ReplSession(std::function<void(std::string_view)> out, int threads,
+                         const Registry* registry)
+    : out_(std::move(out)), threads_(threads), registry_(registryOrStandard(registry)) {}
 ReplSession::~ReplSession() = default;
 
 bool ReplSession::isComplete(std::string_view text) {
@@ -84,6 +85,7 @@ bool declaresSomething(const std::string& input) {
 bool ReplSession::eval(const std::string& input, const std::function<void(std::string_view)>& err) {
   std::string src = isBareExpression(input) ? "print(" + input + ");" : input;
   BuildOptions bo;
+  bo.registry = &registry_;
   bo.replMode = true;
   bo.previousGlobals = &globals_;
   bo.replHistory = history_;
@@ -100,7 +102,7 @@ bool ReplSession::eval(const std::string& input, const std::function<void(std::s
   }
   std::shared_ptr<const LinkedProgram> lp;
   try {
-    lp = linkProgram(r.program, Registry::standard());
+    lp = linkProgram(r.program, registry_);
   } catch (std::exception& e) {
     err(std::string("error: ") + e.what() + "\n");
     return false;
@@ -126,8 +128,7 @@ bool ReplSession::eval(const std::string& input, const std::function<void(std::s
   return true;
 }
 
-std::string describeModules() {
-  const Registry& r = Registry::standard();
+std::string describeModules(const Registry& r) {
   std::map<std::string, std::vector<const NativeFunction*>> byModule;
   std::set<std::string> names;
   for (const auto& m : r.modules()) names.insert(m.name);
@@ -149,16 +150,28 @@ std::string describeModules() {
   return out;
 }
 
-std::string describeTypes() {
-  const Registry& r = Registry::standard();
+std::string describeTypes(const Registry& r) {
   std::map<std::string, std::vector<const NativeFunction*>> byType;
   for (const NativeFunction& f : r.functions())
     if (!f.receiver.empty()) byType[f.receiver].push_back(&f);
-  std::string out = "types: int double bool string none array<dtype,rank|{shape}> collection table error\n"
-                    "       plot ifile ofile lineGrid squareGrid cubeGrid fdmGrid<dim> surfaceMesh\n"
-                    "       volumeMesh pointCloud curveNetwork, and user specials\n";
+  std::string out = "built-in: int double bool string none array<dtype,rank|{shape}> collection table error\n";
+  out += "library:";
+  for (const NativeTypeDecl& t : r.types()) out += " " + t.family + (t.params.empty() ? "" : "<N>");
+  out += "\nand user specials\n";
+  auto header = [&r](const std::string& type) {
+    const NativeTypeDecl* t = r.findType(type);
+    if (!t) return type + "\n";
+    std::string h = type;
+    if (!t->params.empty()) {
+      h += "<";
+      for (size_t k = 0; k < t->params.size(); ++k) h += (k ? "|" : "") + std::to_string(t->params[k]);
+      h += ">";
+    }
+    if (!t->iterItem.empty()) h += "  (for x : it gives " + t->iterItem + ")";
+    return h + "  -- " + t->doc + "\n";
+  };
   for (const auto& [type, fns] : byType) {
-    out += type + "\n";
+    out += header(type);
     for (const NativeFunction* f : fns) out += "  ." + f->name + f->signature + "  -- " + f->doc + "\n";
   }
   return out;

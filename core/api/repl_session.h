@@ -14,10 +14,13 @@
 namespace tg {
 
 class VM;
+class Registry;
 
 class ReplSession {
  public:
-  explicit ReplSession(std::function<void(std::string_view)> out, int threads = 1);
+  // registry: the library inputs are checked and linked against (nullptr = the standard one).
+  explicit ReplSession(std::function<void(std::string_view)> out, int threads = 1,
+                       const Registry* registry = nullptr);
   ~ReplSession();
 
   // True when `text` is complete (balanced brackets, no open string or comment).
@@ -30,14 +33,15 @@ class ReplSession {
  private:
   std::function<void(std::string_view)> out_;
   int threads_;
+  const Registry& registry_;
   std::vector<SourceText> history_;  // earlier inputs that declared something
   std::vector<GlobalInfo> globals_;
   std::unique_ptr<VM> vm_;
   int counter_ = 0;
 };
 
-// The REPL's introspection text (:modules, :types), read from the runtime registry.
-std::string describeModules();
-std::string describeTypes();
+// The REPL's introspection text (:modules, :types), read from a runtime registry.
+std::string describeModules(const Registry& r);
+std::string describeTypes(const Registry& r);
 
 }  // namespace tg

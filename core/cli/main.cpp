@@ -11,8 +11,8 @@
 
 #include "api/engine.h"
 #include "cli/repl.h"
-#include "compiler/disasm.h"
-#include "compiler/tgb.h"
+#include "bytecode/disasm.h"
+#include "bytecode/tgb.h"
 
 namespace fs = std::filesystem;
 using namespace tg;

@@ -7,6 +7,7 @@
 
 #include "api/engine.h"
 #include "api/repl_session.h"
+#include "stdlib/stdlib.h"
 
 namespace {
 
@@ -50,11 +51,11 @@ int runRepl(const std::vector<std::string>& args) {
       continue;
     }
     if (line == ":modules") {
-      std::cout << tg::describeModules();
+      std::cout << tg::describeModules(tg::standardRegistry());
       continue;
     }
     if (line == ":types") {
-      std::cout << tg::describeTypes();
+      std::cout << tg::describeTypes(tg::standardRegistry());
       continue;
     }
     if (line[0] == '!') {

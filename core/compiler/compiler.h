@@ -3,7 +3,7 @@
 #pragma once
 #include <vector>
 
-#include "compiler/bytecode.h"
+#include "bytecode/bytecode.h"
 #include "lang/checker.h"
 #include "lang/source.h"
 

@@ -9,7 +9,7 @@
 
 #include "lang/source.h"
 #include "lang/token.h"
-#include "lang/types.h"
+#include "types/types.h"
 
 namespace tg {
 
@@ -21,7 +21,7 @@ struct TypeExpr {
   std::string rankName;                // arrays: <int,DIM>
   std::vector<std::string> shapeDims;  // arrays: {2, N}: literal digits or identifiers
   std::string filler;                  // arrays: optional third argument
-  int gridDim = 0;                     // fdmGrid<2>
+  int typeParam = -1;                  // library types: fdmGrid<2>; -1 if none written
   SrcRange range;
   bool present() const { return !name.empty(); }
 };

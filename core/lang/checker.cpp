@@ -33,6 +33,17 @@ Type scalarOfElem(ElemType e) {
   }
 }
 
+// The library types appendix B's grammar names (Table 6). Whether a runtime offers one is
+// the registry's business; a name from this list that the library lacks is reported as
+// "not available" rather than as a typo.
+bool isGrammarTypeName(const std::string& n) {
+  static const char* const names[] = {"plot", "lineGrid", "squareGrid", "cubeGrid", "fdmGrid",
+                                      "surfaceMesh", "volumeMesh", "pointCloud", "curveNetwork"};
+  for (const char* x : names)
+    if (n == x) return true;
+  return false;
+}
+
 // Name of the registry receiver for a static type ("" if methods cannot be looked up).
 std::string receiverName(const Type& t) {
   switch (t.kind) {
@@ -200,11 +211,38 @@ class Checker {
       }
       return t;
     }
-    if (n == "fdmGrid") return Type::named(TypeKind::Native, "fdmGrid<" + std::to_string(te.gridDim) + ">");
-    if (isNativeTypeName(n)) return Type::named(TypeKind::Native, n);
+    if (const NativeTypeSig* lt = lib_.findType(n)) return libraryType(*lt, te, reportUnknown);
+    if (isGrammarTypeName(n)) {
+      if (reportUnknown) err(kName, te.range, "type '" + n + "' is not available");
+      return T(TypeKind::Invalid);
+    }
+    if (te.typeParam >= 0) {
+      if (reportUnknown) err(kName, te.range, "type '" + n + "' takes no type parameter");
+      return T(TypeKind::Invalid);
+    }
     int s = findSpecial(n);
     if (s >= 0) return Type::named(TypeKind::Special, out_.specials[s].name);
     if (reportUnknown) err(kName, te.range, "unknown type '" + n + "'");
+    return T(TypeKind::Invalid);
+  }
+
+  // A library type as written: its parameter (fdmGrid<2>) must be one the type accepts.
+  Type libraryType(const NativeTypeSig& lt, const TypeExpr& te, bool report) {
+    if (lt.params.empty()) {
+      if (te.typeParam < 0) return Type::named(TypeKind::Native, lt.family);
+      if (report) err(kType, te.range, "type '" + lt.family + "' takes no type parameter");
+      return T(TypeKind::Invalid);
+    }
+    std::string accepted;
+    for (int p : lt.params) {
+      if (p == te.typeParam) return Type::named(TypeKind::Native, lt.family + "<" + std::to_string(p) + ">");
+      accepted += (accepted.empty() ? "" : ", ") + std::to_string(p);
+    }
+    if (report) {
+      err(kType, te.range, te.typeParam < 0 ? "type '" + lt.family + "' needs a parameter: " + lt.family + "<" + accepted + ">"
+                                            : "type '" + lt.family + "<" + std::to_string(te.typeParam) +
+                                                  ">' is not a type (" + lt.family + " takes " + accepted + ")");
+    }
     return T(TypeKind::Invalid);
   }
 
@@ -603,8 +641,13 @@ class Checker {
       case TypeKind::Table:
         return src.is(TypeKind::Table) || src.is(TypeKind::None);
       case TypeKind::Special:
-      case TypeKind::Native:
         return src.is(TypeKind::None) || (src.kind == dst.kind && src.name == dst.name);
+      case TypeKind::Native:
+        // A family name without parameter (a library signature's `fdmGrid`) takes any
+        // member of the family; fdmGrid<2> and fdmGrid<3> are otherwise different types.
+        return src.is(TypeKind::None) ||
+               (src.kind == dst.kind && (src.name == dst.name || (dst.name.find('<') == std::string::npos &&
+                                                                  receiverName(src) == dst.name)));
       default:
         return false;
     }
@@ -895,9 +938,12 @@ class Checker {
         }
       case TypeKind::String: return T(TypeKind::String);
       case TypeKind::Collection: case TypeKind::Table: case TypeKind::Any: return T(TypeKind::Any);
-      case TypeKind::Native:
-        if (receiverName(t) == "pointCloud") return Type::array(ElemType::Double, 1);
-        return T(TypeKind::Any);
+      case TypeKind::Native: {
+        const NativeTypeSig* lt = lib_.findType(receiverName(t));
+        if (lt && lt->iterable) return lt->iterItem;
+        err(kType, e.range, "cannot iterate over " + typeToString(t));
+        return T(TypeKind::Invalid);
+      }
       case TypeKind::Invalid: return t;
       default:
         err(kType, e.range, "cannot iterate over " + typeToString(t));
@@ -1502,7 +1548,7 @@ class Checker {
     }
     int sp = findSpecial(e.name);
     if (sp >= 0) return constructorCall(e, sp, args);
-    if (isNativeTypeName(e.name)) {  // ifile("data.txt"), plot("title"): library constructors
+    if (lib_.findType(e.name)) {  // ifile("data.txt"), plot("title"): library constructors
       if (anyInvalid(args)) return T(TypeKind::Invalid);
       Type t = Type::named(TypeKind::Native, e.name);
       int n = resolveNative(nativeMethods_[receiverName(t) + ".init"], args, e.range,

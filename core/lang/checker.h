@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "lang/ast.h"
-#include "lang/types.h"
+#include "types/types.h"
 
 namespace tg {
 
@@ -31,10 +31,25 @@ struct NativeConstSig {
   double dval = 0;
   std::string sval;
 };
+// A library type (registry type declaration); its methods are NativeSigs with this receiver.
+struct NativeTypeSig {
+  std::string family;       // "surfaceMesh", "fdmGrid"
+  std::vector<int> params;  // accepted type parameters; empty: the type takes none
+  bool iterable = false;
+  Type iterItem;            // `for x : obj`: the type of x
+  std::string doc;
+};
+
 struct LibraryInterface {
   std::vector<NativeSig> functions;
   std::vector<NativeConstSig> constants;
   std::vector<std::string> modules;
+  std::vector<NativeTypeSig> types;
+  const NativeTypeSig* findType(const std::string& family) const {
+    for (const NativeTypeSig& t : types)
+      if (t.family == family) return &t;
+    return nullptr;
+  }
 };
 
 struct FunctionInfo {

@@ -324,7 +324,10 @@ class Parser {
     const Token& a = cur();
     if (a.kind == Tok::None) return peekIs(1, Tok::Ident);
     if (a.kind != Tok::Ident) return false;
-    if ((a.text == "array" || a.text == "fdmGrid") && peekIs(1, Tok::Lt)) return true;
+    if (a.text == "array" && peekIs(1, Tok::Lt)) return true;
+    // Name<INT> Ident: a parametrised library type (`fdmGrid<2> g;`); `a < 2 > b` is no
+    // expression statement anyone writes (a bool compared with >).
+    if (peekIs(1, Tok::Lt) && peekIs(2, Tok::Int) && peekIs(3, Tok::Gt) && peekIs(4, Tok::Ident)) return true;
     if (peekIs(1, Tok::Ident)) return true;
     // qualified special type: geom::Point p
     size_t k = 1;
@@ -369,10 +372,13 @@ class Parser {
         }
       }
       expect(Tok::Gt, "to close the array type");
-    } else if (t.name == "fdmGrid" && accept(Tok::Lt)) {
-      if (!at(Tok::Int)) fail(cur().pos, "expected the fdmGrid dimension");
-      t.gridDim = static_cast<int>(advance().ival);
-      expect(Tok::Gt, "to close fdmGrid<...>");
+    } else if (at(Tok::Lt) && peekIs(1, Tok::Int) && peekIs(2, Tok::Gt)) {
+      // A library type's parameter, as in fdmGrid<2> (which library types take one is the
+      // registry's business, checked by the checker).
+      advance();
+      const int64_t p = advance().ival;
+      t.typeParam = p > 1000000 ? 1000000 : static_cast<int>(p);
+      advance();
     } else {
       while (at(Tok::ColonColon) && peekIs(1, Tok::Ident)) {
         advance();

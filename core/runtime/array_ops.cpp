@@ -17,8 +17,8 @@
 #include <type_traits>
 #include <utility>
 
-#include "runtime/errors.h"
-#include "vm/huge_pages.h"
+#include "object/errors.h"
+#include "object/huge_pages.h"
 
 namespace tg {
 

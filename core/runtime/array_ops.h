@@ -23,8 +23,8 @@
 #include <type_traits>
 #include <vector>
 
-#include "compiler/opcodes.h"
-#include "vm/objects.h"
+#include "util/operators.h"
+#include "object/objects.h"
 
 namespace tg {
 

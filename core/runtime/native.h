@@ -6,7 +6,7 @@
 #include <string>
 #include <string_view>
 
-#include "vm/value.h"
+#include "object/value.h"
 
 namespace tg {
 

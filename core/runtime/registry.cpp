@@ -52,20 +52,23 @@ bool keyMatches(const NativeFunction& f, std::string_view key) {
 
 }  // namespace
 
+void Registry::removeModule(std::string_view name) {
+  std::erase_if(functions_, [&](const NativeFunction& f) { return f.receiver.empty() && f.module == name; });
+  std::erase_if(constants_, [&](const NativeConstant& c) { return c.module == name; });
+  std::erase_if(modules_, [&](const ModuleInfo& m) { return m.name == name; });
+}
+
+const NativeTypeDecl* Registry::findType(std::string_view family) const {
+  for (const NativeTypeDecl& t : types_)
+    if (t.family == family) return &t;
+  return nullptr;
+}
+
 int Registry::indexOfKey(std::string_view key) const {
   for (size_t k = 0; k < functions_.size(); ++k) {
     if (keyMatches(functions_[k], key)) return static_cast<int>(k);
   }
   return -1;
-}
-
-const Registry& Registry::standard() {
-  static const Registry reg = [] {
-    Registry r;
-    registerStandardLibrary(r);
-    return r;
-  }();
-  return reg;
 }
 
 }  // namespace tg

@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "object/native_object.h"
 #include "runtime/native.h"
 
 namespace tg {
@@ -22,6 +23,15 @@ struct NativeFunction {
   NativeFn fn = nullptr;
 };
 
+// A library type (native-object protocol, object/native_object.h). Its methods are
+// NativeFunctions whose receiver is the family name; Registry::type() declares both at once.
+struct NativeTypeDecl {
+  std::string family;       // "surfaceMesh", "fdmGrid"
+  std::vector<int> params;  // accepted type parameters (fdmGrid: {2, 3}); empty: none taken
+  std::string iterItem;     // static type of x in `for x : obj` ("array<double,{3}>"); "" = not iterable
+  std::string doc;
+};
+
 struct NativeConstant {
   std::string module;
   std::string name;
@@ -32,13 +42,19 @@ struct NativeConstant {
 
 class Registry {
  public:
-  // The process-wide registry with the whole standard library registered.
-  static const Registry& standard();
-
   void add(NativeFunction f) { functions_.push_back(std::move(f)); }
   void addConstant(NativeConstant c) { constants_.push_back(std::move(c)); }
   // A module with no functions yet still imports (e.g. `import parallel;`).
   void addModule(std::string name, std::string doc);
+  void addType(NativeTypeDecl t) { types_.push_back(std::move(t)); }
+  // Hides a module from programs (its functions and constants go; methods stay): an
+  // embedder's sandbox, e.g. a teaching lab without "utils/os".
+  void removeModule(std::string_view name);
+
+  // Declares a library type and, through the returned builder, its constructors and
+  // methods: one registration per type (see docs/architecture.md, "How to add a type").
+  class TypeBuilder;
+  TypeBuilder type(NativeTypeDecl t);
 
   const std::vector<NativeFunction>& functions() const { return functions_; }
   const std::vector<NativeConstant>& constants() const { return constants_; }
@@ -47,6 +63,8 @@ class Registry {
     std::string doc;
   };
   const std::vector<ModuleInfo>& modules() const { return modules_; }
+  const std::vector<NativeTypeDecl>& types() const { return types_; }
+  const NativeTypeDecl* findType(std::string_view family) const;
   bool hasModule(std::string_view name) const;
 
   // Stable key used in .tgb files to name a native: "module::name(sig)" or "recv.name(sig)".
@@ -57,9 +75,44 @@ class Registry {
   std::vector<NativeFunction> functions_;
   std::vector<NativeConstant> constants_;
   std::vector<ModuleInfo> modules_;
+  std::vector<NativeTypeDecl> types_;
 };
 
-// Defined in stdlib/stdlib.cpp: registers every module of the standard library.
-void registerStandardLibrary(Registry& r);
+namespace detail {
+// A method of a native type: after it returns, the receiver's heap charge is brought up to
+// date (the method may have grown or shrunk it), so the heap limit sees every edit.
+template <NativeFn F>
+Value rechargingMethod(NativeContext& ctx, Value* args, int nargs) {
+  Value r = F(ctx, args, nargs);
+  if (nargs > 0 && args[0].isKind(ObjKind::Native)) args[0].as<NativeObject>()->recharge();
+  return r;
+}
+}  // namespace detail
+
+class Registry::TypeBuilder {
+ public:
+  TypeBuilder(Registry& r, std::string family) : r_(r), family_(std::move(family)) {}
+  // `T x(args);` / `T x;`: signature without receiver, returning the type.
+  TypeBuilder& constructor(std::string signature, std::string doc, NativeFn fn) {
+    r_.add(NativeFunction{"", family_, "init", std::move(signature), std::move(doc), fn});
+    return *this;
+  }
+  template <NativeFn F>
+  TypeBuilder& method(std::string name, std::string signature, std::string doc) {
+    r_.add(NativeFunction{"", family_, std::move(name), std::move(signature), std::move(doc),
+                          &detail::rechargingMethod<F>});
+    return *this;
+  }
+
+ private:
+  Registry& r_;
+  std::string family_;
+};
+
+inline Registry::TypeBuilder Registry::type(NativeTypeDecl t) {
+  std::string family = t.family;
+  addType(std::move(t));
+  return TypeBuilder(*this, std::move(family));
+}
 
 }  // namespace tg

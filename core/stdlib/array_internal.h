@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "runtime/array_ops.h"
-#include "runtime/errors.h"
-#include "vm/objects.h"
+#include "object/errors.h"
+#include "object/objects.h"
 
 namespace tg::arr {
 

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "runtime/format.h"
+#include "object/format.h"
 #include "runtime/trig.h"
 #include "stdlib/array_internal.h"
 #include "stdlib/native_util.h"

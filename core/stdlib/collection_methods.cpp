@@ -4,11 +4,11 @@
 #include <string>
 #include <vector>
 
-#include "runtime/compare.h"
-#include "runtime/format.h"
+#include "object/compare.h"
+#include "object/format.h"
 #include "stdlib/native_util.h"
 #include "stdlib/stdlib.h"
-#include "vm/huge_pages.h"
+#include "object/huge_pages.h"
 
 namespace tg {
 

@@ -1,5 +1,5 @@
 // Methods on error values (bound by `catch NAME as e`).
-#include "runtime/format.h"
+#include "object/format.h"
 #include "stdlib/native_util.h"
 #include "stdlib/stdlib.h"
 

@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "runtime/format.h"
+#include "object/format.h"
 #include "stdlib/native_util.h"
 #include "stdlib/stdlib.h"
 
@@ -74,7 +74,8 @@ void writeAll(std::FILE* f, const char* data, size_t n, const std::string& path,
 // ---------------------------------------------------------------------------- objects
 
 struct FileObject : NativeObject {
-  FileObject(std::string p, std::FILE* f, bool bin) : path(std::move(p)), fp(f), binary(bin) {}
+  FileObject(const NativeType& t, std::string p, std::FILE* f, bool bin)
+      : NativeObject(t), path(std::move(p)), fp(f), binary(bin) {}
   ~FileObject() override {
     if (fp) std::fclose(fp);
   }
@@ -91,8 +92,8 @@ struct FileObject : NativeObject {
 };
 
 struct IFileObject : FileObject {
-  using FileObject::FileObject;
-  const char* typeName() const override { return "ifile"; }
+  static const NativeType kType;
+  IFileObject(std::string p, std::FILE* f, bool bin) : FileObject(kType, std::move(p), f, bin) {}
   std::string describe() const override { return "ifile(" + quoted(path) + ")"; }
 
   // `for line : f`: the lines not read yet, read on first use and kept, so a second loop
@@ -136,22 +137,16 @@ struct IFileObject : FileObject {
 };
 
 struct OFileObject : FileObject {
-  using FileObject::FileObject;
-  const char* typeName() const override { return "ofile"; }
+  static const NativeType kType;
+  OFileObject(std::string p, std::FILE* f, bool bin) : FileObject(kType, std::move(p), f, bin) {}
   std::string describe() const override { return "ofile(" + quoted(path) + ")"; }
 };
 
-template <class T>
-T& receiver(Value* a, int n, const char* what, const char* type) {
-  Args g(a, n, what, true);
-  Value& v = g[0];
-  T* p = v.isKind(ObjKind::Native) ? dynamic_cast<T*>(v.as<NativeObject>()) : nullptr;
-  if (!p) throwError(errc::Type, std::string(what) + ": receiver must be " + type + ", got " + runtimeTypeName(v));
-  return *p;
-}
+const NativeType IFileObject::kType{"ifile"};
+const NativeType OFileObject::kType{"ofile"};
 
-IFileObject& ifileOf(Value* a, int n, const char* what) { return receiver<IFileObject>(a, n, what, "ifile"); }
-OFileObject& ofileOf(Value* a, int n, const char* what) { return receiver<OFileObject>(a, n, what, "ofile"); }
+IFileObject& ifileOf(Value* a, int n, const char* what) { return *Args(a, n, what, true).native<IFileObject>(0); }
+OFileObject& ofileOf(Value* a, int n, const char* what) { return *Args(a, n, what, true).native<OFileObject>(0); }
 
 // ---------------------------------------------------------------------------- ifile
 
@@ -376,6 +371,10 @@ void writeText(const std::string& path, const std::string& text, const char* wha
 }  // namespace fileio
 
 void registerFileTypes(Registry& r) {
+  // Their methods never change an object's size, so the plain method table will do (see
+  // Registry::TypeBuilder::method for types that grow).
+  r.addType({"ifile", {}, "string", "A file open for reading; `for line : f` iterates its remaining lines."});
+  r.addType({"ofile", {}, "", "A file open for writing."});
   native::addMethods(r, "ifile", {
       {"init", "(string) -> ifile", ifInit,
        "ifile f(path): open a text file for reading; tgIOError if it cannot be opened."},

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "runtime/format.h"
+#include "object/format.h"
 #include "stdlib/array_internal.h"
 #include "stdlib/native_util.h"
 #include "stdlib/stdlib.h"
@@ -29,8 +29,13 @@ using Vec = Eigen::VectorXd;
 using SpMat = Eigen::SparseMatrix<double>;
 
 struct SparseMatrixObject : NativeObject {
+  static const NativeType kType;
+  SparseMatrixObject() : NativeObject(kType) {}
   SpMat m;
-  const char* typeName() const override { return "sparseMatrix"; }
+  size_t byteSize() const override {
+    return static_cast<size_t>(m.nonZeros()) * (sizeof(double) + sizeof(SpMat::StorageIndex)) +
+           static_cast<size_t>(m.outerSize() + 1) * sizeof(SpMat::StorageIndex);
+  }
   std::string describe() const override {
     return "sparseMatrix{rows=" + std::to_string(m.rows()) + ", cols=" + std::to_string(m.cols()) +
            ", nnz=" + std::to_string(m.nonZeros()) + "}";
@@ -178,8 +183,10 @@ Value lMatmul(NativeContext&, Value* a, int n) {
 
 // ============================================================================ sparse
 
+const NativeType SparseMatrixObject::kType{"sparseMatrix"};
+
 SparseMatrixObject& sparseArg(const Value& v, const char* what) {
-  auto* s = v.isKind(ObjKind::Native) ? dynamic_cast<SparseMatrixObject*>(v.as<NativeObject>()) : nullptr;
+  auto* s = nativeCast<SparseMatrixObject>(v);
   if (!s) fail(errc::Type, what, "expected a sparseMatrix, got " + runtimeTypeName(v));
   return *s;
 }
@@ -230,6 +237,7 @@ Value lSparse(NativeContext&, Value* a, int n) {
   s->m.resize(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
   s->m.setFromTriplets(t.begin(), t.end());  // duplicates are summed
   s->m.makeCompressed();
+  s->recharge();  // filled after construction: charge the heap for what it holds now
   return s.value();
 }
 
@@ -346,6 +354,7 @@ Value sTranspose(NativeContext&, Value* a, int n) {
   auto s = make<SparseMatrixObject>();
   s->m = A.transpose();
   s->m.makeCompressed();
+  s->recharge();  // filled after construction: charge the heap for what it holds now
   return s.value();
 }
 
@@ -370,6 +379,7 @@ void registerLinalgModule(Registry& r) {
        "cholSolve(A, b): sparse Cholesky (LDLT) solve; tgValueError if A is not symmetric positive definite."},
       {"sparseSolve", "(sparseMatrix, array) -> array<double,1>", lSparseSolve, "sparseSolve(A, b): sparse LU solve of a general square A x = b."},
   });
+  r.addType({"sparseMatrix", {}, "", "A sparse matrix of doubles (Eigen, compressed column storage); immutable once built."});
   native::addMethods(r, "sparseMatrix", {
       {"mul", "(array) -> array<double,1>", sMul, "mul(x): matrix-vector product A x."},
       {"rows", "() -> int", sRows, "Number of rows."},

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "runtime/format.h"
+#include "object/format.h"
 #include "runtime/trig.h"
 #include "stdlib/native_util.h"
 #include "stdlib/stdlib.h"

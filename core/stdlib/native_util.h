@@ -5,9 +5,9 @@
 #include <initializer_list>
 #include <string>
 
-#include "runtime/errors.h"
+#include "object/errors.h"
 #include "runtime/registry.h"
-#include "vm/objects.h"
+#include "object/objects.h"
 
 namespace tg::native {
 
@@ -64,6 +64,15 @@ class Args {
   }
   TableObject* table(int k) const { return obj<TableObject>(k, ObjKind::Table, "table"); }
   ErrorObject* error(int k) const { return obj<ErrorObject>(k, ObjKind::Error, "error"); }
+  // A library object of type T (object/native_object.h); tgTypeError naming the expected
+  // type otherwise.
+  template <class T>
+  T* native(int k) const {
+    need(k);
+    T* p = nativeCast<T>(a_[k]);
+    if (!p) wrong(k, T::kType.name().c_str());
+    return p;
+  }
 
   [[noreturn]] void fail(const char* category, const std::string& message) const {
     throwError(category, std::string(what_) + ": " + message);

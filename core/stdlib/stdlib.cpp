@@ -24,4 +24,13 @@ void registerStandardLibrary(Registry& r) {
   registerParallelModule(r);
 }
 
+const Registry& standardRegistry() {
+  static const Registry reg = [] {
+    Registry r;
+    registerStandardLibrary(r);
+    return r;
+  }();
+  return reg;
+}
+
 }  // namespace tg

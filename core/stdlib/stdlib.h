@@ -1,9 +1,15 @@
 // Registration entry points of the standard library, one per module / receiver type.
-// registerStandardLibrary (runtime/registry.h) calls all of them; see stdlib/stdlib.cpp.
+// registerStandardLibrary calls all of them; see stdlib/stdlib.cpp.
 #pragma once
 #include "runtime/registry.h"
 
 namespace tg {
+
+// Registers every module of the standard library into r.
+void registerStandardLibrary(Registry& r);
+// The default registry: the whole standard library, built once. Hosts may pass their own
+// (EngineOptions::registry) to add or hide modules.
+const Registry& standardRegistry();
 
 // ---- core runtime library (stdlib/*.cpp)
 void registerGlobals(Registry& r);            // max, min, abs (module "")

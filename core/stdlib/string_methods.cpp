@@ -5,7 +5,7 @@
 #include <charconv>
 #include <string>
 
-#include "runtime/format.h"
+#include "object/format.h"
 #include "stdlib/native_util.h"
 #include "stdlib/stdlib.h"
 

@@ -3,8 +3,8 @@
 #include <optional>
 #include <string>
 
-#include "runtime/compare.h"
-#include "runtime/format.h"
+#include "object/compare.h"
+#include "object/format.h"
 #include "stdlib/native_util.h"
 #include "stdlib/stdlib.h"
 

@@ -11,9 +11,9 @@
 #include <cstring>
 
 #include "runtime/array_ops.h"
-#include "runtime/compare.h"
-#include "runtime/errors.h"
-#include "runtime/format.h"
+#include "object/compare.h"
+#include "object/errors.h"
+#include "object/format.h"
 #include "vm/interpreter_support.h"
 #include "vm/vm.h"
 

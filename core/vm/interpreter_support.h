@@ -10,9 +10,9 @@
 #pragma once
 #include <cstdint>
 
-#include "compiler/opcodes.h"
-#include "vm/objects.h"
-#include "vm/value.h"
+#include "bytecode/opcodes.h"
+#include "object/objects.h"
+#include "object/value.h"
 
 #define TG_LIKELY(x) __builtin_expect(!!(x), 1)
 #define TG_UNLIKELY(x) __builtin_expect(!!(x), 0)

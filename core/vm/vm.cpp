@@ -8,8 +8,8 @@
 #include <iostream>
 #include <stdexcept>
 
-#include "runtime/errors.h"
-#include "runtime/format.h"
+#include "object/errors.h"
+#include "object/format.h"
 #include "vm/thread_pool.h"
 
 namespace tg {
@@ -34,9 +34,10 @@ std::shared_ptr<const LinkedProgram> linkProgram(Program p, const Registry& r) {
       case Constant::Kind::String: lp->constValues.push_back(makeString(k.s)); break;
     }
   }
+  const NativeTypeTest isNative = [&r](const std::string& family) { return r.findType(family) != nullptr; };
   for (const std::string& d : p.types) {
     Type t;
-    if (!parseTypeString(d, t)) throw std::runtime_error("malformed type descriptor '" + d + "'");
+    if (!parseTypeString(d, t, isNative)) throw std::runtime_error("malformed type descriptor '" + d + "'");
     lp->types.push_back(t);
   }
   for (const SpecialProto& s : p.specials) {
@@ -47,23 +48,30 @@ std::shared_ptr<const LinkedProgram> linkProgram(Program p, const Registry& r) {
     std::vector<Type> ft;
     for (const std::string& d : s.fieldTypes) {
       Type t;
-      if (!parseTypeString(d, t)) t = Type::of(TypeKind::Any);
+      if (!parseTypeString(d, t, isNative)) t = Type::of(TypeKind::Any);
       ft.push_back(t);
     }
     lp->specialFieldTypes.push_back(std::move(ft));
   }
   for (const GlobalSlot& g : p.globals) {
     Type t;
-    if (!parseTypeString(g.type, t)) t = Type::of(TypeKind::Any);
+    if (!parseTypeString(g.type, t, isNative)) t = Type::of(TypeKind::Any);
     lp->globalTypes.push_back(t);
   }
-  for (size_t i = 0; i < p.functions.size(); ++i) lp->functionsByName[p.functions[i].name].push_back(static_cast<int>(i));
+  for (size_t i = 0; i < p.functions.size(); ++i) {
+    const FunctionProto& fp = p.functions[i];
+    lp->functionsByName[fp.name].push_back(static_cast<int>(i));
+    std::vector<Type> params(static_cast<size_t>(fp.numParams), Type::of(TypeKind::Any));
+    for (size_t k = 0; k < params.size() && k < fp.paramTypes.size(); ++k)
+      if (!parseTypeString(fp.paramTypes[k], params[k], isNative)) params[k] = Type::of(TypeKind::Any);
+    lp->functionParamTypes.push_back(std::move(params));
+  }
   const auto& fns = r.functions();
   lp->registryParams.resize(fns.size());
   lp->registryVariadic.resize(fns.size());
   for (size_t i = 0; i < fns.size(); ++i) {
     Signature sig;
-    if (parseSignature(fns[i].signature, sig)) {
+    if (parseSignature(fns[i].signature, sig, isNative)) {
       lp->registryParams[i] = sig.params;
       lp->registryVariadic[i] = sig.variadic;
     }
@@ -251,10 +259,11 @@ int VM::resolveByName(std::string_view name, const Value* args, int nargs) const
   for (int f : it->second) {
     const FunctionProto& fp = prog_->program.functions[f];
     if (fp.numParams != nargs) continue;
+    const std::vector<Type>& params = prog_->functionParamTypes[static_cast<size_t>(f)];
     bool ok = true;
     for (int i = 0; i < nargs && ok; ++i) {
-      Type t;
-      if (i < static_cast<int>(fp.paramTypes.size()) && parseTypeString(fp.paramTypes[i], t)) {
+      const Type& t = params[static_cast<size_t>(i)];
+      {
         const Value& a = args[i];
         switch (t.kind) {
           case TypeKind::Int: ok = a.isInt(); break;
@@ -289,14 +298,10 @@ bool VM::hasFunction(std::string_view name, int nargs) const {
 
 Value VM::callByName(std::string_view name, const Value* args, int nargs) {
   int f = resolveByName(name, args, nargs);
-  const FunctionProto& fp = prog_->program.functions[f];
+  const std::vector<Type>& params = prog_->functionParamTypes[static_cast<size_t>(f)];
   // convert arguments to the declared parameter types (int -> double, collection -> array)
   std::vector<Value> conv(args, args + nargs);
-  for (int i = 0; i < nargs; ++i) {
-    Type t;
-    if (i < static_cast<int>(fp.paramTypes.size()) && parseTypeString(fp.paramTypes[i], t))
-      conv[i] = checkType(std::move(conv[i]), t);
-  }
+  for (int i = 0; i < nargs; ++i) conv[i] = checkType(std::move(conv[i]), params[static_cast<size_t>(i)]);
   Value r = invokeFromNative(f, conv.data(), nargs);
   return r;
 }
@@ -310,12 +315,8 @@ Value VM::callMethodDynamic(const std::string& name, Value* args, int nargs) {
       for (int f : it->second)
         if (prog_->program.functions[f].numParams == nargs) {
           std::vector<Value> conv(args, args + nargs);
-          const FunctionProto& fp = prog_->program.functions[f];
-          for (int i = 1; i < nargs; ++i) {
-            Type t;
-            if (i < static_cast<int>(fp.paramTypes.size()) && parseTypeString(fp.paramTypes[i], t))
-              conv[i] = checkType(std::move(conv[i]), t);
-          }
+          const std::vector<Type>& params = prog_->functionParamTypes[static_cast<size_t>(f)];
+          for (int i = 1; i < nargs; ++i) conv[i] = checkType(std::move(conv[i]), params[static_cast<size_t>(i)]);
           return invokeFromNative(f, conv.data(), nargs);
         }
     }
@@ -511,13 +512,10 @@ Value VM::checkType(Value v, const Type& t) const {
     case TypeKind::Native: {
       if (v.isNone()) return v;
       if (!v.isKind(ObjKind::Native)) return fail();
-      std::string want = t.name;
-      size_t lt = want.find('<');
-      if (lt != std::string::npos) want.resize(lt);
-      std::string have = v.as<NativeObject>()->typeName();
-      lt = have.find('<');
-      if (lt != std::string::npos) have.resize(lt);
-      return have == want ? v : fail();
+      // A family name (no parameter) accepts every member: fdmGrid takes fdmGrid<2>.
+      const NativeType& have = *v.as<NativeObject>()->type;
+      const bool family = t.name.find('<') == std::string::npos;
+      return (family ? t.name == have.family : t.name == have.name()) ? v : fail();
     }
     default: return v;
   }

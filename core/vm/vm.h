@@ -13,12 +13,12 @@
 #include <unordered_map>
 #include <vector>
 
-#include "compiler/bytecode.h"
-#include "lang/types.h"
+#include "bytecode/bytecode.h"
+#include "types/types.h"
 #include "runtime/native.h"
-#include "runtime/errors.h"
+#include "object/errors.h"
 #include "runtime/registry.h"
-#include "vm/objects.h"
+#include "object/objects.h"
 
 namespace tg {
 
@@ -36,6 +36,7 @@ struct LinkedProgram {
   std::vector<Type> types;
   std::vector<std::shared_ptr<const SpecialLayout>> layouts;
   std::vector<Type> globalTypes;
+  std::vector<std::vector<Type>> functionParamTypes;  // per function, parsed paramTypes (Any if absent)
   std::vector<std::vector<Type>> specialFieldTypes;
   std::unordered_map<std::string, std::vector<int>> functionsByName;   // proto name -> indices
   std::unordered_map<std::string, std::vector<int>> methodsByKey;      // "recv.name" -> registry idx

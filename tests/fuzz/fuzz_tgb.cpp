@@ -7,8 +7,8 @@
 #include <cstdlib>
 #include <vector>
 
-#include "compiler/disasm.h"
-#include "compiler/tgb.h"
+#include "bytecode/disasm.h"
+#include "bytecode/tgb.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   tg::Program program;

@@ -10,11 +10,11 @@
 #include <vector>
 
 #include "runtime/array_ops.h"
-#include "runtime/errors.h"
+#include "object/errors.h"
 #include "runtime/registry.h"
 #include "stdlib/stdlib.h"
 #include "test_context.h"
-#include "vm/objects.h"
+#include "object/objects.h"
 
 namespace tg::arraytest {
 

@@ -8,11 +8,11 @@
 #include <vector>
 
 #include "api/engine.h"
-#include "compiler/bytecode.h"
-#include "compiler/disasm.h"
-#include "compiler/opcodes.h"
-#include "compiler/tgb.h"
-#include "compiler/verifier.h"
+#include "bytecode/bytecode.h"
+#include "bytecode/disasm.h"
+#include "bytecode/opcodes.h"
+#include "bytecode/tgb.h"
+#include "bytecode/verifier.h"
 
 namespace {
 

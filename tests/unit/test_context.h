@@ -9,7 +9,7 @@
 #include <string_view>
 #include <vector>
 
-#include "runtime/errors.h"
+#include "object/errors.h"
 #include "runtime/native.h"
 #include "runtime/registry.h"
 

@@ -1,5 +1,5 @@
 // Unit tests: the ifile/ofile built-in types and utils/os readText/writeText, called
-// directly through Registry::standard() (no VM).
+// directly through standardRegistry() (no VM).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -10,11 +10,12 @@
 #include <string>
 #include <vector>
 
-#include "runtime/errors.h"
-#include "runtime/format.h"
+#include "stdlib/stdlib.h"
+#include "object/errors.h"
+#include "object/format.h"
 #include "runtime/registry.h"
 #include "test_context.h"
-#include "vm/objects.h"
+#include "object/objects.h"
 
 using namespace tg;
 
@@ -51,10 +52,10 @@ class FileTypes : public ::testing::Test {
   std::string path(const char* name) const { return (dir / name).string(); }
 
   Value call(const std::string& key, std::vector<Value> args) {
-    return testsupport::callKey(Registry::standard(), ctx, key, std::move(args));
+    return testsupport::callKey(standardRegistry(), ctx, key, std::move(args));
   }
   std::string errorOf(const std::string& key, std::vector<Value> args) {
-    return testsupport::errorOfKey(Registry::standard(), ctx, key, std::move(args));
+    return testsupport::errorOfKey(standardRegistry(), ctx, key, std::move(args));
   }
 
   Value openIn(const std::string& p) { return call("ifile.init(string) -> ifile", {S(p)}); }
@@ -68,7 +69,7 @@ class FileTypes : public ::testing::Test {
 }  // namespace
 
 TEST_F(FileTypes, RegisteredWithWellFormedSignatures) {
-  const Registry& r = Registry::standard();
+  const Registry& r = standardRegistry();
   for (const char* key :
        {"ifile.init(string) -> ifile", "ifile.init(string, string) -> ifile", "ifile.readLine() -> string",
         "ifile.eof() -> bool", "ifile.readAll() -> string", "ifile.lines() -> collection",

@@ -7,11 +7,11 @@
 #include <memory>
 #include <string>
 
-#include "runtime/compare.h"
-#include "runtime/errors.h"
-#include "runtime/format.h"
+#include "object/compare.h"
+#include "object/errors.h"
+#include "object/format.h"
 #include "runtime/registry.h"
-#include "vm/objects.h"
+#include "object/objects.h"
 
 using namespace tg;
 
@@ -106,8 +106,9 @@ TEST(FormatValue, SelfContainingContainers) {
 }
 
 namespace {
+const NativeType kDummyType{"plot"};
 struct DummyNative : NativeObject {
-  const char* typeName() const override { return "plot"; }
+  DummyNative() : NativeObject(kDummyType) {}
   std::string describe() const override { return "plot(\"demo\")"; }
 };
 }  // namespace

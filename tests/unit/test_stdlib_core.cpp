@@ -10,12 +10,12 @@
 #include <string>
 #include <vector>
 
-#include "runtime/errors.h"
-#include "runtime/format.h"
+#include "object/errors.h"
+#include "object/format.h"
 #include "runtime/registry.h"
 #include "stdlib/stdlib.h"
 #include "test_context.h"
-#include "vm/objects.h"
+#include "object/objects.h"
 
 using namespace tg;
 

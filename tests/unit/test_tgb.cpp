@@ -9,12 +9,12 @@
 #include <string>
 #include <vector>
 
-#include "compiler/bytecode.h"
-#include "compiler/cbor.h"
-#include "compiler/disasm.h"
-#include "compiler/opcodes.h"
-#include "compiler/tgb.h"
-#include "compiler/verifier.h"
+#include "bytecode/bytecode.h"
+#include "bytecode/cbor.h"
+#include "bytecode/disasm.h"
+#include "bytecode/opcodes.h"
+#include "bytecode/tgb.h"
+#include "bytecode/verifier.h"
 
 namespace {
 

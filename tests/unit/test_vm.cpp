@@ -11,6 +11,7 @@
 #include <thread>
 #include <vector>
 
+#include "stdlib/stdlib.h"
 #include "api/engine.h"
 #include "runtime/registry.h"
 #include "vm/vm.h"
@@ -257,7 +258,7 @@ TEST(VM, SlicedExecutionSuspendsAndMatchesAStraightRun) {
   }
   ASSERT_EQ(straight, "899997\n50000\n");
 
-  auto lp = linkProgram(p, Registry::standard());
+  auto lp = linkProgram(p, standardRegistry());
   std::string sliced;
   VMOptions vo;
   vo.out = [&](std::string_view s) { sliced += s; };
@@ -289,7 +290,7 @@ TEST(VM, SlicedExecutionWithCallsTryAndOutputBetweenSlices) {
   ro.out = [&](std::string_view s) { straight += s; };
   ASSERT_EQ(runProgram(p, ro), 0);
 
-  auto lp = linkProgram(p, Registry::standard());
+  auto lp = linkProgram(p, standardRegistry());
   std::string sliced;
   VMOptions vo;
   vo.out = [&](std::string_view s) { sliced += s; };
@@ -310,7 +311,7 @@ TEST(VM, SlicedExecutionWithCallsTryAndOutputBetweenSlices) {
 
 TEST(VM, SlicedExecutionReportsFailures) {
   Program p = compile("int z = 0;\nfor i from 0 to 100000 { z = z + 1; }\nthrow MyError(\"late\");\n");
-  auto lp = linkProgram(p, Registry::standard());
+  auto lp = linkProgram(p, standardRegistry());
   VMOptions vo;
   vo.out = [](std::string_view) {};
   VM vm(lp, vo);
@@ -329,7 +330,7 @@ TEST(VM, SlicedExecutionReportsFailures) {
 
 TEST(VM, InterruptFlagSetBeforeResumeStopsAnInfiniteLoop) {
   Program p = compile("print(\"start\");\ntry { while true { } } catch { print(\"caught\"); }\nprint(\"after\");\n");
-  auto lp = linkProgram(p, Registry::standard());
+  auto lp = linkProgram(p, standardRegistry());
   std::atomic<bool> stop{false};
   std::string out;
   VMOptions vo;

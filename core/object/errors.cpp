@@ -1,5 +1,5 @@
 // throwError: the one way natives and the VM raise a tgLang error.
-#include "runtime/errors.h"
+#include "object/errors.h"
 
 namespace tg {
 

@@ -1,5 +1,5 @@
 // Opcode metadata generated from the TG_OPCODES X-macro (see opcodes.h).
-#include "compiler/opcodes.h"
+#include "bytecode/opcodes.h"
 
 #include <cstring>
 
@@ -37,26 +37,6 @@ int opOperandCount(Op op) {
   const int i = static_cast<int>(op);
   if (i < 0 || i >= kOpCount) return 0;
   return kOperandCounts[i];
-}
-
-const char* binOpName(BinOp op) {
-  switch (op) {
-    case BinOp::Add: return "+";
-    case BinOp::Sub: return "-";
-    case BinOp::Mul: return "*";
-    case BinOp::Div: return "/";
-    case BinOp::Mod: return "%";
-    case BinOp::Pow: return "**";
-    case BinOp::Eq: return "==";
-    case BinOp::Ne: return "!=";
-    case BinOp::Lt: return "<";
-    case BinOp::Le: return "<=";
-    case BinOp::Gt: return ">";
-    case BinOp::Ge: return ">=";
-    case BinOp::And: return "&&";
-    case BinOp::Or: return "||";
-  }
-  return "?";
 }
 
 }  // namespace tg

@@ -5,7 +5,7 @@
 #include <string>
 #include <string_view>
 
-#include "vm/objects.h"
+#include "object/objects.h"
 
 namespace tg {
 

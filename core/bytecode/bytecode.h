@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "compiler/opcodes.h"
+#include "bytecode/opcodes.h"
 
 namespace tg {
 

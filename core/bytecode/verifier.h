@@ -17,8 +17,8 @@
 #pragma once
 #include <string>
 
-#include "compiler/bytecode.h"
-#include "compiler/tgb.h"
+#include "bytecode/bytecode.h"
+#include "bytecode/tgb.h"
 
 namespace tg {
 

@@ -1,6 +1,6 @@
-#include "runtime/compare.h"
+#include "object/compare.h"
 
-#include "vm/objects.h"
+#include "object/objects.h"
 
 namespace tg {
 

@@ -1,4 +1,4 @@
-#include "compiler/verifier.h"
+#include "bytecode/verifier.h"
 
 #include <vector>
 

@@ -1,4 +1,4 @@
-#include "lang/types.h"
+#include "types/types.h"
 
 #include <cctype>
 
@@ -60,6 +60,7 @@ namespace {
 
 struct TypeReader {
   const std::string& s;
+  const NativeTypeTest& isNative;
   size_t i = 0;
   void ws() { while (i < s.size() && std::isspace(static_cast<unsigned char>(s[i]))) ++i; }
   bool eat(char c) {
@@ -127,13 +128,15 @@ struct TypeReader {
         }
         if (!eat('>')) return false;
       }
-    } else if (isNativeTypeName(n)) {
+    } else if (eat('<')) {  // a parametrised library type: fdmGrid<2>
+      ws();
+      size_t b = i;
+      while (i < s.size() && i - b < 9 && std::isdigit(static_cast<unsigned char>(s[i]))) ++i;
+      const std::string digits = s.substr(b, i - b);
+      if (digits.empty() || !eat('>')) return false;
+      t = Type::named(TypeKind::Native, n + "<" + digits + ">");
+    } else if (isNative && isNative(n)) {
       t = Type::named(TypeKind::Native, n);
-      if (n == "fdmGrid" && eat('<')) {
-        std::string d = ident();
-        t.name += "<" + d + ">";
-        if (!eat('>')) return false;
-      }
     } else {
       t = Type::named(TypeKind::Special, n);
     }
@@ -143,15 +146,15 @@ struct TypeReader {
 
 }  // namespace
 
-bool parseTypeString(const std::string& s, Type& out) {
-  TypeReader r{s};
+bool parseTypeString(const std::string& s, Type& out, const NativeTypeTest& isNative) {
+  TypeReader r{s, isNative};
   if (!r.type(out)) return false;
   r.ws();
   return r.i == s.size();
 }
 
-bool parseSignature(const std::string& s, Signature& out) {
-  TypeReader r{s};
+bool parseSignature(const std::string& s, Signature& out, const NativeTypeTest& isNative) {
+  TypeReader r{s, isNative};
   out = Signature{};
   if (!r.eat('(')) return false;
   if (!r.eat(')')) {
@@ -176,13 +179,5 @@ bool parseSignature(const std::string& s, Signature& out) {
   return r.i == s.size();
 }
 
-bool isNativeTypeName(const std::string& n) {
-  static const char* names[] = {"plot", "ifile", "ofile", "lineGrid", "squareGrid", "cubeGrid",
-                                "fdmGrid", "surfaceMesh", "volumeMesh", "pointCloud",
-                                "curveNetwork", "sparseMatrix"};
-  for (const char* x : names)
-    if (n == x || n.rfind(std::string(x) + "<", 0) == 0) return true;
-  return false;
-}
 
 }  // namespace tg

@@ -12,6 +12,8 @@
 #pragma once
 #include <cstdint>
 
+#include "util/operators.h"  // BinOp / UnOp, the operand of BINARY / UNARY
+
 namespace tg {
 
 // X(NAME, operand kinds, description)
@@ -171,9 +173,5 @@ struct OpInfo {
 const OpInfo& opInfo(Op op);
 int opOperandCount(Op op);
 
-// Operator codes for BINARY / UNARY.
-enum class BinOp : int32_t { Add, Sub, Mul, Div, Mod, Pow, Eq, Ne, Lt, Le, Gt, Ge, And, Or };
-enum class UnOp : int32_t { Neg, Not };
-const char* binOpName(BinOp op);
 
 }  // namespace tg

@@ -12,7 +12,7 @@
 #pragma once
 #include <string>
 
-#include "compiler/bytecode.h"
+#include "bytecode/bytecode.h"
 
 namespace tg {
 

@@ -1,5 +1,5 @@
 // Heap object types of the runtime: strings, N-d arrays, collections, tables, special
-// instances, errors and opaque native objects. Containers own their elements through Value.
+// instances, errors; native library objects are in object/native_object.h. Containers own their elements through Value.
 #pragma once
 #include <cstdint>
 #include <memory>
@@ -9,8 +9,9 @@
 #include <unordered_map>
 #include <vector>
 
-#include "vm/huge_pages.h"
-#include "vm/value.h"
+#include "object/huge_pages.h"
+#include "object/native_object.h"
+#include "object/value.h"
 
 namespace tg {
 
@@ -215,17 +216,6 @@ struct ErrorObject : Object {
   std::string category;
   std::string message;
   std::vector<TraceFrame> trace;  // innermost first; filled as the error unwinds
-};
-
-// Library objects (plot, ifile/ofile, meshes, ...). typeName() is the tgLang type name the
-// registry's methods are keyed by.
-struct NativeObject : Object {
-  NativeObject() : Object(ObjKind::Native) {}
-  virtual const char* typeName() const = 0;
-  virtual std::string describe() const { return typeName(); }
-  // `for x : obj` support; types that are not iterable keep the defaults (length -1).
-  virtual int64_t iterLength() const { return -1; }
-  virtual Value iterItem(int64_t) const { return Value(); }
 };
 
 // The tgLang type name of a runtime value ("int", "array", "Rectangle", "surfaceMesh" ...).

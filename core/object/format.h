@@ -2,7 +2,7 @@
 #pragma once
 #include <string>
 
-#include "vm/value.h"
+#include "object/value.h"
 
 namespace tg {
 

@@ -1,4 +1,4 @@
-#include "compiler/cbor.h"
+#include "bytecode/cbor.h"
 
 #include <cmath>
 #include <cstring>

@@ -1,7 +1,7 @@
 // Deep structural equality of runtime values: the generic `==` on runtime-typed values and
 // the basis of collection.contains/indexOf and testing::assertEqual.
 #pragma once
-#include "vm/value.h"
+#include "object/value.h"
 
 namespace tg {
 

@@ -1,11 +1,11 @@
-#include "compiler/tgb.h"
+#include "bytecode/tgb.h"
 
 #include <cstring>
 #include <map>
 #include <string_view>
 
-#include "compiler/cbor.h"
-#include "compiler/verifier.h"
+#include "bytecode/cbor.h"
+#include "bytecode/verifier.h"
 
 namespace tg {
 

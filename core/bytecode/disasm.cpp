@@ -1,4 +1,4 @@
-#include "compiler/disasm.h"
+#include "bytecode/disasm.h"
 
 #include <cmath>
 #include <cstdio>
@@ -202,7 +202,7 @@ class Disassembler {
         return std::string(name ? name : "?") + " (" + n + ")";
       }
       case 'D': {
-        // vm/objects.h: DType { Double = 0, Int = 1, Bool = 2 }.
+        // object/objects.h: DType { Double = 0, Int = 1, Bool = 2 }.
         static const char* const kDtypes[] = {"double", "int", "bool"};
         return "D" + n + " (" + (v >= 0 && v < 3 ? kDtypes[v] : "?") + ")";
       }

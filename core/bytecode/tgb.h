@@ -31,7 +31,7 @@
 #include <string>
 #include <vector>
 
-#include "compiler/bytecode.h"
+#include "bytecode/bytecode.h"
 
 namespace tg {
 

@@ -1,13 +1,13 @@
 // Heap object implementations: arrays (offsets, typed element access), tables (insertion-
 // ordered int/string maps with lazy tombstone compaction) and runtime type names.
-#include "vm/objects.h"
+#include "object/objects.h"
 
 #include <cmath>
 #include <string>
 
-#include "runtime/errors.h"
-#include "runtime/format.h"
-#include "vm/huge_pages.h"
+#include "object/errors.h"
+#include "object/format.h"
+#include "object/huge_pages.h"
 
 namespace tg {
 
@@ -306,7 +306,7 @@ std::string runtimeTypeName(const Value& v) {
     case ObjKind::Table: return "table";
     case ObjKind::Special: return static_cast<SpecialObject*>(o)->layout->name;
     case ObjKind::Error: return "error";
-    case ObjKind::Native: return static_cast<NativeObject*>(o)->typeName();
+    case ObjKind::Native: return static_cast<NativeObject*>(o)->type->name();
   }
   return "none";
 }

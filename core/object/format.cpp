@@ -1,5 +1,5 @@
 // Printed forms of values. Arrays always print as a summary; containers quote strings.
-#include "runtime/format.h"
+#include "object/format.h"
 
 #include <cstdlib>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "util/string_escape.h"
-#include "vm/objects.h"
+#include "object/objects.h"
 
 namespace tg {
 

@@ -1,6 +1,7 @@
 // Static types of tgLang (Table 6) as the checker sees them.
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -49,19 +50,20 @@ struct Type {
 };
 
 std::string typeToString(const Type& t);   // user-facing: "array<double,{3}>"
+// Whether a bare type name is a library type (answered by the registry the caller links
+// against); names it rejects are user specials. `name<N>` is always a library type.
+using NativeTypeTest = std::function<bool(const std::string& family)>;
+
 // Type descriptors in bytecode are typeToString() forms; this parses them back and is
 // also how native signatures ("(double, array) -> array<int,1>") are read.
-bool parseTypeString(const std::string& s, Type& out);
+bool parseTypeString(const std::string& s, Type& out, const NativeTypeTest& isNative = {});
 struct Signature {
   std::vector<Type> params;
   bool variadic = false;  // trailing `any...`
   Type ret;
 };
-bool parseSignature(const std::string& s, Signature& out);
+bool parseSignature(const std::string& s, Signature& out, const NativeTypeTest& isNative = {});
 
 const char* elemName(ElemType e);
-
-// The built-in type names (besides user specials).
-bool isNativeTypeName(const std::string& name);
 
 }  // namespace tg

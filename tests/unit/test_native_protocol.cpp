@@ -1,0 +1,213 @@
+// The native-object protocol and host-supplied registries, shown with two test-only library
+// types that exist nowhere else: `counterBag` (iterable, grows, so it is charged to the heap
+// account) and `box<2>` / `box<3>` (a parametrised family). Each is one registration below,
+// into a copy of the standard registry that the host passes to build and run.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "api/engine.h"
+#include "api/repl_session.h"
+#include "object/heap_account.h"
+#include "stdlib/native_util.h"
+#include "stdlib/stdlib.h"
+
+namespace {
+
+using namespace tg;
+using native::Args;
+
+// ---------------------------------------------------------------- counterBag
+
+struct CounterBag : NativeObject {
+  static const NativeType kType;
+  CounterBag() : NativeObject(kType) {}
+  std::vector<int64_t> items;
+  size_t byteSize() const override { return items.capacity() * sizeof(int64_t); }
+  int64_t iterLength() const override { return static_cast<int64_t>(items.size()); }
+  Value iterItem(int64_t i) const override { return Value::integer(items[static_cast<size_t>(i)]); }
+  std::string describe() const override { return "counterBag(" + std::to_string(items.size()) + " items)"; }
+};
+const NativeType CounterBag::kType{"counterBag"};
+
+Value bagNew(NativeContext&, Value*, int) { return makeNative<CounterBag>().value(); }
+Value bagAdd(NativeContext&, Value* a, int n) {
+  Args g(a, n, "counterBag.add", true);
+  g.native<CounterBag>(0)->items.push_back(g.integer(1));
+  return Value();
+}
+Value bagAddMany(NativeContext&, Value* a, int n) {
+  Args g(a, n, "counterBag.addMany", true);
+  CounterBag* b = g.native<CounterBag>(0);
+  b->items.resize(b->items.size() + static_cast<size_t>(g.integer(1)), 7);
+  return Value();
+}
+Value bagClear(NativeContext&, Value* a, int n) {
+  Args g(a, n, "counterBag.clear", true);
+  std::vector<int64_t>().swap(g.native<CounterBag>(0)->items);
+  return Value();
+}
+Value bagSizeOf(NativeContext&, Value* a, int n) {  // a module function taking `any`
+  Args g(a, n, "bags::sizeOf");
+  return Value::integer(static_cast<int64_t>(g.native<CounterBag>(0)->items.size()));
+}
+
+// ---------------------------------------------------------------- box<2>, box<3>
+
+template <int D>
+struct Box : NativeObject {
+  static const NativeType kType;
+  Box() : NativeObject(kType) {}
+};
+template <int D>
+const NativeType Box<D>::kType{"box", D};
+
+Value box2(NativeContext&, Value*, int) { return makeNative<Box<2>>().value(); }
+Value box3(NativeContext&, Value*, int) { return makeNative<Box<3>>().value(); }
+Value boxDim(NativeContext&, Value* a, int) { return Value::integer(a[0].as<NativeObject>()->type->param); }
+
+Registry testRegistry() {
+  Registry r = standardRegistry();
+  r.type({"counterBag", {}, "int", "A bag of ints (test-only type)."})
+      .constructor("() -> counterBag", "An empty bag.", bagNew)
+      .method<bagAdd>("add", "(int) -> none", "Adds one item.")
+      .method<bagAddMany>("addMany", "(int) -> none", "Adds n sevens.")
+      .method<bagClear>("clear", "() -> none", "Drops every item and its memory.");
+  r.add({"bags", "", "sizeOf", "(any) -> int", "Items in a bag (typed access check).", bagSizeOf});
+  r.type({"box", {2, 3}, "", "A box of dimension 2 or 3 (test-only type)."}).method<boxDim>("dim", "() -> int", "Its dimension.");
+  r.add({"bags", "", "box2", "() -> box<2>", "A 2-D box.", box2});
+  r.add({"bags", "", "box3", "() -> box<3>", "A 3-D box.", box3});
+  return r;
+}
+
+const Registry& registry() {
+  static const Registry r = testRegistry();
+  return r;
+}
+
+struct Outcome {
+  bool built = false;
+  std::string diagnostics;
+  int code = -1;
+  std::string out, err;
+};
+
+Outcome run(const std::string& src, const Registry* reg = &registry()) {
+  Outcome o;
+  BuildOptions bo;
+  bo.registry = reg;
+  BuildResult b = buildSource("t.tg", src, bo);
+  o.built = b.ok();
+  o.diagnostics = b.formatDiagnostics(false);
+  if (!o.built) return o;
+  RunOptions ro;
+  ro.registry = reg;
+  ro.out = [&](std::string_view s) { o.out += s; };
+  ro.err = [&](std::string_view s) { o.err += s; };
+  o.code = runProgram(b.program, ro);
+  return o;
+}
+
+TEST(NativeProtocol, ConstructMethodsAndIterateWithStaticItemType) {
+  Outcome o = run(
+      "import \"bags\" as bags;\n"
+      "counterBag b;\n"
+      "b.add(3); b.add(4);\n"
+      "int s = 0;\n"
+      "for x : b { s = s + x; }\n"  // x is int statically: no runtime-checked conversion
+      "print(b, s, bags::sizeOf(b));\n");
+  ASSERT_TRUE(o.built) << o.diagnostics;
+  EXPECT_EQ(o.code, 0) << o.err;
+  EXPECT_EQ(o.out, "counterBag(2 items) 7 2\n");
+}
+
+TEST(NativeProtocol, IterationItemTypeComesFromTheRegistration) {
+  Outcome o = run("counterBag b;\nfor x : b { string t = x; }\n");
+  EXPECT_FALSE(o.built);
+  EXPECT_NE(o.diagnostics.find("int"), std::string::npos) << o.diagnostics;
+  o = run("import \"bags\" as bags;\nbox<2> q = bags::box2();\nfor x : q { print(x); }\n");
+  EXPECT_FALSE(o.built);
+  EXPECT_NE(o.diagnostics.find("cannot iterate over box<2>"), std::string::npos) << o.diagnostics;
+}
+
+TEST(NativeProtocol, TypedAccessFromNativesIsATypeError) {
+  Outcome o = run(
+      "import \"bags\" as bags;\n"
+      "collection c = [bags::box2()];\n"
+      "print(bags::sizeOf(c[0]));\n");
+  ASSERT_TRUE(o.built) << o.diagnostics;
+  EXPECT_EQ(o.code, 1);
+  EXPECT_NE(o.err.find("tgTypeError"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("bags::sizeOf: argument 1 must be counterBag, got box<2>"), std::string::npos) << o.err;
+}
+
+TEST(NativeProtocol, TypeParametersMakeDistinctTypes) {
+  Outcome ok = run("import \"bags\" as bags;\nbox<2> a = bags::box2();\nbox<3> b = bags::box3();\nprint(a, b, a.dim(), b.dim());\n");
+  ASSERT_TRUE(ok.built) << ok.diagnostics;
+  EXPECT_EQ(ok.out, "box<2> box<3> 2 3\n");
+
+  Outcome bad = run("import \"bags\" as bags;\nbox<3> b = bags::box2();\n");
+  EXPECT_FALSE(bad.built);
+  EXPECT_NE(bad.diagnostics.find("box<2>"), std::string::npos) << bad.diagnostics;
+
+  Outcome noParam = run("box q;\n");
+  EXPECT_FALSE(noParam.built);
+  EXPECT_NE(noParam.diagnostics.find("needs a parameter: box<2, 3>"), std::string::npos) << noParam.diagnostics;
+  Outcome wrongParam = run("box<4> q;\n");
+  EXPECT_FALSE(wrongParam.built);
+  EXPECT_NE(wrongParam.diagnostics.find("box takes 2, 3"), std::string::npos) << wrongParam.diagnostics;
+
+  // The runtime check keeps the parameter too: a box<3> out of a collection is no box<2>.
+  Outcome rt = run("import \"bags\" as bags;\ncollection c = [bags::box3()];\nbox<2> a = c[0];\n");
+  ASSERT_TRUE(rt.built) << rt.diagnostics;
+  EXPECT_EQ(rt.code, 1);
+  EXPECT_NE(rt.err.find("box<3>"), std::string::npos) << rt.err;
+}
+
+TEST(NativeProtocol, ByteSizeCountsTowardTheHeapLimit) {
+  const size_t before = heap::bytesInUse();
+  heap::setLimit(before + (16u << 20));
+  Outcome o = run(
+      "counterBag b;\n"
+      "b.addMany(1000);\n"
+      "try {\n"
+      "  for i from 0 to 100 { b.addMany(250000); }\n"  // 200 MB if nothing stopped it
+      "} catch tgRuntimeError as e {\n"
+      "  print(\"caught\", e.message());\n"
+      "}\n"
+      "b.clear();\n"
+      "b.add(1);\n"
+      "print(b);\n");
+  heap::setLimit(0);
+  ASSERT_TRUE(o.built) << o.diagnostics;
+  EXPECT_EQ(o.code, 0) << o.err;
+  EXPECT_NE(o.out.find("caught out of memory"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("heap limit of"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("counterBag(1 items)"), std::string::npos) << o.out;
+  EXPECT_EQ(heap::bytesInUse(), before);  // every charge was released with its object
+}
+
+TEST(NativeProtocol, HostCanHideModules) {
+  Registry r = registry();
+  r.removeModule("bags");
+  Outcome o = run("import \"bags\" as bags;\nprint(bags::box2());\n", &r);
+  EXPECT_FALSE(o.built);
+  EXPECT_NE(o.diagnostics.find("module 'bags' is not available"), std::string::npos) << o.diagnostics;
+  // And the standard registry never saw the test types.
+  Outcome s = run("counterBag b;\n", nullptr);
+  EXPECT_FALSE(s.built);
+  EXPECT_NE(s.diagnostics.find("unknown type 'counterBag'"), std::string::npos) << s.diagnostics;
+}
+
+TEST(NativeProtocol, ReplTypesListsRegisteredTypes) {
+  const std::string t = describeTypes(registry());
+  EXPECT_NE(t.find("counterBag  (for x : it gives int)  -- A bag of ints"), std::string::npos) << t;
+  EXPECT_NE(t.find("box<2|3>"), std::string::npos) << t;
+  EXPECT_NE(t.find(".addMany(int) -> none"), std::string::npos) << t;
+  ReplSession repl([](std::string_view) {}, 1, &registry());
+  std::string err;
+  EXPECT_TRUE(repl.eval("counterBag b;", [&](std::string_view s) { err += s; })) << err;
+}
+
+}  // namespace
