@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "util/arith.h"
+
 namespace tg {
 namespace {
 
@@ -17,9 +19,6 @@ bool asDouble(const Expr& e, double& out) {
   return false;
 }
 
-int64_t wrapAdd(int64_t a, int64_t b) { return static_cast<int64_t>(static_cast<uint64_t>(a) + static_cast<uint64_t>(b)); }
-int64_t wrapSub(int64_t a, int64_t b) { return static_cast<int64_t>(static_cast<uint64_t>(a) - static_cast<uint64_t>(b)); }
-int64_t wrapMul(int64_t a, int64_t b) { return static_cast<int64_t>(static_cast<uint64_t>(a) * static_cast<uint64_t>(b)); }
 
 void becomeInt(Expr& e, int64_t v) {
   e.kind = ExprKind::IntLit;
@@ -44,7 +43,7 @@ void foldConstants(Expr& e) {
   for (ExprPtr& a : e.args) foldConstants(*a);
   if (e.kind == ExprKind::Unary && isLit(*e.args[0]) && e.args[0]->conv == Conv::None) {
     Expr& a = *e.args[0];
-    if (e.op == Tok::Minus && a.kind == ExprKind::IntLit && e.type.is(TypeKind::Int)) becomeInt(e, wrapSub(0, a.ival));
+    if (e.op == Tok::Minus && a.kind == ExprKind::IntLit && e.type.is(TypeKind::Int)) becomeInt(e, arith::neg(a.ival));
     else if (e.op == Tok::Minus && a.kind == ExprKind::DoubleLit) becomeDouble(e, -a.dval);
     else if (e.op == Tok::Bang && a.kind == ExprKind::BoolLit) becomeBool(e, !a.bval);
     return;
@@ -57,22 +56,25 @@ void foldConstants(Expr& e) {
       r.conv == Conv::None) {
     int64_t a = l.ival, b = r.ival;
     switch (op) {
-      case Tok::Plus: return becomeInt(e, wrapAdd(a, b));
-      case Tok::Minus: return becomeInt(e, wrapSub(a, b));
-      case Tok::Star: return becomeInt(e, wrapMul(a, b));
+      case Tok::Plus: return becomeInt(e, arith::add(a, b));
+      case Tok::Minus: return becomeInt(e, arith::sub(a, b));
+      case Tok::Star: return becomeInt(e, arith::mul(a, b));
       case Tok::Slash:
-        if (b == 0 || (a == INT64_MIN && b == -1)) return;
-        return becomeInt(e, a / b);
+        if (b == 0) return;  // the VM raises "division by zero" at run time, with its location
+        return becomeInt(e, arith::divNonZero(a, b));
       case Tok::Percent:
-        if (b == 0 || (a == INT64_MIN && b == -1)) return;
-        return becomeInt(e, a % b);
+        if (b == 0) return;
+        return becomeInt(e, arith::modNonZero(a, b));
+      case Tok::StarStar:
+        if (b < 0) return;  // the VM's error
+        return becomeInt(e, arith::powNonNegative(a, b));
       case Tok::Lt: return becomeBool(e, a < b);
       case Tok::Le: return becomeBool(e, a <= b);
       case Tok::Gt: return becomeBool(e, a > b);
       case Tok::Ge: return becomeBool(e, a >= b);
       case Tok::Eq: return becomeBool(e, a == b);
       case Tok::Ne: return becomeBool(e, a != b);
-      default: return;  // ** is left to the VM (one implementation of integer power)
+      default: return;
     }
   }
   double a, b;
@@ -82,13 +84,15 @@ void foldConstants(Expr& e) {
       case Tok::Minus: return becomeDouble(e, a - b);
       case Tok::Star: return becomeDouble(e, a * b);
       case Tok::Slash: return becomeDouble(e, a / b);
+      case Tok::Percent: return becomeDouble(e, arith::mod(a, b));
+      case Tok::StarStar: return becomeDouble(e, arith::pow(a, b));
       case Tok::Lt: return becomeBool(e, a < b);
       case Tok::Le: return becomeBool(e, a <= b);
       case Tok::Gt: return becomeBool(e, a > b);
       case Tok::Ge: return becomeBool(e, a >= b);
       case Tok::Eq: return becomeBool(e, a == b);
       case Tok::Ne: return becomeBool(e, a != b);
-      default: return;  // % and ** go through the VM's libm calls
+      default: return;
     }
   }
   if (l.kind == ExprKind::BoolLit && r.kind == ExprKind::BoolLit) {

@@ -19,6 +19,7 @@
 
 #include "object/errors.h"
 #include "object/huge_pages.h"
+#include "util/arith.h"
 
 namespace tg {
 
@@ -396,25 +397,6 @@ void runKernel(ArrayObject& out, bool fresh, const Side& A, const Side& B,
   stridedLoop(buf.data(), a, b, makePlan(shape, *A.shape, *B.shape), f);
 }
 
-inline int64_t wrapAdd(int64_t x, int64_t y) {
-  return static_cast<int64_t>(static_cast<uint64_t>(x) + static_cast<uint64_t>(y));
-}
-inline int64_t wrapSub(int64_t x, int64_t y) {
-  return static_cast<int64_t>(static_cast<uint64_t>(x) - static_cast<uint64_t>(y));
-}
-inline int64_t wrapMul(int64_t x, int64_t y) {
-  return static_cast<int64_t>(static_cast<uint64_t>(x) * static_cast<uint64_t>(y));
-}
-inline int64_t intPow(int64_t base, int64_t e) {
-  uint64_t r = 1, b = static_cast<uint64_t>(base);
-  while (e > 0) {
-    if (e & 1) r *= b;
-    b *= b;
-    e >>= 1;
-  }
-  return static_cast<int64_t>(r);
-}
-
 // Checks of the right operand of int / % ** before the loop (so the loop never throws).
 void checkIntDivisor(const Side& B, const std::vector<int64_t>& shape, BinOp op) {
   if (shapeProduct(shape) == 0) return;
@@ -475,34 +457,30 @@ void compute(ArrayObject& out, bool fresh, BinOp op, const Side& A, const Side& 
         case BinOp::Sub: return runKernel<double, TA, TB>(out, fresh, A, B, shape, [=](TA x, TB y) { return D(x) - D(y); });
         case BinOp::Mul: return runKernel<double, TA, TB>(out, fresh, A, B, shape, [=](TA x, TB y) { return D(x) * D(y); });
         case BinOp::Div: return runKernel<double, TA, TB>(out, fresh, A, B, shape, [=](TA x, TB y) { return D(x) / D(y); });
-        case BinOp::Mod: return runKernel<double, TA, TB>(out, fresh, A, B, shape, [=](TA x, TB y) { return std::fmod(D(x), D(y)); });
+        case BinOp::Mod: return runKernel<double, TA, TB>(out, fresh, A, B, shape, [=](TA x, TB y) { return arith::mod(D(x), D(y)); });
         case BinOp::Pow:
           if (!B.arr && D(*B.ptr<TB>()) == 2.0) {  // x ** 2.0 is x*x (pow(x,2) is exact too)
             return runKernel<double, TA, TB>(out, fresh, A, B, shape, [=](TA x, TB) { return D(x) * D(x); });
           }
-          return runKernel<double, TA, TB>(out, fresh, A, B, shape, [=](TA x, TB y) { return std::pow(D(x), D(y)); });
+          return runKernel<double, TA, TB>(out, fresh, A, B, shape, [=](TA x, TB y) { return arith::pow(D(x), D(y)); });
         default: break;
       }
     }
   } else if (out.dtype == DType::Int) {
     if constexpr (std::is_same_v<TA, int64_t> && std::is_same_v<TB, int64_t>) {
       switch (op) {
-        case BinOp::Add: return runKernel<int64_t, TA, TB>(out, fresh, A, B, shape, wrapAdd);
-        case BinOp::Sub: return runKernel<int64_t, TA, TB>(out, fresh, A, B, shape, wrapSub);
-        case BinOp::Mul: return runKernel<int64_t, TA, TB>(out, fresh, A, B, shape, wrapMul);
+        case BinOp::Add: return runKernel<int64_t, TA, TB>(out, fresh, A, B, shape, arith::add);
+        case BinOp::Sub: return runKernel<int64_t, TA, TB>(out, fresh, A, B, shape, arith::sub);
+        case BinOp::Mul: return runKernel<int64_t, TA, TB>(out, fresh, A, B, shape, arith::mul);
         case BinOp::Div:
-          return runKernel<int64_t, TA, TB>(out, fresh, A, B, shape, [](int64_t x, int64_t y) {
-            return y == -1 ? wrapSub(0, x) : x / y;
-          });
+          return runKernel<int64_t, TA, TB>(out, fresh, A, B, shape, arith::divNonZero);
         case BinOp::Mod:
-          return runKernel<int64_t, TA, TB>(out, fresh, A, B, shape, [](int64_t x, int64_t y) {
-            return y == -1 ? int64_t{0} : x % y;
-          });
+          return runKernel<int64_t, TA, TB>(out, fresh, A, B, shape, arith::modNonZero);
         case BinOp::Pow:
           if (!B.arr && B.si == 2) {
-            return runKernel<int64_t, TA, TB>(out, fresh, A, B, shape, [](int64_t x, int64_t) { return wrapMul(x, x); });
+            return runKernel<int64_t, TA, TB>(out, fresh, A, B, shape, [](int64_t x, int64_t) { return arith::mul(x, x); });
           }
-          return runKernel<int64_t, TA, TB>(out, fresh, A, B, shape, intPow);
+          return runKernel<int64_t, TA, TB>(out, fresh, A, B, shape, arith::powNonNegative);
         default: break;
       }
     }
@@ -580,7 +558,7 @@ Value arrayUnary(UnOp op, const Value& v) {
     }
     if (a.dtype == DType::Int) {
       const int64_t* x = a.i.data();
-      return generateArray<int64_t>(DType::Int, a.shape, [x](int64_t k) { return wrapSub(0, x[k]); }).value();
+      return generateArray<int64_t>(DType::Int, a.shape, [x](int64_t k) { return arith::neg(x[k]); }).value();
     }
     throwError(errc::Type, "operator - not supported for array<bool> (use !)");
   }

@@ -15,6 +15,23 @@ class NativeContext {
   virtual ~NativeContext() = default;
   // Call a user function by name (resolved by exact arity; overloads by runtime types).
   virtual Value callByName(std::string_view name, const Value* args, int nargs) = 0;
+  // A user function chosen once for a call site: parallel::map resolves its function from
+  // the first item and calls it for every item without a name lookup or an allocation.
+  // A name with several overloads of that arity stays unresolved (index -1), and each call
+  // resolves by its own runtime types, as callByName does.
+  struct FunctionRef {
+    int index = -1;
+  };
+  virtual FunctionRef resolveFunction(std::string_view name, const Value* args, int nargs) {
+    (void)name;
+    (void)args;
+    (void)nargs;
+    return {};
+  }
+  virtual Value callFunction(const FunctionRef& f, std::string_view name, const Value* args, int nargs) {
+    (void)f;
+    return callByName(name, args, nargs);
+  }
   // Whether a user function of that name takes `nargs` arguments (hosts without user code
   // may keep the default).
   virtual bool hasFunction(std::string_view name, int nargs) const {

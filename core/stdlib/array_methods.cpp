@@ -18,6 +18,7 @@
 
 #include "object/format.h"
 #include "runtime/trig.h"
+#include "util/arith.h"
 #include "stdlib/array_internal.h"
 #include "stdlib/native_util.h"
 #include "stdlib/stdlib.h"
@@ -76,9 +77,6 @@ double pairwise(const double* p, int64_t n, F f) {
 }
 double sumD(const double* p, int64_t n) { return pairwise(p, n, [](double x) { return x; }); }
 
-int64_t wrapAddI(int64_t x, int64_t y) {
-  return static_cast<int64_t>(static_cast<uint64_t>(x) + static_cast<uint64_t>(y));
-}
 
 // ============================================================================ access
 
@@ -480,7 +478,7 @@ Value mSum(NativeContext&, Value* a, int n) {
   if (x.dtype == DType::Double) return Value::number(sumD(x.d.data(), x.size()));
   if (x.dtype == DType::Int) {
     int64_t s = 0;
-    for (int64_t v : x.i) s = wrapAddI(s, v);
+    for (int64_t v : x.i) s = arith::add(s, v);
     return Value::integer(s);
   }
   fail(errc::Type, "array.sum", "not defined for array<bool> (use count())");
@@ -610,7 +608,7 @@ Value reduceAxis(Value* a, int n, const char* what, Red op) {
       for (int64_t k = 0; k < s.n; ++k) {
         const int64_t* row = x.i.data() + (o * s.n + k) * s.inner;
         int64_t* acc = out->i.data() + o * s.inner;
-        for (int64_t j = 0; j < s.inner; ++j) acc[j] = wrapAddI(acc[j], row[j]);
+        for (int64_t j = 0; j < s.inner; ++j) acc[j] = arith::add(acc[j], row[j]);
       }
     return out.value();
   }
@@ -667,7 +665,7 @@ Value cumsumImpl(const ArrayObject& x, int axis, bool flat) {
           const int64_t at = (r * s.n + k) * s.inner;
           for (int64_t j = 0; j < s.inner; ++j) {
             const T prev = k == 0 ? T{0} : o[at - s.inner + j];
-            if constexpr (std::is_same_v<T, int64_t>) o[at + j] = wrapAddI(prev, p[at + j]);
+            if constexpr (std::is_same_v<T, int64_t>) o[at + j] = arith::add(prev, p[at + j]);
             else o[at + j] = prev + p[at + j];
           }
         }
@@ -738,7 +736,7 @@ Value mMatmul(NativeContext&, Value* a, int n) {
     for (int64_t i = 0; i < R; ++i)
       for (int64_t k = 0; k < K; ++k) {
         const int64_t xv = x.i[i * K + k];
-        for (int64_t j = 0; j < C; ++j) out->i[i * C + j] = wrapAddI(out->i[i * C + j], static_cast<int64_t>(static_cast<uint64_t>(xv) * static_cast<uint64_t>(y.i[k * C + j])));
+        for (int64_t j = 0; j < C; ++j) out->i[i * C + j] = arith::add(out->i[i * C + j], arith::mul(xv, y.i[k * C + j]));
       }
     return out.value();
   }
@@ -878,8 +876,8 @@ Value mScaleInPlace(NativeContext&, Value* a, int n) {
     return Value();
   }
   if (x.dtype == DType::Int && f.isInt()) {
-    const uint64_t s = static_cast<uint64_t>(f.asInt());
-    for (int64_t& v : x.i) v = static_cast<int64_t>(static_cast<uint64_t>(v) * s);
+    const int64_t s = f.asInt();
+    for (int64_t& v : x.i) v = arith::mul(v, s);
     return Value();
   }
   fail(errc::Type, "array.scaleInPlace", "cannot scale " + typeText(x) + " by " + runtimeTypeName(f) + " in place");
@@ -1054,10 +1052,10 @@ Value mapSameType(Value* a, int n, const char* what, FD fd, FI fi) {
   return generateArray<int64_t>(DType::Int, x.shape, [p, fi](int64_t k) { return fi(p[k]); }).value();
 }
 
-int64_t absI(int64_t v) { return v < 0 ? static_cast<int64_t>(0 - static_cast<uint64_t>(v)) : v; }
+
 int64_t idI(int64_t v) { return v; }
 
-Value am_abs(NativeContext&, Value* a, int n) { return mapSameType(a, n, "math::abs", [](double x) { return std::fabs(x); }, absI); }
+Value am_abs(NativeContext&, Value* a, int n) { return mapSameType(a, n, "math::abs", [](double x) { return std::fabs(x); }, arith::abs); }
 Value am_floor(NativeContext&, Value* a, int n) { return mapSameType(a, n, "math::floor", [](double x) { return std::floor(x); }, idI); }
 Value am_ceil(NativeContext&, Value* a, int n) { return mapSameType(a, n, "math::ceil", [](double x) { return std::ceil(x); }, idI); }
 Value am_round(NativeContext&, Value* a, int n) { return mapSameType(a, n, "math::round", [](double x) { return std::round(x); }, idI); }

@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "object/format.h"
+#include "util/arith.h"
 #include "runtime/trig.h"
 #include "stdlib/native_util.h"
 #include "stdlib/stdlib.h"
@@ -15,9 +16,7 @@ namespace {
 
 using native::Args;
 
-int64_t absInt(int64_t x) { return x < 0 ? static_cast<int64_t>(0 - static_cast<uint64_t>(x)) : x; }
-
-Value mAbsI(NativeContext&, Value* a, int n) { return Value::integer(absInt(Args(a, n, "math::abs").integer(0))); }
+Value mAbsI(NativeContext&, Value* a, int n) { return Value::integer(arith::abs(Args(a, n, "math::abs").integer(0))); }
 Value mAbsD(NativeContext&, Value* a, int n) { return Value::number(std::fabs(Args(a, n, "math::abs").number(0))); }
 Value mMinI(NativeContext&, Value* a, int n) {
   Args g(a, n, "math::min");
@@ -143,13 +142,18 @@ Value mCross(NativeContext&, Value* a, int n) {
 
 void registerMathModule(Registry& r) {
   r.addModule("math", "Scalar mathematics: elementary functions, rounding, min/max/clamp, cross products.");
+  // abs, min and max are also global functions (module ""): the same natives.
+  for (const char* module : {"", "math"}) {
+    native::addFunctions(r, module, {
+        {"abs", "(int) -> int", mAbsI, "Absolute value of an int (abs(INT64_MIN) wraps to itself)."},
+        {"abs", "(double) -> double", mAbsD, "Absolute value of a double."},
+        {"min", "(int, int) -> int", mMinI, "Smaller of two ints."},
+        {"min", "(double, double) -> double", mMinD, "Smaller of two doubles."},
+        {"max", "(int, int) -> int", mMaxI, "Larger of two ints."},
+        {"max", "(double, double) -> double", mMaxD, "Larger of two doubles."},
+    });
+  }
   native::addFunctions(r, "math", {
-      {"abs", "(int) -> int", mAbsI, "Absolute value of an int."},
-      {"abs", "(double) -> double", mAbsD, "Absolute value of a double."},
-      {"min", "(int, int) -> int", mMinI, "Smaller of two ints."},
-      {"min", "(double, double) -> double", mMinD, "Smaller of two doubles."},
-      {"max", "(int, int) -> int", mMaxI, "Larger of two ints."},
-      {"max", "(double, double) -> double", mMaxD, "Larger of two doubles."},
       {"clamp", "(int, int, int) -> int", mClampI, "clamp(x, lo, hi): x limited to [lo, hi]; tgValueError if lo > hi."},
       {"clamp", "(double, double, double) -> double", mClampD, "clamp(x, lo, hi): x limited to [lo, hi]; tgValueError if lo > hi."},
       {"sqrt", "(double) -> double", m_sqrt, "Square root (nan for negative input)."},

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "stdlib/array_internal.h"
+#include "util/arith.h"
 #include "stdlib/native_util.h"
 #include "stdlib/stdlib.h"
 
@@ -111,12 +112,27 @@ void itemsOf(const Value& v, Items& it, const char* what) {
 std::vector<Value> mapCalls(NativeContext& ctx, const std::string& fn, const Items& items,
                             const std::vector<Value>& extra) {
   std::vector<Value> out(static_cast<size_t>(items.n));
+  if (items.n == 0) return out;
+  const int nargs = static_cast<int>(extra.size()) + 1;
+  // The target is resolved once, from the first item (worker VMs share the program, so
+  // its index is valid on each of them).
+  NativeContext::FunctionRef target;
+  {
+    std::vector<Value> first{items.at(0)};
+    first.insert(first.end(), extra.begin(), extra.end());
+    target = ctx.resolveFunction(fn, first.data(), nargs);
+  }
   forEachIndex(ctx, items.n, [&](NativeContext& w, int64_t k) {
-    std::vector<Value> args;
-    args.reserve(extra.size() + 1);
-    args.push_back(items.at(k));
-    args.insert(args.end(), extra.begin(), extra.end());
-    out[static_cast<size_t>(k)] = w.callByName(fn, args.data(), static_cast<int>(args.size()));
+    Value small[4];  // argument slots without an allocation for up to 3 extra arguments
+    std::vector<Value> large;
+    Value* args = small;
+    if (nargs > 4) {
+      large.resize(static_cast<size_t>(nargs));
+      args = large.data();
+    }
+    args[0] = items.at(k);
+    for (int e = 1; e < nargs; ++e) args[e] = extra[static_cast<size_t>(e - 1)];
+    out[static_cast<size_t>(k)] = w.callFunction(target, fn, args, nargs);
   });
   return out;
 }
@@ -352,7 +368,7 @@ Value pReduceByKey(NativeContext&, Value* a, int n) {
       switch (op) {
         case KeyOp::Sum: case KeyOp::Mean:
           d += dv;
-          i = static_cast<int64_t>(static_cast<uint64_t>(i) + static_cast<uint64_t>(iv));
+          i = arith::add(i, iv);
           break;
         case KeyOp::Min:  // a nan wins
           if (fresh || (!std::isnan(d) && (std::isnan(dv) || dv < d))) d = dv;

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "object/format.h"
+#include "util/arith.h"
 #include "stdlib/native_util.h"
 #include "stdlib/stdlib.h"
 
@@ -22,7 +23,7 @@ Value iToDouble(NativeContext&, Value* a, int n) {
 }
 Value iAbs(NativeContext&, Value* a, int n) {
   const int64_t x = Args(a, n, "int.abs", true).integer(0);
-  return Value::integer(x < 0 ? static_cast<int64_t>(0 - static_cast<uint64_t>(x)) : x);
+  return Value::integer(arith::abs(x));
 }
 
 Value dFloor(NativeContext&, Value* a, int n) { return Value::number(std::floor(Args(a, n, "double.floor", true).number(0))); }

@@ -5,7 +5,6 @@
 namespace tg {
 
 void registerStandardLibrary(Registry& r) {
-  registerGlobals(r);
   registerMathModule(r);
   registerMathConstants(r);
   registerTestingModule(r);

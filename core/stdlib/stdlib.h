@@ -12,8 +12,7 @@ void registerStandardLibrary(Registry& r);
 const Registry& standardRegistry();
 
 // ---- core runtime library (stdlib/*.cpp)
-void registerGlobals(Registry& r);            // max, min, abs (module "")
-void registerMathModule(Registry& r);         // "math" scalar functions, cross, crossInPlace
+void registerMathModule(Registry& r);         // "math" scalar functions, cross, crossInPlace; global abs/min/max
 void registerMathConstants(Registry& r);      // "math/constants"
 void registerTestingModule(Registry& r);      // "testing"
 void registerTimeModule(Registry& r);         // "utils/time"

@@ -67,13 +67,8 @@ bool VM::runFastPath(FastRegs& r, size_t entryDepth) {
       case Op::SUB_D: sp[-2].doubleRef() = sp[-2].asDouble() - sp[-1].asDouble(); --sp; break;
       case Op::MUL_D: sp[-2].doubleRef() = sp[-2].asDouble() * sp[-1].asDouble(); --sp; break;
       case Op::DIV_D: sp[-2].doubleRef() = sp[-2].asDouble() / sp[-1].asDouble(); --sp; break;
-      case Op::MOD_D: sp[-2].doubleRef() = std::fmod(sp[-2].asDouble(), sp[-1].asDouble()); --sp; break;
-      case Op::POW_D: {
-        const double x = sp[-2].asDouble(), y = sp[-1].asDouble();
-        sp[-2].doubleRef() = y == 2.0 ? x * x : std::pow(x, y);
-        --sp;
-        break;
-      }
+      case Op::MOD_D: sp[-2].doubleRef() = arith::mod(sp[-2].asDouble(), sp[-1].asDouble()); --sp; break;
+      case Op::POW_D: sp[-2].doubleRef() = arith::pow(sp[-2].asDouble(), sp[-1].asDouble()); --sp; break;
       case Op::NEG_D: sp[-1].doubleRef() = -sp[-1].asDouble(); break;
       case Op::I2D: sp[-1].setDoubleRaw(static_cast<double>(sp[-1].asInt())); break;
 #define CMP(name, T, op)                                  \

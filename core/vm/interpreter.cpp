@@ -45,13 +45,7 @@ int64_t intMod(int64_t a, int64_t b) {
 }
 int64_t intPow(int64_t a, int64_t b) {
   if (b < 0) throwError(errc::Value, "negative exponent " + std::to_string(b) + " in integer power (use a double base)");
-  int64_t r = 1;
-  while (b) {
-    if (b & 1) r = wrapMul(r, a);
-    a = wrapMul(a, a);
-    b >>= 1;
-  }
-  return r;
+  return arith::powNonNegative(a, b);
 }
 
 Value genericUnary(UnOp op, Value&& a) {
@@ -236,8 +230,8 @@ Value genericBinary(BinOp op, Value&& a, Value&& b) {
         case BinOp::Sub: return Value::number(x - y);
         case BinOp::Mul: return Value::number(x * y);
         case BinOp::Div: return Value::number(x / y);
-        case BinOp::Mod: return Value::number(std::fmod(x, y));
-        case BinOp::Pow: return Value::number(std::pow(x, y));
+        case BinOp::Mod: return Value::number(arith::mod(x, y));
+        case BinOp::Pow: return Value::number(arith::pow(x, y));
         case BinOp::Eq: return Value::boolean(x == y);
         case BinOp::Ne: return Value::boolean(x != y);
         case BinOp::Lt: return Value::boolean(x < y);

@@ -13,6 +13,7 @@
 #include "bytecode/opcodes.h"
 #include "object/objects.h"
 #include "object/value.h"
+#include "util/arith.h"
 
 #define TG_LIKELY(x) __builtin_expect(!!(x), 1)
 #define TG_UNLIKELY(x) __builtin_expect(!!(x), 0)
@@ -57,13 +58,13 @@ void concatInto(Value& dst, const Value& rhs);  // dst = dst + rhs as strings, i
 int64_t iterLength(const Value& v);             // what `for x : v` walks
 Value iterItem(const Value& v, int64_t i);
 
-inline int64_t wrapAdd(int64_t a, int64_t b) { return static_cast<int64_t>(static_cast<uint64_t>(a) + static_cast<uint64_t>(b)); }
-inline int64_t wrapSub(int64_t a, int64_t b) { return static_cast<int64_t>(static_cast<uint64_t>(a) - static_cast<uint64_t>(b)); }
-inline int64_t wrapMul(int64_t a, int64_t b) { return static_cast<int64_t>(static_cast<uint64_t>(a) * static_cast<uint64_t>(b)); }
-
-// a / b and a % b for b != 0, as tgLang defines them (INT64_MIN / -1 wraps, x % -1 is 0).
-inline int64_t divNonZero(int64_t a, int64_t b) { return b == -1 ? wrapSub(0, a) : a / b; }
-inline int64_t modNonZero(int64_t a, int64_t b) { return b == -1 ? 0 : a % b; }
+// The arithmetic rules (util/arith.h: one definition for the optimiser, both loops and the
+// array kernels), under the short names the loops use.
+using arith::divNonZero;
+using arith::modNonZero;
+inline constexpr auto& wrapAdd = arith::add;
+inline constexpr auto& wrapSub = arith::sub;
+inline constexpr auto& wrapMul = arith::mul;
 
 inline ArrayObject* typedArray(const Value& v, DType dt) {
   if (TG_LIKELY(v.isKind(ObjKind::Array))) {

@@ -205,10 +205,23 @@ Value VM::call(int function, std::vector<Value> args) {
   return r;
 }
 
-Value VM::invokeFromNative(int function, const Value* args, int nargs) {
+// convert: each argument is converted to its declared parameter type on the VM stack
+// (int -> double, collection -> array), as a call from tgLang code would.
+Value VM::invokeFromNative(int function, const Value* args, int nargs, bool convert) {
   Value* base = sp_;
   if (base + nargs + 16 > stackEnd_) throwError(errc::Runtime, "stack overflow");
   for (int i = 0; i < nargs; ++i) *sp_++ = args[i];
+  if (convert) {
+    const std::vector<Type>& params = prog_->functionParamTypes[static_cast<size_t>(function)];
+    try {
+      for (int i = 0; i < nargs && i < static_cast<int>(params.size()); ++i)
+        base[i] = checkType(std::move(base[i]), params[static_cast<size_t>(i)]);
+    } catch (...) {
+      for (Value* p = base; p < sp_; ++p) *p = Value();
+      sp_ = base;
+      throw;
+    }
+  }
   size_t entry = frames_.size();
   try {
     pushFrame(function, base, nargs);
@@ -297,13 +310,21 @@ bool VM::hasFunction(std::string_view name, int nargs) const {
 }
 
 Value VM::callByName(std::string_view name, const Value* args, int nargs) {
-  int f = resolveByName(name, args, nargs);
-  const std::vector<Type>& params = prog_->functionParamTypes[static_cast<size_t>(f)];
-  // convert arguments to the declared parameter types (int -> double, collection -> array)
-  std::vector<Value> conv(args, args + nargs);
-  for (int i = 0; i < nargs; ++i) conv[i] = checkType(std::move(conv[i]), params[static_cast<size_t>(i)]);
-  Value r = invokeFromNative(f, conv.data(), nargs);
-  return r;
+  return invokeFromNative(resolveByName(name, args, nargs), args, nargs, true);
+}
+
+NativeContext::FunctionRef VM::resolveFunction(std::string_view name, const Value* args, int nargs) {
+  const int f = resolveByName(name, args, nargs);  // raises the errors callByName would
+  int sameArity = 0;
+  for (int g : prog_->functionsByName.find(std::string(name))->second)
+    sameArity += prog_->program.functions[static_cast<size_t>(g)].numParams == nargs;
+  return FunctionRef{sameArity == 1 ? f : -1};
+}
+
+Value VM::callFunction(const FunctionRef& f, std::string_view name, const Value* args, int nargs) {
+  if (f.index < 0 || prog_->program.functions[static_cast<size_t>(f.index)].numParams != nargs)
+    return callByName(name, args, nargs);
+  return invokeFromNative(f.index, args, nargs, true);
 }
 
 Value VM::callMethodDynamic(const std::string& name, Value* args, int nargs) {
@@ -314,10 +335,7 @@ Value VM::callMethodDynamic(const std::string& name, Value* args, int nargs) {
     if (it != prog_->functionsByName.end()) {
       for (int f : it->second)
         if (prog_->program.functions[f].numParams == nargs) {
-          std::vector<Value> conv(args, args + nargs);
-          const std::vector<Type>& params = prog_->functionParamTypes[static_cast<size_t>(f)];
-          for (int i = 1; i < nargs; ++i) conv[i] = checkType(std::move(conv[i]), params[static_cast<size_t>(i)]);
-          return invokeFromNative(f, conv.data(), nargs);
+          return invokeFromNative(f, args, nargs, true);
         }
     }
     throwError(errc::Type, "special '" + so->layout->name + "' has no method '" + name + "' taking " +

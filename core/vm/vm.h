@@ -84,6 +84,8 @@ class VM final : public NativeContext {
 
   // NativeContext
   Value callByName(std::string_view name, const Value* args, int nargs) override;
+  FunctionRef resolveFunction(std::string_view name, const Value* args, int nargs) override;
+  Value callFunction(const FunctionRef& f, std::string_view name, const Value* args, int nargs) override;
   bool hasFunction(std::string_view name, int nargs) const override;
   void write(std::string_view text) override;
   std::string scriptPath() const override { return opts_.scriptPath; }
@@ -123,7 +125,7 @@ class VM final : public NativeContext {
   static constexpr int64_t kCallSlice = int64_t{1} << 20;  // budget per execute() entry in call() under wasm
   bool handleError(ThrownError& e, size_t entryDepth, Value*& sp);
   void captureTrace(ErrorObject& e);
-  Value invokeFromNative(int function, const Value* args, int nargs);
+  Value invokeFromNative(int function, const Value* args, int nargs, bool convert = false);
   int resolveByName(std::string_view name, const Value* args, int nargs) const;
   void runParfor(int function, int64_t lo, int64_t hi, int64_t step, const Value* caps, int ncap);
   Value defaultValue(const Type& t) const;

@@ -26,7 +26,6 @@ using testsupport::TestContext;
 const Registry& coreRegistry() {
   static const Registry r = [] {
     Registry reg;
-    registerGlobals(reg);
     registerMathModule(reg);
     registerMathConstants(reg);
     registerTestingModule(reg);
