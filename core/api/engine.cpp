@@ -7,6 +7,7 @@
 #include <map>
 #include <sstream>
 #include <thread>
+#include <unordered_map>
 
 #if defined(__GLIBC__) && !defined(__EMSCRIPTEN__)
 #include <malloc.h>
@@ -29,6 +30,10 @@ namespace fs = std::filesystem;
 
 LibraryInterface makeLibraryInterface(const Registry& r) {
   LibraryInterface li;
+  li.functions.reserve(r.functions().size());
+  // Most natives share a handful of signatures ("(double) -> double", ...): each distinct
+  // one is parsed once (parsing them all was the biggest part of a short script's start-up).
+  std::unordered_map<std::string_view, Signature> parsed;
   for (const NativeFunction& f : r.functions()) {
     NativeSig s;
     s.module = f.module;
@@ -36,7 +41,12 @@ LibraryInterface makeLibraryInterface(const Registry& r) {
     s.name = f.name;
     s.key = Registry::keyOf(f);
     s.doc = f.doc;
-    if (!parseSignature(f.signature, s.sig)) {
+    auto known = parsed.find(f.signature);
+    if (known != parsed.end()) {
+      s.sig = known->second;
+    } else if (parseSignature(f.signature, s.sig)) {
+      parsed.emplace(f.signature, s.sig);
+    } else {
       std::cerr << "internal: bad native signature " << s.key << "\n";
       continue;
     }
@@ -60,7 +70,8 @@ LibraryInterface makeLibraryInterface(const Registry& r) {
 }
 
 const LibraryInterface& standardLibraryInterface() {
-  static const LibraryInterface li = makeLibraryInterface(Registry::standard());
+  // never destroyed, as Registry::standard(): its destructor only cost exit time
+  static const LibraryInterface& li = *new LibraryInterface(makeLibraryInterface(Registry::standard()));
   return li;
 }
 

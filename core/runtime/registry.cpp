@@ -60,9 +60,11 @@ int Registry::indexOfKey(std::string_view key) const {
 }
 
 const Registry& Registry::standard() {
-  static const Registry reg = [] {
-    Registry r;
-    registerStandardLibrary(r);
+  // Never destroyed: freeing its thousand-odd strings at exit was pure start-up-and-exit
+  // cost for every `tglang run` (the OS reclaims the memory anyway).
+  static const Registry& reg = *[] {
+    auto* r = new Registry;
+    registerStandardLibrary(*r);
     return r;
   }();
   return reg;

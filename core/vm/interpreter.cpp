@@ -590,7 +590,8 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
         } else {
           SAVE_IP();
           if (TG_UNLIKELY(static_cast<int>(frames_.size()) >= opts_.maxFrames ||
-                          nb + fp.numLocals + fp.maxStack + 8 > stackEnd_)) {
+                          (nb + fp.numLocals + fp.maxStack + 8 > stackEnd_ &&
+                           !growStack(nb + fp.numLocals + fp.maxStack + 8)))) {
             sp_ = sp;
             throwError(errc::Runtime, "stack overflow (" + std::to_string(frames_.size()) + " nested calls)");
           }

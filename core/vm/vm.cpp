@@ -58,19 +58,28 @@ std::shared_ptr<const LinkedProgram> linkProgram(Program p, const Registry& r) {
     lp->globalTypes.push_back(t);
   }
   for (size_t i = 0; i < p.functions.size(); ++i) lp->functionsByName[p.functions[i].name].push_back(static_cast<int>(i));
-  const auto& fns = r.functions();
-  lp->registryParams.resize(fns.size());
-  lp->registryVariadic.resize(fns.size());
-  for (size_t i = 0; i < fns.size(); ++i) {
-    Signature sig;
-    if (parseSignature(fns[i].signature, sig)) {
-      lp->registryParams[i] = sig.params;
-      lp->registryVariadic[i] = sig.variadic;
-    }
-    if (!fns[i].receiver.empty()) lp->methodsByKey[fns[i].receiver + "." + fns[i].name].push_back(static_cast<int>(i));
-  }
   lp->program = std::move(p);
   return lp;
+}
+
+const LinkedProgram::MethodIndex& LinkedProgram::methodIndex() const {
+  std::call_once(methodIndexOnce_, [this] {
+    auto mi = std::make_unique<MethodIndex>();
+    const auto& fns = registry->functions();
+    mi->params.resize(fns.size());
+    mi->variadic.resize(fns.size());
+    for (size_t i = 0; i < fns.size(); ++i) {
+      if (fns[i].receiver.empty()) continue;  // only methods are looked up here
+      Signature sig;
+      if (parseSignature(fns[i].signature, sig)) {
+        mi->params[i] = sig.params;
+        mi->variadic[i] = sig.variadic;
+      }
+      mi->byKey[fns[i].receiver + "." + fns[i].name].push_back(static_cast<int>(i));
+    }
+    methodIndex_ = std::move(mi);
+  });
+  return *methodIndex_;
 }
 
 VM::VM(std::shared_ptr<const LinkedProgram> prog, VMOptions opts)
@@ -80,12 +89,17 @@ VM::VM(std::shared_ptr<const LinkedProgram> prog, VMOptions opts,
        std::shared_ptr<std::vector<Value>> sharedGlobals, bool worker)
     : prog_(std::move(prog)), opts_(std::move(opts)), worker_(worker) {
   if (opts_.threads < 1) opts_.threads = 1;
-  // A zero-filled Value is `none` (ValueType::None == 0, payload 0), so calloc's lazily
-  // mapped zero pages are a valid stack without touching 16 MB up front.
+  // A zero-filled Value is `none` (ValueType::None == 0, payload 0). malloc, not calloc:
+  // calloc zeroed all 16 MiB up front (glibc serves it from the heap, see
+  // configureProcessHeap, and must clear reused memory; the wasm heap has no lazily
+  // zeroed pages at all), which was most of a short script's run time and RSS.
   static_assert(static_cast<int>(ValueType::None) == 0, "a zeroed Value must be none");
-  stack_ = static_cast<Value*>(std::calloc(opts_.stackSlots, sizeof(Value)));
+  if (opts_.stackSlots < kStackChunk) opts_.stackSlots = kStackChunk;
+  stack_ = static_cast<Value*>(std::malloc(opts_.stackSlots * sizeof(Value)));
   if (!stack_) throw std::bad_alloc();
-  stackEnd_ = stack_ + opts_.stackSlots;
+  stackLimit_ = stack_ + opts_.stackSlots;
+  stackEnd_ = stack_;
+  growStack(stack_ + kStackChunk);
   sp_ = stack_;
   frames_.reserve(static_cast<size_t>(opts_.maxFrames) + 2);
   if (sharedGlobals) {
@@ -102,6 +116,18 @@ VM::~VM() {
   // release whatever objects are still referenced from the stack (after an error, say)
   for (Value* p = stack_; p < stackEnd_ && p < sp_ + 64; ++p) *p = Value();
   std::free(stack_);
+}
+
+bool VM::growStack(const Value* need) {
+  if (need > stackLimit_) return false;
+  if (need <= stackEnd_) return true;
+  // double the zeroed part (at least to `need`): a deep recursion zeroes O(depth) in all
+  const size_t have = static_cast<size_t>(stackEnd_ - stack_);
+  Value* to = std::max(stack_ + 2 * have, const_cast<Value*>(need));
+  if (to > stackLimit_) to = stackLimit_;
+  std::memset(static_cast<void*>(stackEnd_), 0, static_cast<size_t>(to - stackEnd_) * sizeof(Value));
+  stackEnd_ = to;
+  return true;
 }
 
 void VM::initGlobals() {
@@ -162,7 +188,8 @@ void VM::flushOutput() {
 
 void VM::pushFrame(int function, Value* base, int nargs) {
   const FunctionProto& fp = prog_->program.functions[function];
-  if (static_cast<int>(frames_.size()) >= opts_.maxFrames || base + fp.numLocals + fp.maxStack + 8 > stackEnd_)
+  if (static_cast<int>(frames_.size()) >= opts_.maxFrames ||
+      (base + fp.numLocals + fp.maxStack + 8 > stackEnd_ && !growStack(base + fp.numLocals + fp.maxStack + 8)))
     throwError(errc::Runtime, "stack overflow (" + std::to_string(frames_.size()) + " nested calls)");
   if (nargs != fp.numParams)
     throwError(errc::Runtime, "function '" + fp.name + "' takes " + std::to_string(fp.numParams) +
@@ -173,7 +200,8 @@ void VM::pushFrame(int function, Value* base, int nargs) {
 
 Value VM::call(int function, std::vector<Value> args) {
   Value* base = sp_;
-  if (base + args.size() + 16 > stackEnd_) throwError(errc::Runtime, "stack overflow");
+  if (base + args.size() + 16 > stackEnd_ && !growStack(base + args.size() + 16))
+    throwError(errc::Runtime, "stack overflow");
   for (Value& a : args) *sp_++ = std::move(a);
   size_t entry = frames_.size();
   try {
@@ -199,7 +227,7 @@ Value VM::call(int function, std::vector<Value> args) {
 
 Value VM::invokeFromNative(int function, const Value* args, int nargs) {
   Value* base = sp_;
-  if (base + nargs + 16 > stackEnd_) throwError(errc::Runtime, "stack overflow");
+  if (base + nargs + 16 > stackEnd_ && !growStack(base + nargs + 16)) throwError(errc::Runtime, "stack overflow");
   for (int i = 0; i < nargs; ++i) *sp_++ = args[i];
   size_t entry = frames_.size();
   try {
@@ -326,13 +354,14 @@ Value VM::callMethodDynamic(const std::string& name, Value* args, int nargs) {
   if (recvName == "none") throwError(errc::Type, "cannot call method '" + name + "' on none");
   size_t lt = recvName.find('<');
   if (lt != std::string::npos) recvName.resize(lt);
-  auto it = prog_->methodsByKey.find(recvName + "." + name);
-  if (it == prog_->methodsByKey.end())
+  const LinkedProgram::MethodIndex& methods = prog_->methodIndex();
+  auto it = methods.byKey.find(recvName + "." + name);
+  if (it == methods.byKey.end())
     throwError(errc::Type, "values of type " + recvName + " have no method '" + name + "'");
   const auto& fns = prog_->registry->functions();
   for (int idx : it->second) {
-    const std::vector<Type>& ps = prog_->registryParams[idx];
-    bool variadic = prog_->registryVariadic[idx];
+    const std::vector<Type>& ps = methods.params[idx];
+    bool variadic = methods.variadic[idx];
     int given = nargs - 1;
     size_t fixed = variadic ? ps.size() - 1 : ps.size();
     if (variadic ? given < static_cast<int>(fixed) : given != static_cast<int>(ps.size())) continue;

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -38,9 +39,20 @@ struct LinkedProgram {
   std::vector<Type> globalTypes;
   std::vector<std::vector<Type>> specialFieldTypes;
   std::unordered_map<std::string, std::vector<int>> functionsByName;   // proto name -> indices
-  std::unordered_map<std::string, std::vector<int>> methodsByKey;      // "recv.name" -> registry idx
-  std::vector<std::vector<Type>> registryParams;                       // per registry function
-  std::vector<bool> registryVariadic;
+  // Registry methods by "recv.name", with their parsed parameter types, for CALL_METHOD on
+  // a receiver of runtime type. Built on the first such call (thread-safe: workers share
+  // the program): parsing every registry signature at link time was a fifth of the
+  // start-up of a short script, which rarely makes a dynamic method call.
+  struct MethodIndex {
+    std::unordered_map<std::string, std::vector<int>> byKey;  // "recv.name" -> registry idx
+    std::vector<std::vector<Type>> params;                    // per registry function
+    std::vector<bool> variadic;
+  };
+  const MethodIndex& methodIndex() const;
+
+ private:
+  mutable std::once_flag methodIndexOnce_;
+  mutable std::unique_ptr<const MethodIndex> methodIndex_;
 };
 
 // Throws std::runtime_error naming the first native the registry lacks.
@@ -120,6 +132,7 @@ class VM final : public NativeContext {
   // execute() to run in full, false when it stopped at an opcode that is not its own.
   bool runFastPath(FastRegs& regs, size_t entryDepth);
   static constexpr int64_t kCallSlice = int64_t{1} << 20;  // budget per execute() entry in call() under wasm
+  static constexpr size_t kStackChunk = size_t{1} << 12;     // slots zeroed up front (64 KiB)
   bool handleError(ThrownError& e, size_t entryDepth, Value*& sp);
   void captureTrace(ErrorObject& e);
   Value invokeFromNative(int function, const Value* args, int nargs);
@@ -132,8 +145,15 @@ class VM final : public NativeContext {
 
   std::shared_ptr<const LinkedProgram> prog_;
   VMOptions opts_;
-  Value* stack_ = nullptr;  // calloc'd: all-zero bytes are `none` Values, and untouched pages cost nothing
+  // The stack is reserved at full size (opts_.stackSlots) but zeroed in chunks as frames
+  // reach them: all-zero bytes are `none` Values, and a page nobody zeroed or touched is
+  // never committed (natively, and in V8's wasm memory), so a short script costs a few
+  // pages instead of 16 MiB. Slots in [stack_, stackEnd_) are valid Values; the frame
+  // checks compare against stackEnd_ and call growStack() before reporting an overflow.
+  Value* stack_ = nullptr;
   Value* stackEnd_;
+  Value* stackLimit_;  // end of the reservation
+  bool growStack(const Value* need);
   Value* sp_;  // synced with the interpreter's register at calls into natives
   // Fixed-capacity frame stack (maxFrames is checked before every push): a std::vector's
   // out-of-line push_back showed up in call-heavy profiles.
