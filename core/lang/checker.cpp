@@ -55,6 +55,7 @@ std::string receiverName(const Type& t) {
 struct Local {
   int slot;
   Type type;
+  bool topLevel = false;  // a main-file top-level variable kept as a script local
 };
 
 struct FuncCtx {
@@ -99,6 +100,7 @@ class Checker {
     for (size_t f = 0; f < in_.files.size(); ++f) collectSpecials(static_cast<int>(f));
     for (size_t f = 0; f < in_.files.size(); ++f) collectFunctions(static_cast<int>(f));
     for (int s = 0; s < static_cast<int>(out_.specials.size()); ++s) makeConstructor(s);
+    findScriptLocals();
     for (size_t f = 0; f < in_.files.size(); ++f) collectGlobals(static_cast<int>(f));
     checkScript();
     for (size_t i = 0; i < out_.functions.size(); ++i) {
@@ -349,10 +351,49 @@ class Checker {
     sp.constructor = addFunction(std::move(fi));
   }
 
+  // Top-level variables of the main file that only top-level code uses become locals of
+  // the script function rather than globals, so a loop over them gets the typed and fused
+  // local opcodes a function's loop gets (a global costs LOAD_GLOBAL ... STORE_GLOBAL per
+  // statement: twice the time of the same loop in `func main`). Kept global: any name that
+  // a function, method, field initialiser or test mentions anywhere (by name, so shadowing
+  // locals count too: conservative), module variables (qualified, visible to other files),
+  // names declared twice (the global path reports that), and everything in the REPL, whose
+  // later inputs must still see the variable.
+  void findScriptLocals() {
+    if (in_.sharedNamespace || in_.previousGlobals || in_.files.empty()) return;
+    std::set<std::string> used;
+    auto typeNames = [&used](const TypeExpr& te) {
+      for (const std::string& d : te.shapeDims) used.insert(d);
+      if (!te.rankName.empty()) used.insert(te.rankName);
+    };
+    auto funcNames = [&](const FuncDecl& fd) {
+      for (const Param& p : fd.params) typeNames(p.type);
+      typeNames(fd.ret);
+      collectNames(fd.body, used);
+    };
+    for (FileAst* file : in_.files) {
+      for (auto& fd : file->functions) funcNames(*fd);
+      for (auto& sp : file->specials) {
+        for (FieldDecl& fld : sp->fields) {
+          typeNames(fld.type);
+          if (fld.init) collectNamesExpr(*fld.init, used);
+        }
+        for (auto& m : sp->methods) funcNames(*m);
+      }
+      for (auto& t : file->tests) collectNames(t->body, used);
+    }
+    std::map<std::string, int> declared;
+    for (StmtPtr& st : in_.files[0]->statements)
+      if (st->kind == StmtKind::VarDecl) ++declared[st->name];
+    for (auto& [name, count] : declared)
+      if (count == 1 && name.find("::") == std::string::npos && !used.count(name)) scriptLocals_.insert(name);
+  }
+
   void collectGlobals(int f) {
     // Top-level declarations become globals of their file; module variables are global.
     for (StmtPtr& s : in_.files[f]->statements) {
       if (s->kind != StmtKind::VarDecl) continue;
+      if (f == 0 && scriptLocals_.count(s->name)) continue;  // declared by checkVarDecl
       curFile_ = f;
       s->isGlobal = true;
       std::string key = globalKey(f, s->name);
@@ -714,6 +755,8 @@ class Checker {
     } else {
       s.isGlobal = false;
       s.slot = declareLocal(s.name, t, s.range);
+      if (ctx_->isScript && ctx_->scopes.size() == 1 && curFile_ == 0 && scriptLocals_.count(s.name))
+        ctx_->scopes.back()[s.name].topLevel = true;
     }
   }
 
@@ -805,13 +848,20 @@ class Checker {
       tgt.res = Res::Local;
       tgt.slot = l->slot;
       tgt.type = l->type;
-      if (ctx_->capturedInner.count(l->slot))
+      // (a top-level variable kept as a script local reads as the global it is to the user)
+      if (ctx_->capturedInner.count(l->slot) && l->topLevel)
+        err(kType, tgt.range, "a parfor body cannot assign the global '" + tgt.name + "'");
+      else if (ctx_->capturedInner.count(l->slot))
         err(kType, tgt.range, "a parfor body cannot assign '" + tgt.name +
                                   "' of the enclosing function (iterations would race); write to an array element instead");
       return l->type;
     }
     if (ctx_->parent) {
-      if (lookupLocalIn(ctx_->parent, tgt.name)) {
+      if (Local* ol = lookupLocalIn(ctx_->parent, tgt.name)) {
+        if (ol->topLevel) {
+          err(kType, tgt.range, "a parfor body cannot assign the global '" + tgt.name + "'");
+          return T(TypeKind::Invalid);
+        }
         err(kType, tgt.range, "a parfor body cannot assign '" + tgt.name +
                                   "' of the enclosing function (iterations would race); write to an array element instead");
         return T(TypeKind::Invalid);
@@ -1061,7 +1111,7 @@ class Checker {
       Local* ol = lookupLocalIn(outer, n);
       if (!ol) continue;
       int inner = newSlot(n);
-      ctx_->scopes.back()[n] = Local{inner, ol->type};
+      ctx_->scopes.back()[n] = Local{inner, ol->type, ol->topLevel};
       ctx_->capturedInner.insert(inner);
       s.captureSlots.push_back(ol->slot);
     }
@@ -1817,6 +1867,7 @@ class Checker {
   std::unordered_map<std::string, int> globalIndex_;
   std::set<int> declaredGlobals_;
   std::set<int> replGlobalRedecl_;
+  std::set<std::string> scriptLocals_;  // main-file top-level variables kept as script locals
 };
 
 }  // namespace
