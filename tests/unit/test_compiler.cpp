@@ -134,6 +134,35 @@ TEST(Compiler, IntAdditionUsesATypedIntOpcode) {
   EXPECT_EQ(run(compile("func add(int a, int b) -> int { return a + b; }\nprint(add(40, 2));\n")), "42\n");
 }
 
+// Top-level variables that only top-level code uses are script locals: the same typed and
+// fused opcodes as in a function, no global slot. Names a function or test mentions stay
+// globals (shared), as do module variables.
+TEST(Compiler, TopLevelVariablesOnlyTheScriptUsesAreLocals) {
+  Program p = compile(
+      "int s = 0;\n"
+      "double d = 0.5;\n"
+      "for i from 0 to 10 { s = s + i; d = d * 2.0; }\n"
+      "print(s, d);\n");
+  EXPECT_TRUE(p.globals.empty());
+  EXPECT_FALSE(hasAny(script(p), {"LOAD_GLOBAL", "STORE_GLOBAL"})) << listing(script(p));
+  EXPECT_TRUE(hasAny(script(p), kIntAdd)) << listing(script(p));
+  EXPECT_EQ(run(p), "45 512\n");
+
+  Program q = compile(
+      "int g = 1;\n"
+      "int h = 2;\n"
+      "func f() -> int { return g; }\n"
+      "test \"t\" { print(h); }\n"
+      "g = g + 4;\n"
+      "int local = f() * 10;\n"
+      "print(local);\n");
+  ASSERT_EQ(q.globals.size(), 2u);
+  EXPECT_EQ(q.globals[0].name, "g");
+  EXPECT_EQ(q.globals[1].name, "h");
+  EXPECT_TRUE(hasOp(script(q), "STORE_GLOBAL")) << listing(script(q));
+  EXPECT_EQ(run(q), "50\n");
+}
+
 TEST(Compiler, DoubleComparisonUsesLT_D) {
   Program p = compile(
       "func lt(double a, double b) -> bool { return a < b; }\n"

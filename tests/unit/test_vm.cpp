@@ -137,6 +137,42 @@ TEST(VM, DeepButBoundedRecursionWorks) {
   EXPECT_EQ(r.out, "5000\n");
 }
 
+// The stack is zeroed in chunks as frames reach it (VM::growStack): recursion crosses
+// several chunk boundaries with strings in every frame (a slot that was not zeroed would be
+// released as a garbage object), and the reservation, not the frame limit, ends it.
+TEST(VM, StackGrowsInChunksUpToItsReservation) {
+  Program p = compile(
+      "func d(int n, string s) -> int {\n"
+      "  if n == 0 { return s.length(); }\n"
+      "  string t = s + \"x\";\n"
+      "  return d(n - 1, t);\n"
+      "}\n");
+  int fn = -1;
+  for (size_t i = 0; i < p.functions.size(); ++i)
+    if (p.functions[i].name == "d") fn = static_cast<int>(i);
+  ASSERT_GE(fn, 0);
+  auto lp = linkProgram(p, Registry::standard());
+  VMOptions vo;
+  vo.stackSlots = 1 << 14;
+  VM vm(lp, vo);
+  for (int64_t n : {1000, 1500, 10}) {
+    Value r = vm.call(fn, {Value::integer(n), makeString("")});
+    ASSERT_TRUE(r.isInt());
+    EXPECT_EQ(r.asInt(), n);
+  }
+  std::string msg;
+  try {
+    vm.call(fn, {Value::integer(9000), makeString("")});
+  } catch (ThrownError& e) {
+    msg = e.error->message;
+  }
+  EXPECT_NE(msg.find("stack overflow"), std::string::npos) << msg;
+  EXPECT_EQ(msg.find("(9000"), std::string::npos) << "ended by the frame count, not the slots: " << msg;
+  Value r = vm.call(fn, {Value::integer(1200), makeString("ab")});
+  ASSERT_TRUE(r.isInt());
+  EXPECT_EQ(r.asInt(), 1202);
+}
+
 TEST(VM, UncaughtErrorReportsPositionAndOneFramePerLine) {
   RunResult r = run(
       "array<int,1> a = [1, 2, 3];\n"
