@@ -47,6 +47,10 @@ bool VM::runFastPath(FastRegs& r, size_t entryDepth) {
       case Op::LOAD_LOCAL: sp->copyIntoEmpty(base[*ip++]); ++sp; break;
       case Op::STORE_LOCAL: base[*ip++] = std::move(*--sp); break;
       case Op::LOAD_GLOBAL: sp->copyIntoEmpty((*globals_)[*ip++]); ++sp; break;
+      case Op::STORE_GLOBAL:  // top-level code shared with functions; workers may not assign
+        if (TG_UNLIKELY(worker_)) HAND_BACK();
+        (*globals_)[*ip++] = std::move(*--sp);
+        break;
 
       // ---- typed int and double
       case Op::ADD_I: sp[-2].intRef() = wrapAdd(sp[-2].asInt(), sp[-1].asInt()); --sp; break;
@@ -146,6 +150,43 @@ bool VM::runFastPath(FastRegs& r, size_t entryDepth) {
       ASTORE_LL(ASTORE_LL_D, DType::Double, d, isDouble, asDouble)
       ASTORE_LL(ASTORE_LL_I, DType::Int, i, isInt, asInt)
 #undef ASTORE_LL
+// One index into a rank-1 typed array on the stack (held in a global, a field, ...):
+// [array, index] -> [element] and [array, index, value] -> [].
+#define ALOAD_1(name, DT, buf, setter)                                                        \
+  case Op::name: {                                                                            \
+    if (ip[0] != 1) HAND_BACK();                                                              \
+    const ArrayObject* a = typedArray(sp[-2], DT);                                            \
+    if (!(a && a->rank() == 1 && sp[-1].isInt() &&                                            \
+          static_cast<uint64_t>(sp[-1].asInt()) < static_cast<uint64_t>(a->shape[0])))       \
+      HAND_BACK();                                                                            \
+    const auto v = a->buf[sp[-1].asInt()];                                                    \
+    --sp;                                                                                     \
+    sp[-1] = Value();                                                                         \
+    sp[-1].setter(v);                                                                         \
+    ++ip;                                                                                     \
+    break;                                                                                    \
+  }
+      ALOAD_1(ALOAD_D, DType::Double, d, setDoubleRaw)
+      ALOAD_1(ALOAD_I, DType::Int, i, setIntRaw)
+      ALOAD_1(ALOAD_B, DType::Bool, b, setBoolRaw)
+#undef ALOAD_1
+#define ASTORE_1(name, DT, buf, CHECK, GET)                                                   \
+  case Op::name: {                                                                            \
+    if (ip[0] != 1) HAND_BACK();                                                              \
+    ArrayObject* a = typedArray(sp[-3], DT);                                                  \
+    if (!(a && a->rank() == 1 && sp[-2].isInt() && sp[-1].CHECK() &&                          \
+          static_cast<uint64_t>(sp[-2].asInt()) < static_cast<uint64_t>(a->shape[0])))       \
+      HAND_BACK();                                                                            \
+    a->buf[sp[-2].asInt()] = sp[-1].GET();                                                    \
+    sp -= 3;                                                                                  \
+    *sp = Value();                                                                            \
+    ++ip;                                                                                     \
+    break;                                                                                    \
+  }
+      ASTORE_1(ASTORE_D, DType::Double, d, isDouble, asDouble)
+      ASTORE_1(ASTORE_I, DType::Int, i, isInt, asInt)
+      ASTORE_1(ASTORE_B, DType::Bool, b, isBool, asBool)
+#undef ASTORE_1
       case Op::INDEX_GET_L: {
         const Value* e = sp[-1].isInt() ? fastElement(base[*ip], sp[-1].asInt()) : nullptr;
         if (!e) HAND_BACK();

@@ -430,6 +430,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
 
       CASE(PUSH_DEFAULT) { *sp++ = defaultValue(prog_->types[*ip++]); NEXT; }
       CASE(STORE_GLOBAL) {
+        FAST_FIRST();
         int g = *ip++;
         if (TG_UNLIKELY(worker_)) {
           SYNC();
@@ -816,6 +817,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
       }
 #define ALOAD(name, DT, buf, setter)                                                     \
   CASE(name) {                                                                           \
+    FAST_FIRST();                                                                        \
     int n = *ip++;                                                                       \
     Value* obj = sp - n - 1;                                                             \
     ArrayObject* a = typedArray(*obj, DT);                                               \
@@ -849,6 +851,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
 #undef ALOAD
 #define ASTORE(name, DT, buf, CHECK, GET)                                                \
   CASE(name) {                                                                           \
+    FAST_FIRST();                                                                        \
     int n = *ip++;                                                                       \
     Value* obj = sp - n - 2;                                                             \
     ArrayObject* a = typedArray(*obj, DT);                                               \

@@ -173,6 +173,30 @@ TEST(VM, StackGrowsInChunksUpToItsReservation) {
   EXPECT_EQ(r.asInt(), 1202);
 }
 
+// Globals shared by top-level code and functions: stores and elements of arrays held in
+// them run in the fast path (STORE_GLOBAL, ALOAD_*/ASTORE_* with one index) and its
+// uncommon cases (an object replaced, a bad index, a 2-D array) still go the full way.
+TEST(VM, SharedGlobalsAndTheirArrayElements) {
+  RunResult r = run(
+      "import \"data/array\" as arrays;\n"
+      "array<int,1> a = arrays::zeros(\"int\", [5]);\n"
+      "array<double,1> d = arrays::zeros(\"double\", [5]);\n"
+      "array<bool,1> b = arrays::zeros(\"bool\", [5]);\n"
+      "array<int,2> m = arrays::zeros(\"int\", [2, 3]);\n"
+      "string s = \"\";\n"
+      "int n = 0;\n"
+      "func show() { print(a[4], d[4], b[4], b[3], m[1, 1], s, n); }\n"
+      "for i from 0 to 5 {\n"
+      "  a[i] = i * 2; d[i] = a[i] * 0.5; b[i] = i % 2 == 0; m[i % 2, i % 3] = a[i];\n"
+      "  s = s + i; n = n + a[i];\n"
+      "}\n"
+      "show();\n"
+      "try { a[n] = 1; } catch tgBoundsError as e { print(e.message()); }\n"
+      "try { print(d[0 - 1]); } catch tgBoundsError { print(\"caught\"); }\n");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, "8 4 true false 2 01234 20\nindex 20 out of bounds for axis 0 with size 5\ncaught\n") << r.err;
+}
+
 TEST(VM, UncaughtErrorReportsPositionAndOneFramePerLine) {
   RunResult r = run(
       "array<int,1> a = [1, 2, 3];\n"
