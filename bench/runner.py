@@ -51,6 +51,9 @@ class Workload:
     quick_size: int
     what: str
     threads: tuple = (None,)  # tgVM thread counts to time (None: CLI default)
+    # "process" workloads are timed from outside as whole processes (start-up, compile,
+    # run, exit: what `time tglang run x.tg` shows); `size` is then the number of process
+    # runs per repetition, whose median wall time is the repetition's sample
 
 
 WORKLOADS = [
@@ -67,7 +70,14 @@ WORKLOADS = [
              threads=(None, 1)),
     Workload("parfor_sum", "parfor", 10_000_000, 1_000_000, "parfor a[i]=f(i), sum, 1e7",
              threads=(1, 2)),
+    Workload("startup", "process", 20, 5, "whole process: print(1)"),
+    Workload("toplevel_loop", "process", 3, 1, "whole process: 1e7-step int loop at top level"),
+    Workload("main_loop", "process", 3, 1, "whole process: the same loop in func main"),
 ]
+
+STARTUP_TARGET_MS = 5.0       # the issue's goal for `tglang run` of print(1)
+STARTUP_TARGET_RSS_KB = 5 * 1024
+TOPLEVEL_TARGET = 1.10        # top-level code within 10% of the same code in func main
 
 REL_TOL = 1e-12  # checksums that are floats may differ in the last digit (libm sin)
 
@@ -127,6 +137,39 @@ def run_program(cmd: list, env: dict, timeout: float, key: str = "?") -> dict:
         raise BenchError(f"bad time_ms= line in {out['time_ms']!r}: {' '.join(cmd)}")
     out["ms"] = statistics.median(runs)  # the process's sample: the median of its timed runs
     return out
+
+
+RSS_KB = {}  # (workload, implementation) -> [peak RSS of each process, KB]
+CPU_MS = {}  # (workload, implementation) -> [user + system ms of each process]
+
+
+def run_process(cmd: list, env: dict, runs: int, timeout: float, key: str, wname: str,
+                procrun: str) -> dict:
+    """A "process" workload: `runs` whole-process runs, each timed from outside by the
+    procrun helper (bench/procrun.c: fork to exit, and the child's own peak RSS); the
+    sample is their median wall time. result= is the whole stdout."""
+    times, out_text = [], None
+    for _ in range(runs):
+        t0 = time.monotonic()
+        try:
+            p = subprocess.run([procrun, *cmd], cwd=WORKLOADS_DIR, env=env, capture_output=True,
+                               text=True, timeout=timeout)
+        except subprocess.TimeoutExpired:
+            raise BenchError(f"timed out after {timeout:.0f} s: {' '.join(cmd)}")
+        finally:
+            SPENT[key] = SPENT.get(key, 0.0) + (time.monotonic() - t0)
+        report = p.stderr.rstrip().splitlines()[-1:] or [""]
+        fields = dict(f.split("=", 1) for f in report[0].split()[1:] if "=" in f)
+        if p.returncode != 0 or not report[0].startswith("procrun ") or "wall_ms" not in fields:
+            raise BenchError(f"exit code {p.returncode}: {' '.join(cmd)}\n"
+                             f"--- stdout\n{p.stdout[-2000:]}--- stderr\n{p.stderr[-2000:]}")
+        RSS_KB.setdefault((wname, key), []).append(int(fields["maxrss_kb"]))
+        CPU_MS.setdefault((wname, key), []).append(float(fields.get("cpu_ms", "nan")))
+        if float(fields["wall_ms"]) > 0:
+            CPU_SHARE.setdefault(key, []).append(float(fields.get("cpu_ms", "0")) / float(fields["wall_ms"]))
+        times.append(float(fields["wall_ms"]))
+        out_text = p.stdout.strip()
+    return {"result": out_text, "ms": statistics.median(times), "time_ms": times}
 
 
 def same_checksum(a: str, b: str) -> bool:
@@ -201,6 +244,17 @@ class Impls:
         return [self.node, *stack, *node_flags, self.wasm, "run", w.name + ".tg", str(n),
                 str(self.wasm_warmup_ms), self.timed_runs]
 
+    def process_cmds(self, w):
+        """Whole-process workloads: the plain command a user would time."""
+        cmds = {("tg", None): [self.native, "run", w.name + ".tg"],
+                ("lua", None): [self.lua, w.name + ".lua"],
+                ("py", None): [self.python, w.name + ".py"]}
+        if self.wasm:
+            kb = os.environ.get("TG_NODE_STACK_KB", "4000")
+            stack = [f"--stack-size={kb}"] if kb not in ("", "0") else []
+            cmds[("wasm", None)] = [self.node, *stack, self.wasm, "run", w.name + ".tg"]
+        return cmds
+
     def lua_cmd(self, w, n):
         return [self.lua, w.name + ".lua", str(n), str(self.warmup_ms), self.timed_runs]
 
@@ -226,8 +280,17 @@ def fmt_ratio(a, b):
     return f"{a / b:.2f}"
 
 
-def target_cell(w, tg, lua, py):
+def target_cell(w, tg, lua, py, main_tg=None):
     if tg is None:
+        return "—"
+    if w.name == "startup":
+        return f"≤ {STARTUP_TARGET_MS:.0f} ms: " + ("met" if tg <= STARTUP_TARGET_MS else f"{tg:.1f} ms")
+    if w.name == "toplevel_loop":
+        if not main_tg:
+            return "—"
+        r = tg / main_tg
+        return f"≤ {TOPLEVEL_TARGET:.2f}x main_loop: " + ("met" if r <= TOPLEVEL_TARGET else "not met") + f" ({r:.2f}x)"
+    if w.kind == "process":
         return "—"
     base, label = (py, "NumPy") if w.kind == "array" else (lua, "Lua")
     if base is None:
@@ -308,6 +371,8 @@ def main():
     ap.add_argument("--lua-cpath", default=os.path.join(BENCH, ".build", "?.so"),
                     help="LUA_CPATH entry for the monoclock module")
     ap.add_argument("--timeout", type=float, default=180.0, help="seconds per program")
+    ap.add_argument("--procrun", default=os.path.join(BENCH, ".build", "procrun"),
+                    help="the whole-process timer (bench/procrun.c, built by bench/run)")
     args = ap.parse_args()
     reps = 1 if args.quick else max(1, args.reps)
     wasm_reps = max(1, min(reps, args.wasm_reps))
@@ -319,6 +384,10 @@ def main():
         if unknown:
             ap.error("unknown workload(s): " + ", ".join(sorted(unknown)))
         selected = [w for w in WORKLOADS if w.name in names]
+    if any(w.kind == "process" for w in selected) and not os.access(args.procrun, os.X_OK):
+        print(f"bench: {args.procrun} missing (bench/run builds it): whole-process rows skipped",
+              file=sys.stderr)
+        selected = [w for w in selected if w.kind != "process"]
 
     try:
         impls = Impls(args)
@@ -340,11 +409,14 @@ def main():
         n = w.quick_size if args.quick else w.size
         # one entry per implementation key -> command
         cmds = {}
-        for t in w.threads:
-            cmds[("tg", t)] = impls.tg(w, n, t)
-        cmds[("lua", None)] = impls.lua_cmd(w, n)
-        cmds[("py", None)] = impls.py_cmd(w, n)
-        if impls.wasm:
+        if w.kind == "process":
+            cmds = impls.process_cmds(w)
+        else:
+            for t in w.threads:
+                cmds[("tg", t)] = impls.tg(w, n, t)
+            cmds[("lua", None)] = impls.lua_cmd(w, n)
+            cmds[("py", None)] = impls.py_cmd(w, n)
+        if impls.wasm and w.kind != "process":
             # the wasm build is single-threaded (TG_HAVE_THREADS=0): time it once
             cmds[("wasm", None)] = impls.tg_wasm(w, n)
             if impls.wasm_tf:
@@ -358,7 +430,11 @@ def main():
                     continue
                 try:
                     label = key[0] if key[1] is None else f"{key[0]}@{key[1]}t"
-                    out = run_program(cmd, impls.env, args.timeout, label)
+                    if w.kind == "process":
+                        out = run_process(cmd, impls.env, n, args.timeout, label, w.name,
+                                          args.procrun)
+                    else:
+                        out = run_program(cmd, impls.env, args.timeout, label)
                 except BenchError as e:
                     msg = f"{w.name} [{key[0]}]: {e}"
                     print(f"bench: FAILED {msg}", file=sys.stderr, flush=True)
@@ -418,13 +494,14 @@ def render_table(rows):
             "wasm ms", "wasm/native", "wasm-TF ms", "wasm-TF/native", "target"]
     lines = ["| " + " | ".join(head) + " |",
              "|" + "|".join(["---"] + ["---:"] * 9 + ["---"]) + "|"]
+    main_tg = next((m["tg"] for w, _, m, _ in rows if w.name == "main_loop"), None)
     for w, t, m, _ in rows:
         py_label = fmt_ms(m["py"]) + (" (NumPy)" if w.kind in ("array", "parfor") and m["py"] else "")
         cells = [row_name(w, t), fmt_ms(m["tg"]), fmt_ms(m["lua"]), py_label,
                  fmt_ratio(m["tg"], m["lua"]), fmt_ratio(m["tg"], m["py"]),
                  fmt_ms(m["wasm"]), fmt_ratio(m["wasm"], m["tg"]),
                  fmt_ms(m["wasmtf"]), fmt_ratio(m["wasmtf"], m["tg"]),
-                 target_cell(w, m["tg"], m["lua"], m["py"])]
+                 target_cell(w, m["tg"], m["lua"], m["py"], main_tg)]
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
@@ -436,8 +513,31 @@ def render_notes(rows, cpu_clock_lua, failures, args):
         s = par[1] / par[2]
         out.append(f"parfor_sum speed-up 1 -> 2 threads: {s:.2f}x "
                    f"(target: near 2x on 2 cores)")
+    procs = {w.name: m for w, _, m, _ in rows if w.kind == "process"}
+    if procs:
+        out.append("Whole-process rows (startup, toplevel_loop, main_loop) are wall times of "
+                   "entire processes, timed from outside; the others time a kernel inside "
+                   "the program")
+    if "toplevel_loop" in procs and "main_loop" in procs:
+        tl, ml = procs["toplevel_loop"], procs["main_loop"]
+        out.append("top-level / func main (whole process): " + ", ".join(
+            f"{k} {tl[k] / ml[k]:.2f}x" for k in ("tg", "lua", "py", "wasm") if tl.get(k) and ml.get(k)))
+    for wname in ("startup", "toplevel_loop", "main_loop"):
+        rss = {k: statistics.median(v) for (n, k), v in RSS_KB.items() if n == wname and v}
+        if rss:
+            extra = ""
+            if wname == "startup" and rss.get("tg"):
+                extra = (f" (target <= {STARTUP_TARGET_RSS_KB // 1024} MB: "
+                         + ("met" if rss["tg"] <= STARTUP_TARGET_RSS_KB else "not met") + ")")
+            out.append(f"{wname} peak RSS (median, MB): "
+                       + ", ".join(f"{k} {v / 1024:.1f}" for k, v in rss.items()) + extra)
+        cpu = {k: statistics.median(v) for (n, k), v in CPU_MS.items() if n == wname and v}
+        if cpu:
+            out.append(f"{wname} CPU time (user + system, median ms; less sensitive to other "
+                       "jobs than wall time): " + ", ".join(f"{k} {fmt_ms(v)}" for k, v in cpu.items()))
     for key, label in (("wasm", "wasm/native"), ("wasmtf", "wasm-TF/native")):
-        pairs = [(row_name(w, t), m[key] / m["tg"]) for w, t, m, _ in rows if m[key] and m["tg"]]
+        pairs = [(row_name(w, t), m[key] / m["tg"]) for w, t, m, _ in rows
+                 if m[key] and m["tg"] and w.kind != "process"]
         if pairs:
             over = [f"{name} {x:.2f}" for name, x in pairs if x > 1.5]
             out.append(f"{label}: median {statistics.median(x for _, x in pairs):.2f}x "
