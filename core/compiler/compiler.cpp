@@ -417,6 +417,16 @@ class Compiler {
           return;
         }
       }
+      // g = g + expr on an int or double global (top-level variables shared with functions)
+      if (global && v.kind == ExprKind::Binary && v.op == Tok::Plus && v.conv == Conv::None &&
+          v.args[0]->kind == t.kind && v.args[0]->res == Res::Global && v.args[0]->slot == t.slot &&
+          v.args[0]->conv == Conv::None &&
+          ((t.type.is(TypeKind::Int) && v.type.is(TypeKind::Int)) ||
+           (t.type.is(TypeKind::Double) && v.type.is(TypeKind::Double)))) {
+        expr(*v.args[1]);
+        em.emit(t.type.is(TypeKind::Int) ? Op::ADD_TO_GLOBAL_I : Op::ADD_TO_GLOBAL_D, {t.slot}, -1);
+        return;
+      }
       if (!global && v.kind == ExprKind::Binary && v.op == Tok::Minus && v.conv == Conv::None &&
           isLocalRef(*v.args[0], t.slot) && t.type.is(TypeKind::Int) && v.type.is(TypeKind::Int) &&
           v.args[1]->kind == ExprKind::IntLit && fitsImm(-v.args[1]->ival)) {

@@ -153,7 +153,9 @@ namespace tg {
   X(SUB_K_D, "K", "top - constant (double)")                                               \
   X(MUL_K_D, "K", "top * constant (double)")                                               \
   X(DIV_K_D, "K", "top / constant (double)")                                               \
-  X(CONCAT_TO_LOCAL, "L", "string local = local + pop (in place when the local holds the only reference)")
+  X(CONCAT_TO_LOCAL, "L", "string local = local + pop (in place when the local holds the only reference)") \
+  X(ADD_TO_GLOBAL_I, "G", "global += pop (int)")                                          \
+  X(ADD_TO_GLOBAL_D, "G", "global += pop (double)")
 
 enum class Op : int32_t {
 #define TG_OP_ENUM(name, operands, doc) name,

@@ -51,6 +51,22 @@ bool VM::runFastPath(FastRegs& r, size_t entryDepth) {
         if (TG_UNLIKELY(worker_)) HAND_BACK();
         (*globals_)[*ip++] = std::move(*--sp);
         break;
+      case Op::ADD_TO_GLOBAL_I: {
+        Value& g = (*globals_)[*ip];
+        if (TG_UNLIKELY(worker_ || !g.isInt())) HAND_BACK();
+        --sp;
+        g.intRef() = wrapAdd(g.asInt(), sp->asInt());
+        ++ip;
+        break;
+      }
+      case Op::ADD_TO_GLOBAL_D: {
+        Value& g = (*globals_)[*ip];
+        if (TG_UNLIKELY(worker_ || !g.isDouble())) HAND_BACK();
+        --sp;
+        g.doubleRef() = g.asDouble() + sp->asDouble();
+        ++ip;
+        break;
+      }
 
       // ---- typed int and double
       case Op::ADD_I: sp[-2].intRef() = wrapAdd(sp[-2].asInt(), sp[-1].asInt()); --sp; break;

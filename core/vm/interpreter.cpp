@@ -439,6 +439,18 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
         G[g] = std::move(*--sp);
         NEXT;
       }
+      CASE(ADD_TO_GLOBAL_I) CASE(ADD_TO_GLOBAL_D) {
+        // the fast path's uncommon cases: inside a parallel iteration, or a global that
+        // does not hold the static type's value (then the generic + decides)
+        FAST_FIRST();
+        int g = *ip++;
+        SYNC();
+        if (TG_UNLIKELY(worker_))
+          throwError(errc::Runtime, "cannot assign the global '" + P.globals[g].name + "' inside a parallel iteration");
+        Value rhs = std::move(*--sp);
+        G[g] = genericBinary(BinOp::Add, Value(G[g]), std::move(rhs));
+        NEXT;
+      }
       CASE(IMPORT_MODULE) {
         int m = *ip++;
         ip++;

@@ -41,7 +41,8 @@ namespace tg {
   X(FOR_LOOP_INCL) X(FOR_PREP_D) X(FOR_LOOP_D) X(FOR_PREP_INCL_D) X(FOR_LOOP_INCL_D)         \
   X(ALOAD_LL_D) X(ALOAD_LL_I) X(ASTORE_LL_D) X(ASTORE_LL_I) X(INDEX_GET_L) X(INDEX_SET_L)    \
   X(FIELD_GET) X(FIELD_SET) X(CALL) X(RETURN) X(RETURN_NONE) X(STORE_GLOBAL)   \
-  X(ALOAD_D) X(ALOAD_I) X(ALOAD_B) X(ASTORE_D) X(ASTORE_I) X(ASTORE_B)
+  X(ALOAD_D) X(ALOAD_I) X(ALOAD_B) X(ASTORE_D) X(ASTORE_I) X(ASTORE_B) X(ADD_TO_GLOBAL_I)    \
+  X(ADD_TO_GLOBAL_D)
 
 // The interpreter registers handed between execute() and the fast path.
 struct FastRegs {

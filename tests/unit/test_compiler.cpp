@@ -160,7 +160,19 @@ TEST(Compiler, TopLevelVariablesOnlyTheScriptUsesAreLocals) {
   EXPECT_EQ(q.globals[0].name, "g");
   EXPECT_EQ(q.globals[1].name, "h");
   EXPECT_TRUE(hasOp(script(q), "STORE_GLOBAL")) << listing(script(q));
+  EXPECT_TRUE(hasOp(script(q), "ADD_TO_GLOBAL_I")) << listing(script(q));  // g = g + 4
   EXPECT_EQ(run(q), "50\n");
+
+  Program r = compile(
+      "double t = 0.5;\n"
+      "func f(int i) { t = t + i; }\n"
+      "for i from 0 to 4 { f(i); t = t + 0.25; }\n"
+      "print(t);\n");
+  const FunctionProto* f = findFunction(r, "f");
+  ASSERT_TRUE(f);
+  EXPECT_TRUE(hasOp(*f, "ADD_TO_GLOBAL_D")) << listing(*f);
+  EXPECT_TRUE(hasOp(script(r), "ADD_TO_GLOBAL_D")) << listing(script(r));
+  EXPECT_EQ(run(r), "7.5\n");
 }
 
 TEST(Compiler, DoubleComparisonUsesLT_D) {

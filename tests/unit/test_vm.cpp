@@ -195,6 +195,23 @@ TEST(VM, SharedGlobalsAndTheirArrayElements) {
       "try { print(d[0 - 1]); } catch tgBoundsError { print(\"caught\"); }\n");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.out, "8 4 true false 2 01234 20\nindex 20 out of bounds for axis 0 with size 5\ncaught\n") << r.err;
+
+  // g = g + x (ADD_TO_GLOBAL_*) from a parallel iteration is refused like any assignment
+  RunResult w = run(
+      "int g = 0;\n"
+      "double h = 0.5;\n"
+      "func bump(int i) { g = g + i; }\n"
+      "func bumpd(int i) { h = h + i; }\n"
+      "for i from 0 to 4 { bump(i); bumpd(i); }\n"
+      "print(g, h);\n"
+      "try { parfor i from 0 to 4 { bump(i); } } catch tgRuntimeError as e { print(e.message()); }\n"
+      "try { parfor i from 0 to 4 { bumpd(i); } } catch tgRuntimeError as e { print(e.message()); }\n"
+      "print(g, h);\n",
+      2);
+  EXPECT_EQ(w.code, 0) << w.err;
+  EXPECT_EQ(w.out,
+            "6 6.5\ncannot assign the global 'g' inside a parallel iteration\n"
+            "cannot assign the global 'h' inside a parallel iteration\n6 6.5\n") << w.err;
 }
 
 TEST(VM, UncaughtErrorReportsPositionAndOneFramePerLine) {
