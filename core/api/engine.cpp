@@ -8,6 +8,7 @@
 #include <mutex>
 #include <sstream>
 #include <thread>
+#include <unordered_map>
 
 #if defined(__GLIBC__) && !defined(__EMSCRIPTEN__)
 #include <malloc.h>
@@ -47,6 +48,10 @@ LibraryInterface makeLibraryInterface(const Registry& r) {
     }
     li.types.push_back(std::move(t));
   }
+  li.functions.reserve(r.functions().size());
+  // Most natives share a handful of signatures ("(double) -> double", ...): each distinct
+  // one is parsed once (parsing them all was the biggest part of a short script's start-up).
+  std::unordered_map<std::string_view, Signature> parsed;
   for (const NativeFunction& f : r.functions()) {
     NativeSig s;
     s.module = f.module;
@@ -54,7 +59,12 @@ LibraryInterface makeLibraryInterface(const Registry& r) {
     s.name = f.name;
     s.key = Registry::keyOf(f);
     s.doc = f.doc;
-    if (!parseSignature(f.signature, s.sig, isNative)) {
+    auto known = parsed.find(f.signature);
+    if (known != parsed.end()) {
+      s.sig = known->second;
+    } else if (parseSignature(f.signature, s.sig, isNative)) {
+      parsed.emplace(f.signature, s.sig);
+    } else {
       std::cerr << "internal: bad native signature " << s.key << "\n";
       continue;
     }
@@ -79,9 +89,10 @@ LibraryInterface makeLibraryInterface(const Registry& r) {
 
 const LibraryInterface& libraryInterfaceOf(const Registry& r) {
   // Node-based so references stay valid as entries are added; registries are few (the
-  // standard one and an embedder's own), so entries are never dropped.
-  static std::mutex mutex;
-  static std::map<const Registry*, std::unique_ptr<LibraryInterface>> cache;
+  // standard one and an embedder's own), so entries are never dropped. Never destroyed,
+  // like the standard registry: freeing them only cost exit time.
+  static std::mutex& mutex = *new std::mutex;
+  static auto& cache = *new std::map<const Registry*, std::unique_ptr<LibraryInterface>>;
   std::lock_guard<std::mutex> lock(mutex);
   auto& slot = cache[&r];
   if (!slot) slot = std::make_unique<LibraryInterface>(makeLibraryInterface(r));

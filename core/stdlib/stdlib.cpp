@@ -24,9 +24,11 @@ void registerStandardLibrary(Registry& r) {
 }
 
 const Registry& standardRegistry() {
-  static const Registry reg = [] {
-    Registry r;
-    registerStandardLibrary(r);
+  // Never destroyed: freeing its thousand-odd strings at exit was pure start-up-and-exit
+  // cost for every `tglang run` (the OS reclaims the memory anyway).
+  static const Registry& reg = *[] {
+    auto* r = new Registry;
+    registerStandardLibrary(*r);
     return r;
   }();
   return reg;

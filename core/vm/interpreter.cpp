@@ -424,12 +424,25 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
 
       CASE(PUSH_DEFAULT) { *sp++ = defaultValue(prog_->types[*ip++]); NEXT; }
       CASE(STORE_GLOBAL) {
+        FAST_FIRST();
         int g = *ip++;
         if (TG_UNLIKELY(worker_)) {
           SYNC();
           throwError(errc::Runtime, "cannot assign the global '" + P.globals[g].name + "' inside a parallel iteration");
         }
         G[g] = std::move(*--sp);
+        NEXT;
+      }
+      CASE(ADD_TO_GLOBAL_I) CASE(ADD_TO_GLOBAL_D) {
+        // the fast path's uncommon cases: inside a parallel iteration, or a global that
+        // does not hold the static type's value (then the generic + decides)
+        FAST_FIRST();
+        int g = *ip++;
+        SYNC();
+        if (TG_UNLIKELY(worker_))
+          throwError(errc::Runtime, "cannot assign the global '" + P.globals[g].name + "' inside a parallel iteration");
+        Value rhs = std::move(*--sp);
+        G[g] = genericBinary(BinOp::Add, Value(G[g]), std::move(rhs));
         NEXT;
       }
       CASE(IMPORT_MODULE) {
@@ -584,7 +597,8 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
         } else {
           SAVE_IP();
           if (TG_UNLIKELY(static_cast<int>(frames_.size()) >= opts_.maxFrames ||
-                          nb + fp.numLocals + fp.maxStack + 8 > stackEnd_)) {
+                          (nb + fp.numLocals + fp.maxStack + 8 > stackEnd_ &&
+                           !growStack(nb + fp.numLocals + fp.maxStack + 8)))) {
             sp_ = sp;
             throwError(errc::Runtime, "stack overflow (" + std::to_string(frames_.size()) + " nested calls)");
           }
@@ -809,6 +823,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
       }
 #define ALOAD(name, DT, buf, setter)                                                     \
   CASE(name) {                                                                           \
+    FAST_FIRST();                                                                        \
     int n = *ip++;                                                                       \
     Value* obj = sp - n - 1;                                                             \
     ArrayObject* a = typedArray(*obj, DT);                                               \
@@ -842,6 +857,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
 #undef ALOAD
 #define ASTORE(name, DT, buf, CHECK, GET)                                                \
   CASE(name) {                                                                           \
+    FAST_FIRST();                                                                        \
     int n = *ip++;                                                                       \
     Value* obj = sp - n - 2;                                                             \
     ArrayObject* a = typedArray(*obj, DT);                                               \

@@ -138,6 +138,83 @@ TEST(VM, DeepButBoundedRecursionWorks) {
   EXPECT_EQ(r.out, "5000\n");
 }
 
+// The stack is zeroed in chunks as frames reach it (VM::growStack): recursion crosses
+// several chunk boundaries with strings in every frame (a slot that was not zeroed would be
+// released as a garbage object), and the reservation, not the frame limit, ends it.
+TEST(VM, StackGrowsInChunksUpToItsReservation) {
+  Program p = compile(
+      "func d(int n, string s) -> int {\n"
+      "  if n == 0 { return s.length(); }\n"
+      "  string t = s + \"x\";\n"
+      "  return d(n - 1, t);\n"
+      "}\n");
+  int fn = -1;
+  for (size_t i = 0; i < p.functions.size(); ++i)
+    if (p.functions[i].name == "d") fn = static_cast<int>(i);
+  ASSERT_GE(fn, 0);
+  auto lp = linkProgram(p, standardRegistry());
+  VMOptions vo;
+  vo.stackSlots = 1 << 14;
+  VM vm(lp, vo);
+  for (int64_t n : {1000, 1500, 10}) {
+    Value r = vm.call(fn, {Value::integer(n), makeString("")});
+    ASSERT_TRUE(r.isInt());
+    EXPECT_EQ(r.asInt(), n);
+  }
+  std::string msg;
+  try {
+    vm.call(fn, {Value::integer(9000), makeString("")});
+  } catch (ThrownError& e) {
+    msg = e.error->message;
+  }
+  EXPECT_NE(msg.find("stack overflow"), std::string::npos) << msg;
+  EXPECT_EQ(msg.find("(9000"), std::string::npos) << "ended by the frame count, not the slots: " << msg;
+  Value r = vm.call(fn, {Value::integer(1200), makeString("ab")});
+  ASSERT_TRUE(r.isInt());
+  EXPECT_EQ(r.asInt(), 1202);
+}
+
+// Globals shared by top-level code and functions: stores and elements of arrays held in
+// them run in the fast path (STORE_GLOBAL, ALOAD_*/ASTORE_* with one index) and its
+// uncommon cases (an object replaced, a bad index, a 2-D array) still go the full way.
+TEST(VM, SharedGlobalsAndTheirArrayElements) {
+  RunResult r = run(
+      "import \"data/array\" as arrays;\n"
+      "array<int,1> a = arrays::zeros(\"int\", [5]);\n"
+      "array<double,1> d = arrays::zeros(\"double\", [5]);\n"
+      "array<bool,1> b = arrays::zeros(\"bool\", [5]);\n"
+      "array<int,2> m = arrays::zeros(\"int\", [2, 3]);\n"
+      "string s = \"\";\n"
+      "int n = 0;\n"
+      "func show() { print(a[4], d[4], b[4], b[3], m[1, 1], s, n); }\n"
+      "for i from 0 to 5 {\n"
+      "  a[i] = i * 2; d[i] = a[i] * 0.5; b[i] = i % 2 == 0; m[i % 2, i % 3] = a[i];\n"
+      "  s = s + i; n = n + a[i];\n"
+      "}\n"
+      "show();\n"
+      "try { a[n] = 1; } catch tgBoundsError as e { print(e.message()); }\n"
+      "try { print(d[0 - 1]); } catch tgBoundsError { print(\"caught\"); }\n");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, "8 4 true false 2 01234 20\nindex 20 out of bounds for axis 0 with size 5\ncaught\n") << r.err;
+
+  // g = g + x (ADD_TO_GLOBAL_*) from a parallel iteration is refused like any assignment
+  RunResult w = run(
+      "int g = 0;\n"
+      "double h = 0.5;\n"
+      "func bump(int i) { g = g + i; }\n"
+      "func bumpd(int i) { h = h + i; }\n"
+      "for i from 0 to 4 { bump(i); bumpd(i); }\n"
+      "print(g, h);\n"
+      "try { parfor i from 0 to 4 { bump(i); } } catch tgRuntimeError as e { print(e.message()); }\n"
+      "try { parfor i from 0 to 4 { bumpd(i); } } catch tgRuntimeError as e { print(e.message()); }\n"
+      "print(g, h);\n",
+      2);
+  EXPECT_EQ(w.code, 0) << w.err;
+  EXPECT_EQ(w.out,
+            "6 6.5\ncannot assign the global 'g' inside a parallel iteration\n"
+            "cannot assign the global 'h' inside a parallel iteration\n6 6.5\n") << w.err;
+}
+
 TEST(VM, UncaughtErrorReportsPositionAndOneFramePerLine) {
   RunResult r = run(
       "array<int,1> a = [1, 2, 3];\n"
