@@ -284,8 +284,7 @@ bool VM::runFastPath(FastRegs& r, size_t entryDepth) {
         const int fn = ip[0], n = ip[1];
         const FunctionProto& fp = prog_->program.functions[fn];
         Value* nb = sp - n;
-        if (fp.cached || static_cast<int>(frames_.size()) >= opts_.maxFrames ||
-            nb + fp.numLocals + fp.maxStack + 8 > stackEnd_)
+        if (fp.cached || !frameFitsNow(fp, nb))
           HAND_BACK();  // execute() caches, or raises the stack overflow
         COUNT_TICK();
         frames_.back().ip = ip + 2;

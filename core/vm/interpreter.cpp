@@ -596,11 +596,9 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
           if (hitCache) NEXT;
         } else {
           SAVE_IP();
-          if (TG_UNLIKELY(static_cast<int>(frames_.size()) >= opts_.maxFrames ||
-                          (nb + fp.numLocals + fp.maxStack + 8 > stackEnd_ &&
-                           !growStack(nb + fp.numLocals + fp.maxStack + 8)))) {
+          if (TG_UNLIKELY(!frameFits(fp, nb))) {
             sp_ = sp;
-            throwError(errc::Runtime, "stack overflow (" + std::to_string(frames_.size()) + " nested calls)");
+            stackOverflow();
           }
           frames_.push_back(Frame{&fp, fp.code.data(), fp.code.data(), nb, fn, nullptr});
         }

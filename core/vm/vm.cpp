@@ -195,11 +195,13 @@ void VM::flushOutput() {
 
 // ---------------------------------------------------------------- calls from C++
 
+void VM::stackOverflow() const {
+  throwError(errc::Runtime, "stack overflow (" + std::to_string(frames_.size()) + " nested calls)");
+}
+
 void VM::pushFrame(int function, Value* base, int nargs) {
   const FunctionProto& fp = prog_->program.functions[function];
-  if (static_cast<int>(frames_.size()) >= opts_.maxFrames ||
-      (base + fp.numLocals + fp.maxStack + 8 > stackEnd_ && !growStack(base + fp.numLocals + fp.maxStack + 8)))
-    throwError(errc::Runtime, "stack overflow (" + std::to_string(frames_.size()) + " nested calls)");
+  if (!frameFits(fp, base)) stackOverflow();
   if (nargs != fp.numParams)
     throwError(errc::Runtime, "function '" + fp.name + "' takes " + std::to_string(fp.numParams) +
                                   " arguments, got " + std::to_string(nargs));

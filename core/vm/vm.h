@@ -157,6 +157,21 @@ class VM final : public NativeContext {
   Value* stackEnd_;
   Value* stackLimit_;  // end of the reservation
   bool growStack(const Value* need);
+  // The one frame check: a call of fp with its locals at base fits when the frame count is
+  // below the limit and the callee's locals and operand stack end inside the stack, zeroed
+  // up to there (grown if need be). The fast path asks without growing and hands back.
+  static constexpr int kFrameSlack = 8;  // slots a native called from the frame may push
+  const Value* frameEnd(const FunctionProto& fp, const Value* base) const {
+    return base + fp.numLocals + fp.maxStack + kFrameSlack;
+  }
+  bool frameFitsNow(const FunctionProto& fp, const Value* base) const {
+    return static_cast<int>(frames_.size()) < opts_.maxFrames && frameEnd(fp, base) <= stackEnd_;
+  }
+  bool frameFits(const FunctionProto& fp, const Value* base) {
+    return static_cast<int>(frames_.size()) < opts_.maxFrames &&
+           (frameEnd(fp, base) <= stackEnd_ || growStack(frameEnd(fp, base)));
+  }
+  [[noreturn]] void stackOverflow() const;
   Value* sp_;  // synced with the interpreter's register at calls into natives
   // Fixed-capacity frame stack (maxFrames is checked before every push): a std::vector's
   // out-of-line push_back showed up in call-heavy profiles.
