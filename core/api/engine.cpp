@@ -1,6 +1,10 @@
 #include "api/engine.h"
 
+#include <algorithm>
+#include <atomic>
+#include <csignal>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -13,6 +17,7 @@
 #endif
 #if defined(__linux__) && !defined(__EMSCRIPTEN__)
 #include <sys/resource.h>
+#include <signal.h>
 #include <unistd.h>
 #endif
 
@@ -148,6 +153,22 @@ struct Loader {
 
 }  // namespace
 
+// Diagnostics in reading order (the parser, name resolution and type checking run as
+// separate passes and would otherwise list line 9 before line 2): files in order of their
+// first diagnostic, then line and column; a stable sort keeps same-position reports in order.
+static std::vector<Diagnostic> sortedDiagnostics(std::vector<Diagnostic> ds) {
+  std::vector<std::string> files;
+  for (const Diagnostic& d : ds)
+    if (std::find(files.begin(), files.end(), d.file) == files.end()) files.push_back(d.file);
+  auto rank = [&](const Diagnostic& d) { return std::find(files.begin(), files.end(), d.file) - files.begin(); };
+  std::stable_sort(ds.begin(), ds.end(), [&](const Diagnostic& a, const Diagnostic& b) {
+    if (rank(a) != rank(b)) return rank(a) < rank(b);
+    if (a.line != b.line) return a.line < b.line;
+    return a.col < b.col;
+  });
+  return ds;
+}
+
 BuildResult buildSource(const std::string& path, const std::string& source, const BuildOptions& opts) {
   BuildResult res;
   DiagnosticSink diags(&res.files);
@@ -164,7 +185,7 @@ BuildResult buildSource(const std::string& path, const std::string& source, cons
     loader.state[idx] = 2;
   }
   if (diags.hasErrors()) {
-    res.diagnostics = diags.list();
+    res.diagnostics = sortedDiagnostics(diags.list());
     return res;
   }
   CheckInput in;
@@ -176,7 +197,7 @@ BuildResult buildSource(const std::string& path, const std::string& source, cons
   in.sharedNamespace = opts.replMode;
   CheckedProgram checked = checkProgram(in, diags);
   if (diags.hasErrors()) {
-    res.diagnostics = diags.list();
+    res.diagnostics = sortedDiagnostics(diags.list());
     return res;
   }
   res.globals = checked.globals;
@@ -211,14 +232,31 @@ namespace {
 #endif
 #endif
 
-// The address-space cap: TG_MAX_MEMORY_MB if set (0: none), else the machine's RAM.
+// Bytes the kernel says can be allocated without swapping (MemAvailable), 0 if unknown.
+uint64_t memAvailableBytes() {
+  std::ifstream in("/proc/meminfo");
+  std::string key;
+  uint64_t kb = 0;
+  std::string unit;
+  while (in >> key >> kb >> unit) {
+    if (key == "MemAvailable:") return kb << 10;
+  }
+  return 0;
+}
+
+// The address-space cap: TG_MAX_MEMORY_MB if set (0: none), else 3/4 of the memory
+// available at start-up (MemAvailable; RAM if unknown), at least 1 GiB.
 // Linux lets a process reserve far more than it can touch, and the kernel's OOM killer
 // then ends it without a word; under the cap an allocation that cannot be backed fails at
 // once, which the VM turns into a catchable "out of memory" tgRuntimeError with the
-// statement's location. (Sanitizers reserve terabytes of shadow memory: no cap for them.)
+// statement's location. The quarter left over is headroom: a cap equal to RAM let the OOM
+// killer win whenever other processes held memory (the cap counts reserved address space,
+// the killer resident pages, and both are near the limit when a doubling string fails).
+// (Sanitizers reserve terabytes of shadow memory: no cap for them.)
 void capAddressSpace() {
 #if defined(__linux__) && !defined(__EMSCRIPTEN__) && !defined(TG_SANITIZED)
-  uint64_t cap = static_cast<uint64_t>(sysconf(_SC_PHYS_PAGES)) * static_cast<uint64_t>(sysconf(_SC_PAGESIZE));
+  const uint64_t ram = static_cast<uint64_t>(sysconf(_SC_PHYS_PAGES)) * static_cast<uint64_t>(sysconf(_SC_PAGESIZE));
+  uint64_t cap = defaultMemoryCap(ram, memAvailableBytes());
   if (const char* mb = std::getenv("TG_MAX_MEMORY_MB")) cap = std::strtoull(mb, nullptr, 10) << 20;
   if (cap == 0) return;
   rlimit lim{};
@@ -232,6 +270,11 @@ void capAddressSpace() {
 
 }  // namespace
 
+uint64_t defaultMemoryCap(uint64_t ramBytes, uint64_t availableBytes) {
+  const uint64_t base = availableBytes > 0 && availableBytes < ramBytes ? availableBytes : ramBytes;
+  return std::max<uint64_t>(base / 4 * 3, uint64_t{1} << 30);
+}
+
 void configureProcessHeap() {
 #if defined(__GLIBC__) && !defined(__EMSCRIPTEN__)
   mallopt(M_MMAP_MAX, 0);
@@ -239,6 +282,59 @@ void configureProcessHeap() {
   mallopt(M_TOP_PAD, 16 << 20);
 #endif
   capAddressSpace();
+}
+
+namespace {
+// The buffered stdout of the program the CLI is running (set while it runs).
+std::atomic<const std::string*> gCrashOut{nullptr};
+
+struct CrashOutputScope {
+  explicit CrashOutputScope(const VM& vm, bool toStdout) {
+    if (toStdout) gCrashOut.store(&vm.pendingOutput());
+  }
+  ~CrashOutputScope() { gCrashOut.store(nullptr); }
+};
+
+#if defined(__linux__) && !defined(__EMSCRIPTEN__)
+void writeAll(int fd, const char* p, size_t n) {
+  while (n > 0) {
+    const ssize_t w = ::write(fd, p, n);
+    if (w <= 0) return;
+    p += w;
+    n -= static_cast<size_t>(w);
+  }
+}
+
+void onFatalSignal(int sig) {
+  // Only async-signal-safe calls: write(2), signal, raise.
+  if (const std::string* out = gCrashOut.load()) writeAll(1, out->data(), out->size());
+  const char* name = sig == SIGSEGV ? "SIGSEGV" : sig == SIGBUS ? "SIGBUS" : sig == SIGFPE ? "SIGFPE"
+                   : sig == SIGILL ? "SIGILL" : "SIGABRT";
+  const char* a = "tglang: internal error: fatal signal ";
+  writeAll(2, a, std::strlen(a));
+  writeAll(2, name, std::strlen(name));
+  const char* b = " (please report the program that caused it)\n";
+  writeAll(2, b, std::strlen(b));
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+#endif
+}  // namespace
+
+void installCrashHandlers() {
+#if defined(__linux__) && !defined(__EMSCRIPTEN__) && !defined(TG_SANITIZED)
+  // An own stack for the handler: a C++ stack overflow leaves no room on the faulting one.
+  static char altStack[64 * 1024];
+  stack_t ss{};
+  ss.ss_sp = altStack;
+  ss.ss_size = sizeof altStack;
+  (void)sigaltstack(&ss, nullptr);
+  struct sigaction sa{};
+  sa.sa_handler = onFatalSignal;
+  sa.sa_flags = SA_ONSTACK | SA_RESETHAND;
+  sigemptyset(&sa.sa_mask);
+  for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) (void)sigaction(sig, &sa, nullptr);
+#endif
 }
 
 int defaultThreadCount() {
@@ -300,6 +396,7 @@ int runProgram(const Program& program, const RunOptions& opts) {
   bool ok;
   std::unique_ptr<VM> vm = makeVM(program, opts, err, ok);
   if (!ok) return 1;
+  CrashOutputScope crashOut(*vm, !opts.out);
   int code = 0;
   try {
     vm->call(program.scriptFunction, {});
@@ -307,7 +404,16 @@ int runProgram(const Program& program, const RunOptions& opts) {
       std::vector<Value> args;
       if (program.mainTakesArgs) args.push_back(argsCollection(opts));
       Value r = vm->call(program.mainFunction, std::move(args));
-      if (r.isInt()) code = static_cast<int>(r.asInt());
+      if (r.isInt()) {
+        // the OS keeps only the low 8 bits: 300 would exit with 44 and 256 with "success"
+        if (r.asInt() < 0 || r.asInt() > 255) {
+          vm->flushOutput();
+          err("tgRuntimeError: main returned " + std::to_string(r.asInt()) +
+              ", but an exit code must be in 0..255\n");
+          return 1;
+        }
+        code = static_cast<int>(r.asInt());
+      }
     }
   } catch (ThrownError& e) {
     vm->flushOutput();
@@ -324,6 +430,7 @@ int runTests(const Program& program, const RunOptions& opts) {
   bool ok;
   std::unique_ptr<VM> vm = makeVM(program, opts, err, ok);
   if (!ok) return 1;
+  CrashOutputScope crashOut(*vm, !opts.out);
   try {
     vm->call(program.scriptFunction, {});
   } catch (ThrownError& e) {
@@ -332,6 +439,7 @@ int runTests(const Program& program, const RunOptions& opts) {
     out("0 passed, 1 failed\n");
     return 1;
   }
+  vm->flushOutput();  // the top-level statements' output comes before the verdicts
   int passed = 0, failed = 0;
   for (const TestProto& t : program.tests) {
     try {

@@ -3,6 +3,7 @@
 // browser worker and the native CLI share it unchanged.
 #pragma once
 #include <atomic>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -61,11 +62,21 @@ int runProgram(const Program& program, const RunOptions& opts);
 // "N passed, N failed". Returns 0 when all pass, 1 otherwise.
 int runTests(const Program& program, const RunOptions& opts);
 
+// The default address-space cap (bytes) for a machine with ramBytes of RAM of which
+// availableBytes are available (MemAvailable; 0 = unknown): 3/4 of the available memory,
+// at least 1 GiB. The rest is headroom for other processes and the kernel.
+uint64_t defaultMemoryCap(uint64_t ramBytes, uint64_t availableBytes);
+
+// Native CLI: on a fatal signal (SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT) write the
+// running program's buffered stdout first, then name the signal on stderr and die by it,
+// so the lines printed before an internal crash are not lost. No-op in wasm.
+void installCrashHandlers();
+
 // The worker count parfor uses by default: TG_THREADS if set, else the core count.
 int defaultThreadCount();
 
 // Process-wide heap policy for a host that runs programs (the CLI calls it first thing).
-// It also caps the address space at the machine's RAM (TG_MAX_MEMORY_MB overrides, 0 for
+// It also caps the address space at 3/4 of the available memory (TG_MAX_MEMORY_MB overrides, 0 for
 // no cap), so a runaway allocation is an "out of memory" tgRuntimeError, not the kernel's
 // OOM killer.
 // tgLang programs allocate and drop big buffers all the time (every array expression makes

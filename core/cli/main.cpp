@@ -295,6 +295,7 @@ int cmdDisasm(std::vector<std::string> args) {
 
 int main(int argc, char** argv) {
   tg::configureProcessHeap();
+  tg::installCrashHandlers();
   std::ios::sync_with_stdio(false);
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {

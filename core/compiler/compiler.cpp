@@ -208,12 +208,13 @@ class Compiler {
         break;
       }
       case FunctionInfo::Kind::ParforBody: {
-        // (first, limit, step, captures...): the body loops over one chunk of the range,
-        // so a chunk costs one call, not one per iteration
+        // (first, last, step, captures...): the body loops over one chunk of the range,
+        // so a chunk costs one call, not one per iteration. The bound is inclusive: a
+        // chunk ending at the largest int has no exclusive bound.
         fp.numParams = 3 + fi.captureCount;
         if (fi.parfor) em.at(fi.parfor->range.begin);  // the loop maps to the parfor line
         Expr* when = parforWhen_.count(idx) ? parforWhen_[idx] : nullptr;
-        countedLoop(0, false, false, nullptr, [&] {
+        countedLoop(0, false, true, nullptr, [&] {
           if (fi.parfor) parforPrologue(*fi.parfor);
           int skip = when ? condJumpFalse(*when) : -1;  // after the prologue: it may use the vars
           compileStmtList(fi.body);
@@ -360,6 +361,12 @@ class Compiler {
     Emitter& em = *em_;
     if (s.init) {
       expr(*s.init);
+      if (!s.shapeExtents.empty()) {
+        for (const ExprPtr& e : s.shapeExtents) expr(*e);
+        em.at(s.range.begin);
+        const int n = static_cast<int>(s.shapeExtents.size());
+        em.emit(Op::CHECK_SHAPE, {n}, -n);
+      }
     } else if (s.calleeRes == Res::Constructor) {
       for (const ExprPtr& a : s.ctorArgs) expr(*a);
       int n = static_cast<int>(s.ctorArgs.size());

@@ -99,8 +99,8 @@ namespace tg {
   X(FOR_LOOP, "LJ", "var += step; jump back to J while var < limit (> if step < 0)")       \
   X(FOR_PREP_INCL, "LJ", "as FOR_PREP, limit inclusive")                                   \
   X(FOR_LOOP_INCL, "LJ", "as FOR_LOOP, limit inclusive")                                   \
-  X(FOR_PREP_D, "LJ", "counted loop over doubles")                                         \
-  X(FOR_LOOP_D, "LJ", "counted loop over doubles")                                         \
+  X(FOR_PREP_D, "LJ", "counted loop over doubles: as FOR_PREP, L+3=start, L+4=k (set here)") \
+  X(FOR_LOOP_D, "LJ", "k += 1; var = start + k*step; jump back to J while var < limit")    \
   X(FOR_PREP_INCL_D, "LJ", "counted loop over doubles, limit inclusive")                   \
   X(FOR_LOOP_INCL_D, "LJ", "counted loop over doubles, limit inclusive")                   \
   X(ITER_PREP, "", "replace an iterable by its iteration view (tables: their keys)")       \
@@ -153,7 +153,8 @@ namespace tg {
   X(SUB_K_D, "K", "top - constant (double)")                                               \
   X(MUL_K_D, "K", "top * constant (double)")                                               \
   X(DIV_K_D, "K", "top / constant (double)")                                               \
-  X(CONCAT_TO_LOCAL, "L", "string local = local + pop (in place when the local holds the only reference)")
+  X(CONCAT_TO_LOCAL, "L", "string local = local + pop (in place when the local holds the only reference)") \
+  X(CHECK_SHAPE, "C", "pop C int extents; the array now on top must have exactly that shape")
 
 enum class Op : int32_t {
 #define TG_OP_ENUM(name, operands, doc) name,

@@ -40,7 +40,7 @@ class TgbError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-constexpr int kTgbFormatVersion = 1;
+constexpr int kTgbFormatVersion = 2;  // 2: double for-loops keep 5 slots, parfor bodies end inclusively
 
 std::vector<uint8_t> encodeProgram(const Program& program);
 

@@ -20,6 +20,14 @@ bool isForLoopOp(Op op) {
   }
 }
 
+// var, limit, step; double loops also keep start and the iteration count k.
+int forLoopSlots(Op op) {
+  return op == Op::FOR_PREP_D || op == Op::FOR_LOOP_D || op == Op::FOR_PREP_INCL_D ||
+                 op == Op::FOR_LOOP_INCL_D
+             ? 5
+             : 3;
+}
+
 constexpr int32_t kNumBinOps = static_cast<int32_t>(BinOp::Or) + 1;
 constexpr int32_t kNumUnOps = static_cast<int32_t>(UnOp::Not) + 1;
 constexpr int32_t kNumDtypes = 3;
@@ -58,9 +66,10 @@ class FunctionVerifier {
       for (size_t k = 0; kinds[k]; ++k) operand(pc, op, k, kinds[k], f_.code[pc + 1 + k], start);
       if (isForLoopOp(op)) {
         const int64_t base = f_.code[pc + 1];
-        if (base + 2 >= f_.numLocals)
+        const int64_t last = base + forLoopSlots(op) - 1;
+        if (last >= f_.numLocals)
           failAt(pc, std::string(info.name) + " uses locals L" + std::to_string(base) + "..L" +
-                         std::to_string(base + 2) + " but the function has " +
+                         std::to_string(last) + " but the function has " +
                          std::to_string(f_.numLocals) + " local(s)");
       }
       pc += 1 + opOperandCount(op);

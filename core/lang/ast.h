@@ -162,6 +162,7 @@ struct Stmt {
   std::vector<int> captureSlots;  // parfor: outer locals passed to the body
   int parforHidden = 0;          // parfor: trailing captureSlots that are views/extents
   int parforTmp = -1;            // parfor grid: scratch slot in the body
+  std::vector<ExprPtr> shapeExtents;  // VarDecl `array<T,{N,..}> x = e`: extents checked at run time
 
   Stmt(StmtKind k, SrcRange r) : kind(k), range(r) {}
 };

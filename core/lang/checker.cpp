@@ -127,6 +127,17 @@ class Checker {
     return name.find("::") != std::string::npos ? name : fileNs(file) + "|" + name;
   }
 
+  // An import alias of the current file, or a user `module` name.
+  bool isModuleName(const std::string& name) const {
+    if (curFile_ < static_cast<int>(fileAliases_.size()) && fileAliases_[curFile_].count(name)) return true;
+    const std::string prefix = name + "::";
+    for (const auto& [key, idx] : globalIndex_)
+      if (key.compare(0, prefix.size(), prefix) == 0) return true;
+    for (const auto& [key, fns] : userFns_)
+      if (key.compare(0, prefix.size(), prefix) == 0) return true;
+    return false;
+  }
+
   // An alias in `m::f` -> namespace key: native module name, file namespace or module name.
   std::string resolveNamespace(const std::string& alias) const {
     auto& imports = fileAliases_[curFile_];
@@ -422,6 +433,12 @@ class Checker {
   }
 
   int lookupGlobal(const std::string& name) {
+    // inside a module's functions its own variables are visible unqualified, and shadow a
+    // file-level global of the same name (as its functions do)
+    if (ctx_ && !ctx_->module.empty() && name.find("::") == std::string::npos) {
+      auto m = globalIndex_.find(ctx_->module + "::" + name);
+      if (m != globalIndex_.end()) return m->second;
+    }
     auto it = globalIndex_.find(globalKey(curFile_, name));
     if (it == globalIndex_.end()) return -1;
     // Script code sees a global only after its declaration ran; functions see them all.
@@ -702,6 +719,21 @@ class Checker {
         t.rank = s.init->type.rank;
       }
       coerce(*s.init, t, "'" + s.name + "'");
+      // extents named by variables (`array<double,{N}>`) are only known when the
+      // declaration runs: the compiler checks the initial value's shape then
+      bool named = false;
+      for (int64_t d : t.shape) named = named || d < 0;
+      if (t.is(TypeKind::Array) && named && s.declType.shapeDims.size() == t.shape.size()) {
+        for (const std::string& d : s.declType.shapeDims) {
+          const bool lit = !d.empty() && std::isdigit(static_cast<unsigned char>(d[0]));
+          auto e = std::make_unique<Expr>(lit ? ExprKind::IntLit : ExprKind::Name, s.declType.range);
+          if (lit) e->ival = std::stoll(d);
+          else e->name = d;
+          checkExpr(*e, nullptr);
+          coerce(*e, T(TypeKind::Int), "an array extent");
+          s.shapeExtents.push_back(std::move(e));
+        }
+      }
     } else if (s.hasCtorArgs || (!t.isScalar() && !t.is(TypeKind::String) && !t.is(TypeKind::None) &&
                                  !t.is(TypeKind::Array) && !t.is(TypeKind::Collection) &&
                                  !t.is(TypeKind::Table) && !t.is(TypeKind::Error))) {
@@ -917,7 +949,7 @@ class Checker {
         Type vt = T(dbl ? TypeKind::Double : TypeKind::Int);
         for (Expr* e : {s.from.get(), s.to.get(), s.by.get()})
           if (e) coerce(*e, vt, "a loop bound");
-        s.tempBase = newTemps(3);
+        s.tempBase = newTemps(dbl ? 5 : 3);  // double loops also keep start and k
         s.varSlots = {s.tempBase};
         s.varType = vt;
         bindLoopVar(s, 0, vt);
@@ -1579,6 +1611,14 @@ class Checker {
   }
 
   Type methodCallType(Expr& e) {
+    // `t.assertTrue(x)` with `t` an import alias or module, not a variable: module members
+    // are reached with `::`, which is what the writer meant
+    if (e.object->kind == ExprKind::Name && !lookupVar(e.object->name) && isModuleName(e.object->name)) {
+      err(kName, e.object->range, "undefined name '" + e.object->name + "'; '" + e.object->name +
+                                      "' is a module: did you mean " + e.object->name + "::" + e.name + "(...)?");
+      checkedArgs(e);
+      return T(TypeKind::Invalid);
+    }
     checkExpr(*e.object, nullptr);
     std::vector<Expr*> args = checkedArgs(e);
     const Type& rt = e.object->type;
@@ -1790,8 +1830,11 @@ class Checker {
     }
     if (!e.withShape.empty()) {
       int64_t n = 1;
-      for (int64_t d : e.withShape) n *= d;
-      if (n != static_cast<int64_t>(e.args.size()))
+      bool overflow = false;
+      for (int64_t d : e.withShape) overflow = __builtin_mul_overflow(n, d, &n) || overflow;
+      if (overflow)  // a wrapped product could equal the literal's count
+        err(kType, e.range, "shape has too many elements (more than 9223372036854775807)");
+      else if (n != static_cast<int64_t>(e.args.size()))
         err(kType, e.range, "shape (" + std::to_string(n) + " elements) does not match the " +
                                 std::to_string(e.args.size()) + " elements of the literal");
       t.rank = static_cast<int>(e.withShape.size());

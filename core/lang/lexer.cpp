@@ -90,8 +90,21 @@ class Lexer {
   }
 
  private:
-  SrcPos here() const { return SrcPos{file_, line_, static_cast<int32_t>(i_ - lineStart_ + 1)}; }
-  SrcPos prevPos() const { return SrcPos{file_, line_, static_cast<int32_t>(i_ - lineStart_)}; }
+  SrcPos here() const { return SrcPos{file_, line_, colAt(i_)}; }
+  SrcPos prevPos() const { return SrcPos{file_, line_, colAt(i_) - 1}; }
+  // 1-based column of byte idx of the current line, counted in characters (UTF-8 code
+  // points: continuation bytes 10xxxxxx do not count), so "é" before a token moves it by
+  // one column, as an editor shows it. Incremental: tokens are asked for left to right.
+  int32_t colAt(size_t idx) const {
+    if (colLine_ != lineStart_ || idx < colIdx_) {
+      colLine_ = lineStart_;
+      colIdx_ = lineStart_;
+      colCount_ = 0;
+    }
+    for (; colIdx_ < idx && colIdx_ < s_.size(); ++colIdx_)
+      if ((static_cast<unsigned char>(s_[colIdx_]) & 0xC0) != 0x80) ++colCount_;
+    return colCount_ + 1;
+  }
   char peek(size_t k = 0) const { return i_ + k < s_.size() ? s_[i_ + k] : '\0'; }
   void advance() {
     if (s_[i_] == '\n') {
@@ -291,6 +304,8 @@ class Lexer {
   size_t i_ = 0;
   int32_t line_ = 1;
   size_t lineStart_ = 0;
+  mutable size_t colLine_ = 0, colIdx_ = 0;  // colAt's cache: line start, byte reached
+  mutable int32_t colCount_ = 0;             // characters in [colLine_, colIdx_)
 };
 
 }  // namespace

@@ -385,6 +385,7 @@ class Parser {
 
   // ---- statements ----
   Block block() {
+    const SrcPos open = cur().pos;
     expect(Tok::LBrace, "to open a block");
     Block b;
     DepthGuard g(*this);
@@ -404,7 +405,9 @@ class Parser {
       }
       if (p_ == before) advance();
     }
-    if (at(Tok::End)) fail(cur().pos, "missing '}': the block is not closed");
+    if (at(Tok::End))  // the end of the file is far from the cause: name the opening brace
+      fail(cur().pos, "missing '}': unclosed '{' opened at " + std::to_string(open.line) + ":" +
+                          std::to_string(open.col));
     advance();
     return b;
   }

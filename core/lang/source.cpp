@@ -28,9 +28,15 @@ std::string formatDiagnostic(const Diagnostic& d, const SourceText* src, bool wi
     std::string_view line = src->lineAt(d.line);
     out.append(line);
     out += "\n";
+    // one blank (or the tab) per character before the column: columns count UTF-8 code
+    // points, so the caret lands under the character whatever multi-byte text precedes it
     std::string caret;
-    for (int i = 1; i < d.col && i - 1 < static_cast<int>(line.size()); ++i)
-      caret += line[i - 1] == '\t' ? '\t' : ' ';
+    int c = 1;
+    for (size_t i = 0; i < line.size() && c < d.col; ++i) {
+      if ((static_cast<unsigned char>(line[i]) & 0xC0) == 0x80) continue;  // continuation byte
+      caret += line[i] == '\t' ? '\t' : ' ';
+      ++c;
+    }
     out += caret + "^\n";
   }
   return out;

@@ -10,7 +10,7 @@ namespace tg {
 struct SrcPos {
   int32_t file = 0;  // index into the compilation's file list
   int32_t line = 0;  // 1-based
-  int32_t col = 0;   // 1-based, in bytes
+  int32_t col = 0;   // 1-based, in characters (UTF-8 code points)
 };
 
 struct SrcRange {

@@ -72,11 +72,7 @@ std::string describeArray(const ArrayObject& a) {
   return std::string("array<") + dtypeName(a.dtype) + "> of shape " + shapeString(a.shape);
 }
 
-int64_t shapeProduct(const std::vector<int64_t>& shape) {
-  int64_t n = 1;
-  for (int64_t x : shape) n *= x;
-  return n;
-}
+int64_t shapeProduct(const std::vector<int64_t>& shape) { return shapeElementCount(shape); }
 
 std::vector<int64_t> broadcastShapes(const std::vector<int64_t>& a, const std::vector<int64_t>& b) {
   if (a == b) return a;

@@ -86,8 +86,7 @@ Ref<ArrayObject> generateArray(DType t, const std::vector<int64_t>& shape, const
   }
   auto a = makeArray(t, {0});
   a->shape = shape;
-  int64_t n = 1;
-  for (int64_t x : shape) n *= x;
+  const int64_t n = shapeElementCount(shape);
   reserveArrayBuffer(*a, static_cast<size_t>(n));
   std::vector<T>* v;
   if constexpr (std::is_same_v<T, double>) v = &a->d;

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "runtime/errors.h"
 #include "util/string_escape.h"
 #include "vm/objects.h"
 
@@ -55,11 +56,19 @@ std::string formatDouble(double d) {
 
 namespace {
 
-// Containers currently being printed on this thread (cycle guard).
+// Containers currently being printed on this thread (cycle guard). Printing recurses once
+// per level; past kMaxPrintDepth it raises a tgRuntimeError rather than overflow the C++
+// stack (about 200 bytes per level, so even wasm's smaller stack has room).
 thread_local std::vector<const Object*> tActive;
 
 struct ActiveGuard {
-  explicit ActiveGuard(const Object* o) { tActive.push_back(o); }
+  explicit ActiveGuard(const Object* o) {
+    if (tActive.size() >= kMaxPrintDepth) {
+      throwError(errc::Runtime, "nesting too deep to print (more than " + std::to_string(kMaxPrintDepth) +
+                                    " levels)");
+    }
+    tActive.push_back(o);
+  }
   ~ActiveGuard() { tActive.pop_back(); }
 };
 

@@ -146,10 +146,13 @@ Value mReshape(NativeContext&, Value* a, int n) {
       infer = static_cast<int>(k);
     } else if (x < 0) {
       fail(errc::Value, what, "negative dimension " + std::to_string(x));
-    } else {
-      known *= x;
     }
     dims.push_back(x);
+  }
+  {  // checked product of the given extents (the inferred one counts as 1)
+    std::vector<int64_t> given = dims;
+    if (infer >= 0) given[static_cast<size_t>(infer)] = 1;
+    known = shapeElementCount(given);
   }
   const int64_t total = m.self.size();
   if (infer >= 0) {

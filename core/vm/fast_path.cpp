@@ -201,31 +201,53 @@ bool VM::runFastPath(FastRegs& r, size_t entryDepth) {
       }
       case Op::JUMP_IF_FALSE: --sp; ip = sp->asBool() ? ip + 1 : code + *ip; break;
       case Op::JUMP_IF_TRUE: --sp; ip = sp->asBool() ? code + *ip : ip + 1; break;
-#define FOR_PREP(name, T, LT, GT)                                                               \
+// Counted loops: the same steps as execute's (interpreter.cpp): an int step that overflows
+// ends the loop, a double var is start + k*step.
+#define FOR_PREP(name, T, LT, GT, EXTRA)                                                        \
   case Op::name: {                                                                              \
-    const Value* v = base + ip[0];                                                              \
+    Value* v = base + ip[0];                                                                    \
     const auto step = v[2].as##T();                                                             \
     if (step == 0) HAND_BACK();                                                                 \
+    EXTRA                                                                                       \
     const bool run = step > 0 ? (v[0].as##T() LT v[1].as##T()) : (v[0].as##T() GT v[1].as##T()); \
     ip = run ? ip + 2 : code + ip[1];                                                           \
     break;                                                                                      \
   }
-#define FOR_LOOP(name, T, REF, LT, GT)                                                          \
+#define FOR_LOOP_I(name, LT, GT)                                                                \
   case Op::name: {                                                                              \
     COUNT_TICK();                                                                               \
     Value* v = base + ip[0];                                                                    \
-    const auto step = v[2].as##T();                                                             \
-    v[0].REF() += step;                                                                         \
-    const bool run = step > 0 ? (v[0].as##T() LT v[1].as##T()) : (v[0].as##T() GT v[1].as##T()); \
+    const int64_t step = v[2].asInt(), limit = v[1].asInt();                                    \
+    int64_t next;                                                                               \
+    if (TG_UNLIKELY(__builtin_add_overflow(v[0].asInt(), step, &next))) { /* past any limit */  \
+      ip += 2;                                                                                  \
+      break;                                                                                    \
+    }                                                                                           \
+    v[0].intRef() = next;                                                                       \
+    const bool run = step > 0 ? next LT limit : next GT limit;                                  \
     ip = run ? code + ip[1] : ip + 2;                                                           \
     break;                                                                                      \
   }
-      FOR_PREP(FOR_PREP, Int, <, >) FOR_LOOP(FOR_LOOP, Int, intRef, <, >)
-      FOR_PREP(FOR_PREP_INCL, Int, <=, >=) FOR_LOOP(FOR_LOOP_INCL, Int, intRef, <=, >=)
-      FOR_PREP(FOR_PREP_D, Double, <, >) FOR_LOOP(FOR_LOOP_D, Double, doubleRef, <, >)
-      FOR_PREP(FOR_PREP_INCL_D, Double, <=, >=) FOR_LOOP(FOR_LOOP_INCL_D, Double, doubleRef, <=, >=)
+#define FOR_LOOP_D(name, LT, GT)                                                                \
+  case Op::name: {                                                                              \
+    COUNT_TICK();                                                                               \
+    Value* v = base + ip[0];                                                                    \
+    const double step = v[2].asDouble();                                                        \
+    v[4].doubleRef() += 1.0;                                                                    \
+    v[0].doubleRef() = v[3].asDouble() + v[4].asDouble() * step;                                \
+    const bool run = step > 0 ? (v[0].asDouble() LT v[1].asDouble()) : (v[0].asDouble() GT v[1].asDouble()); \
+    ip = run ? code + ip[1] : ip + 2;                                                           \
+    break;                                                                                      \
+  }
+#define FOR_D_START v[3] = Value::number(v[0].asDouble()); v[4] = Value::number(0.0);
+      FOR_PREP(FOR_PREP, Int, <, >, ) FOR_LOOP_I(FOR_LOOP, <, >)
+      FOR_PREP(FOR_PREP_INCL, Int, <=, >=, ) FOR_LOOP_I(FOR_LOOP_INCL, <=, >=)
+      FOR_PREP(FOR_PREP_D, Double, <, >, FOR_D_START) FOR_LOOP_D(FOR_LOOP_D, <, >)
+      FOR_PREP(FOR_PREP_INCL_D, Double, <=, >=, FOR_D_START) FOR_LOOP_D(FOR_LOOP_INCL_D, <=, >=)
 #undef FOR_PREP
-#undef FOR_LOOP
+#undef FOR_LOOP_I
+#undef FOR_LOOP_D
+#undef FOR_D_START
 
       // ---- calls: tgLang functions without a result cache, and natives
       case Op::CALL: {

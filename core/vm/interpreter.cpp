@@ -431,7 +431,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
       CASE(PUSH_DEFAULT) { *sp++ = defaultValue(prog_->types[*ip++]); NEXT; }
       CASE(STORE_GLOBAL) {
         int g = *ip++;
-        if (TG_UNLIKELY(worker_)) {
+        if (TG_UNLIKELY(worker_ || serialParallel_)) {
           SYNC();
           throwError(errc::Runtime, "cannot assign the global '" + P.globals[g].name + "' inside a parallel iteration");
         }
@@ -505,6 +505,10 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
         if (back) TICK();
         NEXT;
       }
+// Counted loops (slots: var, limit, step; double loops also start, k). The int step stops
+// when var + step overflows (that value is past any limit), so a range ending at the int
+// limits terminates; a double loop's var is start + k*step, not a running sum, so
+// `from 0 to 1 by 0.1` does not gain an iteration from accumulated rounding.
 #define FOR_PREP_BODY(T, LT, GT)                                                        \
   {                                                                                     \
     FAST_FIRST();                                                                       \
@@ -514,17 +518,21 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
       SYNC();                                                                           \
       throwError(errc::Value, "for step must not be zero");                            \
     }                                                                                   \
+    FOR_PREP_EXTRA_##T                                                                  \
     bool run = step > 0 ? (v[0].as##T() LT v[1].as##T()) : (v[0].as##T() GT v[1].as##T()); \
     ip = run ? ip + 2 : code + ip[1];                                                   \
     NEXT;                                                                               \
   }
+#define FOR_PREP_EXTRA_Int
+#define FOR_PREP_EXTRA_Double                                                           \
+  v[3] = Value::number(v[0].asDouble());                                                \
+  v[4] = Value::number(0.0);
 #define FOR_LOOP_BODY(T, REF, LT, GT)                                                   \
   {                                                                                     \
     FAST_FIRST();                                                                       \
     Value* v = base + ip[0];                                                            \
     auto step = v[2].as##T();                                                           \
-    v[0].REF() += step;                                                                 \
-    bool run = step > 0 ? (v[0].as##T() LT v[1].as##T()) : (v[0].as##T() GT v[1].as##T()); \
+    FOR_STEP_##T                                                                        \
     if (run) {                                                                          \
       ip = code + ip[1];                                                                \
       TICK();                                                                           \
@@ -533,14 +541,35 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
     }                                                                                   \
     NEXT;                                                                               \
   }
+#define FOR_STEP_Int                                                                    \
+  int64_t next;                                                                         \
+  const bool wrapped = TG_UNLIKELY(__builtin_add_overflow(v[0].asInt(), step, &next));  \
+  v[0].intRef() = next;                                                                 \
+  bool run = !wrapped && (step > 0 ? (next FOR_LT v[1].asInt()) : (next FOR_GT v[1].asInt()));
+#define FOR_STEP_Double                                                                 \
+  v[4].doubleRef() += 1.0;                                                              \
+  v[0].doubleRef() = v[3].asDouble() + v[4].asDouble() * step;                          \
+  bool run = step > 0 ? (v[0].asDouble() FOR_LT v[1].asDouble()) : (v[0].asDouble() FOR_GT v[1].asDouble());
       CASE(FOR_PREP) FOR_PREP_BODY(Int, <, >)
+#define FOR_LT <
+#define FOR_GT >
       CASE(FOR_LOOP) FOR_LOOP_BODY(Int, intRef, <, >)
-      CASE(FOR_PREP_INCL) FOR_PREP_BODY(Int, <=, >=)
-      CASE(FOR_LOOP_INCL) FOR_LOOP_BODY(Int, intRef, <=, >=)
       CASE(FOR_PREP_D) FOR_PREP_BODY(Double, <, >)
       CASE(FOR_LOOP_D) FOR_LOOP_BODY(Double, doubleRef, <, >)
+#undef FOR_LT
+#undef FOR_GT
+#define FOR_LT <=
+#define FOR_GT >=
+      CASE(FOR_PREP_INCL) FOR_PREP_BODY(Int, <=, >=)
+      CASE(FOR_LOOP_INCL) FOR_LOOP_BODY(Int, intRef, <=, >=)
       CASE(FOR_PREP_INCL_D) FOR_PREP_BODY(Double, <=, >=)
       CASE(FOR_LOOP_INCL_D) FOR_LOOP_BODY(Double, doubleRef, <=, >=)
+#undef FOR_LT
+#undef FOR_GT
+#undef FOR_STEP_Int
+#undef FOR_STEP_Double
+#undef FOR_PREP_EXTRA_Int
+#undef FOR_PREP_EXTRA_Double
 #undef FOR_PREP_BODY
 #undef FOR_LOOP_BODY
       CASE(ITER_PREP) {
@@ -557,9 +586,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
         ip += 3;
         Value* args = sp - ncap - 3;
         SYNC();
-        int64_t hi = args[1].asInt(), step = args[2].asInt();
-        if (inclusive) hi += step > 0 ? 1 : -1;  // `through`: the bound itself runs too
-        runParfor(fn, args[0].asInt(), hi, step, args + 3, ncap);
+        runParfor(fn, args[0].asInt(), args[1].asInt(), inclusive, args[2].asInt(), args + 3, ncap);
         sp = popTo(args, sp);
         NEXT;
       }
@@ -743,17 +770,33 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
         }
         NEXT;
       }
+      CASE(CHECK_SHAPE) {
+        {  // scoped: locals must be destroyed before the dispatch jump
+          const int n = *ip++;
+          Value* dims = sp - n;
+          const ArrayObject* a = dims[-1].isKind(ObjKind::Array) ? dims[-1].as<ArrayObject>() : nullptr;
+          bool same = a && a->rank() == n;
+          for (int i = 0; same && i < n; ++i) same = a->shape[static_cast<size_t>(i)] == dims[i].asInt();
+          if (!same) {
+            std::string want = "[";
+            for (int i = 0; i < n; ++i) want += (i ? "," : "") + std::to_string(dims[i].asInt());
+            SYNC();
+            throwError(errc::Value, "array of shape " + (a ? shapeString(a->shape) : runtimeTypeName(dims[-1])) +
+                                        " does not match the declared shape " + want + "]");
+          }
+          sp = dims;  // the extents are ints: nothing to release
+        }
+        NEXT;
+      }
       CASE(RESHAPE) {
         {  // scoped: locals must be destroyed before the dispatch jump
           int n = *ip++;
           Value* dims = sp - n;
           ArrayObject* a = dims[-1].as<ArrayObject>();
           std::vector<int64_t> shape;
-          int64_t total = 1;
-          for (int i = 0; i < n; ++i) {
-            shape.push_back(dims[i].asInt());
-            total *= dims[i].asInt();
-          }
+          for (int i = 0; i < n; ++i) shape.push_back(dims[i].asInt());
+          SYNC();
+          const int64_t total = shapeElementCount(shape);  // checked: a wrapped product could match
           if (total != a->size()) {
             SYNC();
             throwError(errc::Value, "cannot reshape " + std::to_string(a->size()) + " elements into " + std::to_string(total));

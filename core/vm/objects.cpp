@@ -24,12 +24,6 @@ const char* dtypeName(DType t) {
 
 namespace {
 
-int64_t productOf(const std::vector<int64_t>& dims) {
-  int64_t n = 1;
-  for (int64_t x : dims) n *= x;
-  return n;
-}
-
 std::string shapeText(const std::vector<int64_t>& dims) {
   std::string s = "[";
   for (size_t k = 0; k < dims.size(); ++k) {
@@ -41,6 +35,24 @@ std::string shapeText(const std::vector<int64_t>& dims) {
 
 }  // namespace
 
+int64_t shapeElementCount(const int64_t* dims, size_t rank) {
+  int64_t n = 1;
+  bool overflow = false;
+  for (size_t k = 0; k < rank; ++k) {
+    if (dims[k] <= 0) return 0;  // an empty extent makes the array empty, whatever the rest
+    overflow = overflow || __builtin_mul_overflow(n, dims[k], &n);
+  }
+  if (overflow) {
+    throwError(errc::Value, "array shape " + shapeText(std::vector<int64_t>(dims, dims + rank)) +
+                                " has too many elements (more than 9223372036854775807)");
+  }
+  // 8 bytes per element is the widest dtype; beyond the address space no allocator can help.
+  if (static_cast<uint64_t>(n) > SIZE_MAX / 8) {
+    throwError(errc::Runtime, "out of memory (allocation too large)");
+  }
+  return n;
+}
+
 ArrayObject::ArrayObject(DType t, std::vector<int64_t> dims)
     : Object(ObjKind::Array), dtype(t), shape(std::move(dims)) {
   for (int64_t x : shape) {
@@ -49,7 +61,7 @@ ArrayObject::ArrayObject(DType t, std::vector<int64_t> dims)
                                   shapeText(shape));
     }
   }
-  const auto n = static_cast<size_t>(productOf(shape));
+  const auto n = static_cast<size_t>(shapeElementCount(shape));
   switch (dtype) {
     case DType::Double: d.assign(n, 0.0); break;
     case DType::Int: i.assign(n, 0); break;
@@ -148,8 +160,7 @@ void ArrayObject::resizeFlat(int64_t n) {
     return;
   }
   // Higher rank: grow/shrink along axis 0 when the trailing block divides n, else flatten.
-  int64_t trailing = 1;
-  for (size_t k = 1; k < shape.size(); ++k) trailing *= shape[k];
+  const int64_t trailing = shapeElementCount(shape.data() + 1, shape.size() - 1);
   if (trailing > 0 && n % trailing == 0) {
     shape[0] = n / trailing;
   } else {
@@ -159,6 +170,50 @@ void ArrayObject::resizeFlat(int64_t n) {
 
 Ref<ArrayObject> makeArray(DType t, std::vector<int64_t> dims) {
   return make<ArrayObject>(t, std::move(dims));
+}
+
+namespace {
+// Containers whose last reference a container's destructor dropped, waiting to be freed by
+// the outermost destructor's loop: freeing stays one level deep however deep the nesting.
+thread_local std::vector<Value> tDoomed;
+thread_local bool tDraining = false;
+
+bool isLastRefToContainer(const Value& v) {
+  if (!v.isObject()) return false;
+  const Object* o = v.asObject();
+  return (o->kind == ObjKind::Collection || o->kind == ObjKind::Table || o->kind == ObjKind::Special) &&
+         o->refs.load(std::memory_order_relaxed) == 1;
+}
+}  // namespace
+
+void releaseElements(std::vector<Value>& values) {
+  for (Value& v : values) {
+    if (!isLastRefToContainer(v)) continue;  // freed by the vector's destructor, no recursion
+    try {
+      tDoomed.push_back(std::move(v));
+    } catch (...) {  // no memory for the list: v stays and is freed recursively
+    }
+  }
+  if (tDraining) return;
+  tDraining = true;
+  while (!tDoomed.empty()) {
+    Value doomed = std::move(tDoomed.back());
+    tDoomed.pop_back();
+    // `doomed` dies here; its destructor's releaseElements only appends to tDoomed
+  }
+  tDraining = false;
+}
+
+TableObject::~TableObject() {
+  releaseElements(values_);
+  std::vector<Value> entryValues;
+  try {
+    for (Entry& e : entries_) {
+      if (isLastRefToContainer(e.value)) entryValues.push_back(std::move(e.value));
+    }
+  } catch (...) {  // out of memory: the rest are freed recursively
+  }
+  releaseElements(entryValues);
 }
 
 Ref<CollectionObject> makeCollection(std::vector<Value> items) {

@@ -48,8 +48,23 @@ struct ArrayObject : Object {
 
 Ref<ArrayObject> makeArray(DType t, std::vector<int64_t> dims);
 
+// The element count of a shape, checked: every place that turns a shape into a count (to
+// size a buffer or compare sizes) goes through it, so a product that overflows int64 is a
+// tgValueError instead of a wrapped count that later indexes out of bounds. A count whose
+// bytes cannot be addressed (size_t is 32-bit in wasm) is "out of memory (allocation too
+// large)". Negative extents are the caller's to reject first (they give 0 here).
+int64_t shapeElementCount(const int64_t* dims, size_t rank);
+inline int64_t shapeElementCount(const std::vector<int64_t>& dims) {
+  return shapeElementCount(dims.data(), dims.size());
+}
+
+// Containers free their elements without recursing (releaseElements): dropping a chain
+// of a million nested collections must not overflow the C++ stack.
+void releaseElements(std::vector<Value>& values);
+
 struct CollectionObject : Object {
   CollectionObject() : Object(ObjKind::Collection) {}
+  ~CollectionObject() override { releaseElements(items); }
   std::vector<Value> items;
 };
 
@@ -124,6 +139,7 @@ class IntIndexMap {
 // removal leaves a tombstone that is compacted lazily so iteration order stays stable.
 struct TableObject : Object {
   TableObject() : Object(ObjKind::Table) {}
+  ~TableObject() override;
 
   void clear();  // back to an empty, dense table
   // Key must be int or string (else tgTypeError).
@@ -198,6 +214,7 @@ struct SpecialLayout {
 struct SpecialObject : Object {
   explicit SpecialObject(std::shared_ptr<const SpecialLayout> l)
       : Object(ObjKind::Special), layout(std::move(l)), fields(layout->fieldNames.size()) {}
+  ~SpecialObject() override { releaseElements(fields); }
   std::shared_ptr<const SpecialLayout> layout;
   std::vector<Value> fields;
 };

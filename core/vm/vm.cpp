@@ -8,6 +8,7 @@
 #include <iostream>
 #include <stdexcept>
 
+#include "runtime/compare.h"
 #include "runtime/errors.h"
 #include "runtime/format.h"
 #include "vm/thread_pool.h"
@@ -366,37 +367,7 @@ Value VM::callMethodDynamic(const std::string& name, Value* args, int nargs) {
 
 std::string VM::cacheKeyOf(const Value* args, int n) const {
   std::string k;
-  for (int i = 0; i < n; ++i) {
-    const Value& a = args[i];
-    char tag = static_cast<char>('0' + static_cast<int>(a.type()));
-    k += tag;
-    switch (a.type()) {
-      case ValueType::Int: {
-        int64_t v = a.asInt();
-        k.append(reinterpret_cast<const char*>(&v), sizeof v);
-        break;
-      }
-      case ValueType::Double: {
-        double v = a.asDouble();
-        k.append(reinterpret_cast<const char*>(&v), sizeof v);
-        break;
-      }
-      case ValueType::Bool: k += a.asBool() ? '1' : '0'; break;
-      case ValueType::Object:
-        if (a.isKind(ObjKind::String)) {
-          const std::string& s = stringOf(a);
-          uint64_t len = s.size();
-          k.append(reinterpret_cast<const char*>(&len), sizeof len);
-          k += s;
-        } else {
-          // other objects are memoised by identity
-          const Object* p = a.asObject();
-          k.append(reinterpret_cast<const char*>(&p), sizeof p);
-        }
-        break;
-      default: break;
-    }
-  }
+  for (int i = 0; i < n; ++i) appendValueKey(k, args[i]);  // by value, deep (docs: cached)
   return k;
 }
 
@@ -552,7 +523,25 @@ std::string VM::formatError(const ErrorObject& e, const Program& p) {
   if (!e.trace.empty() && e.trace[0].line > 0)
     out += e.trace[0].file + ":" + std::to_string(e.trace[0].line) + ":" + std::to_string(e.trace[0].col) + ": ";
   out += e.category + ": " + e.message + "\n";
-  for (const TraceFrame& f : e.trace) {
+  // A run of identical frames (deep recursion) prints three times and then a count, as
+  // Python does: a stack overflow's trace is not 10000 lines.
+  constexpr int kShownRepeats = 3;
+  int repeats = 0;
+  auto endRun = [&] {
+    if (repeats > kShownRepeats) {
+      const int more = repeats - kShownRepeats;
+      out += "  [Previous line repeated " + std::to_string(more) + " more time" + (more == 1 ? "" : "s") + "]\n";
+    }
+    repeats = 0;
+  };
+  for (size_t k = 0; k < e.trace.size(); ++k) {
+    const TraceFrame& f = e.trace[k];
+    if (k > 0) {
+      const TraceFrame& prev = e.trace[k - 1];
+      const bool same = f.function == prev.function && f.file == prev.file && f.line == prev.line && f.col == prev.col;
+      if (!same) endRun();
+    }
+    if (++repeats > kShownRepeats) continue;
     out += "  at " + f.function;
     if (f.line > 0) out += " (" + f.file + ":" + std::to_string(f.line) + ":" + std::to_string(f.col) + ")";
     out += "\n";
@@ -573,6 +562,7 @@ std::string VM::formatError(const ErrorObject& e, const Program& p) {
       }
     }
   }
+  endRun();
   return out;
 }
 
@@ -608,6 +598,11 @@ void VM::parallelFor(int64_t n, const std::function<void(NativeContext&, int64_t
   flushOutput();
   int T = opts_.threads;
   if (T <= 1 || n < 2) {
+    struct Serial {  // restores the count however body ends
+      int& depth;
+      explicit Serial(int& d) : depth(d) { ++depth; }
+      ~Serial() { --depth; }
+    } serial(serialParallel_);
     body(*this, 0, n);
     return;
   }
@@ -644,19 +639,31 @@ void VM::parallelFor(int64_t n, const std::function<void(NativeContext&, int64_t
     if (errors[k]) std::rethrow_exception(errors[k]);
 }
 
-void VM::runParfor(int function, int64_t lo, int64_t hi, int64_t step, const Value* caps, int ncap) {
+void VM::runParfor(int function, int64_t lo, int64_t hi, bool inclusive, int64_t step, const Value* caps,
+                   int ncap) {
   if (step == 0) throwError(errc::Value, "for step must not be zero");
-  int64_t count = 0;
-  if (step > 0 && hi > lo) count = (hi - lo + step - 1) / step;
-  if (step < 0 && hi < lo) count = (lo - hi + (-step) - 1) / (-step);
-  if (count <= 0) return;
+  // Iteration count in unsigned arithmetic: hi - lo and the values near the int limits must
+  // not wrap (a range ending at 9223372036854775807 used to run no iteration).
+  const bool up = step > 0;
+  if (up ? (inclusive ? hi < lo : hi <= lo) : (inclusive ? hi > lo : hi >= lo)) return;
+  const uint64_t span = up ? static_cast<uint64_t>(hi) - static_cast<uint64_t>(lo)
+                           : static_cast<uint64_t>(lo) - static_cast<uint64_t>(hi);
+  const uint64_t ustep = up ? static_cast<uint64_t>(step) : uint64_t{0} - static_cast<uint64_t>(step);
+  const uint64_t ucount = (inclusive ? span : span - 1) / ustep + 1;
+  if (ucount > static_cast<uint64_t>(INT64_MAX)) throwError(errc::Value, "parfor range has too many iterations");
+  const auto count = static_cast<int64_t>(ucount);
+  // lo + k*step for 0 <= k < count is a value of the range, so it fits; computed modulo 2^64
+  // because k*step alone may not
+  auto at = [lo, step](int64_t k) {
+    return static_cast<int64_t>(static_cast<uint64_t>(lo) + static_cast<uint64_t>(k) * static_cast<uint64_t>(step));
+  };
   std::vector<Value> capture(caps, caps + ncap);
   parallelFor(count, [&](NativeContext& ctx, int64_t b, int64_t e) {
-    // one call per chunk: the body function loops from its first to its limit value
+    // one call per chunk: the body function loops from its first through its last value
     VM& vm = static_cast<VM&>(ctx);
     std::vector<Value> args(3 + ncap);
-    args[0] = Value::integer(lo + b * step);
-    args[1] = Value::integer(lo + e * step);
+    args[0] = Value::integer(at(b));
+    args[1] = Value::integer(at(e - 1));
     args[2] = Value::integer(step);
     for (int i = 0; i < ncap; ++i) args[3 + i] = capture[i];
     vm.invokeFromNative(function, args.data(), 3 + ncap);

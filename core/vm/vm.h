@@ -80,6 +80,8 @@ class VM final : public NativeContext {
   std::vector<Value>& globals() { return *globals_; }
 
   void flushOutput();
+  // Printed text not yet handed to opts.out (a crash handler writes it before dying).
+  const std::string& pendingOutput() const { return outBuf_; }
 
   // NativeContext
   Value callByName(std::string_view name, const Value* args, int nargs) override;
@@ -124,7 +126,7 @@ class VM final : public NativeContext {
   void captureTrace(ErrorObject& e);
   Value invokeFromNative(int function, const Value* args, int nargs);
   int resolveByName(std::string_view name, const Value* args, int nargs) const;
-  void runParfor(int function, int64_t lo, int64_t hi, int64_t step, const Value* caps, int ncap);
+  void runParfor(int function, int64_t lo, int64_t hi, bool inclusive, int64_t step, const Value* caps, int ncap);
   Value defaultValue(const Type& t) const;
   Value checkType(Value v, const Type& t) const;
   Value callMethodDynamic(const std::string& name, Value* args, int nargs);
@@ -162,6 +164,9 @@ class VM final : public NativeContext {
   std::vector<std::unordered_map<std::string, Value>> caches_;
   std::string outBuf_;
   bool worker_ = false;
+  // parallelFor running its iterations on this VM itself (1 thread, wasm): global stores
+  // fail as on a worker, so the rule does not depend on the thread count
+  int serialParallel_ = 0;
   Value result_;
   Ref<ErrorObject> error_;
   size_t sliceDepth_ = 0;

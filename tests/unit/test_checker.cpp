@@ -72,6 +72,26 @@ TEST(Checker, FormattedUndefinedNameMatchesTheDocs) {
   EXPECT_EQ(r.formatDiagnostics(true).rfind("test.tg:2:7: Name error at line 2, column 7:", 0), 0u);
 }
 
+// Columns count UTF-8 code points, and the caret gets one blank per character before it.
+TEST(Checker, CaretColumnAfterMultiByteText) {
+  BuildResult r = build("string s = \"\xc3\xa9\xe2\x98\x83\" + y;\n");
+  ASSERT_EQ(r.diagnostics.size(), 1u);
+  EXPECT_EQ(r.diagnostics[0].col, 19);
+  EXPECT_EQ(r.formatDiagnostics(false),
+            "Name error at line 1, column 19: undefined name 'y'\n"
+            "string s = \"\xc3\xa9\xe2\x98\x83\" + y;\n"
+            "                  ^\n");
+}
+
+// Diagnostics of different passes come out in line order.
+TEST(Checker, DiagnosticsSortedByLine) {
+  BuildResult r = build("func f() -> int { return a; }\nint x = \"s\";\nprint(b);\n");
+  ASSERT_EQ(r.diagnostics.size(), 3u);
+  EXPECT_EQ(r.diagnostics[0].line, 1);
+  EXPECT_EQ(r.diagnostics[1].line, 2);
+  EXPECT_EQ(r.diagnostics[2].line, 3);
+}
+
 TEST(Checker, Redeclaration) {
   expectOne("int x = 1;\nint x = 2;\n", "Name error", 2, "already declared");
   expectOne("func f() {\n  int a = 1;\n  int a = 2;\n}\n", "Name error", 3, "already declared");

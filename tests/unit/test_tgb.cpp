@@ -449,7 +449,7 @@ TEST(Tgb, FileStartsWithMagicAndVersion) {
   EXPECT_EQ(root.entries[0].first.str, "magic");
   EXPECT_EQ(root.entries[0].second.str, "TGBC");
   ASSERT_NE(root.find("version"), nullptr);
-  EXPECT_EQ(root.find("version")->u, 1u);
+  EXPECT_EQ(root.find("version")->u, static_cast<uint64_t>(kTgbFormatVersion));
   const Value* code = root.find("functions")->items[1].find("code");
   ASSERT_NE(code, nullptr);
   EXPECT_EQ(code->type, Value::Type::Bytes);
@@ -513,8 +513,8 @@ TEST(Tgb, ClearMessages) {
       if (k.str == key) return v;
     throw std::runtime_error(key);
   };
-  expectTgbError(withEdit([&](Value& r) { entry(r, "version") = Value::uint(2); }),
-                 "unsupported format version 2");
+  expectTgbError(withEdit([&](Value& r) { entry(r, "version") = Value::uint(99); }),
+                 "unsupported format version 99");
   expectTgbError(withEdit([&](Value& r) { r.entries.pop_back(); }), "missing key \"mainTakesArgs\"");
   expectTgbError(withEdit([&](Value& r) { r.set("strings", Value::array()); }),
                  "duplicate key \"strings\"");
@@ -533,7 +533,7 @@ TEST(Tgb, ClearMessages) {
   // Decoding runs the verifier.
   expectTgbError(withEdit([&](Value& r) { entry(r, "mainFunction") = Value::uint(9); }),
                  "program: mainFunction 9 out of range");
-  // Unknown keys are ignored (forward compatibility within version 1).
+  // Unknown keys are ignored (forward compatibility within a version).
   EXPECT_NO_THROW((void)decodeProgram(withEdit([&](Value& r) { r.set("future", Value::null()); })));
 }
 

@@ -587,3 +587,13 @@ TEST(VM, LiteralTemporariesAreFreed) {
 }
 
 }  // namespace
+
+// The default memory cap leaves a quarter of the available memory as headroom (a cap at
+// the full RAM let the kernel's OOM killer end a program before its allocation failed).
+TEST(Engine, DefaultMemoryCapLeavesHeadroom) {
+  const uint64_t GiB = uint64_t{1} << 30;
+  EXPECT_EQ(tg::defaultMemoryCap(24 * GiB, 20 * GiB), 15 * GiB);  // 3/4 of MemAvailable
+  EXPECT_EQ(tg::defaultMemoryCap(16 * GiB, 0), 12 * GiB);         // unknown: 3/4 of RAM
+  EXPECT_EQ(tg::defaultMemoryCap(16 * GiB, 32 * GiB), 12 * GiB);  // never above RAM
+  EXPECT_EQ(tg::defaultMemoryCap(2 * GiB, GiB / 2), GiB);         // at least 1 GiB
+}
