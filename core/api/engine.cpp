@@ -17,6 +17,7 @@
 #endif
 
 #include "compiler/compiler.h"
+#include "compiler/verifier.h"
 #include "lang/lexer.h"
 #include "lang/parser.h"
 #include "runtime/errors.h"
@@ -183,6 +184,17 @@ BuildResult buildSource(const std::string& path, const std::string& source, cons
   CompileOptions co;
   co.optimize = opts.optimize;
   res.program = compileProgram(checked, standardLibraryInterface(), res.files, co);
+  // The compiler's output must pass the same verifier as a .tgb file: a failure here is a
+  // compiler bug (a wrong stack depth, a jump off the end), reported instead of run.
+  try {
+    verifyProgram(res.program);
+  } catch (const VerifyError& e) {
+    Diagnostic d;
+    d.category = "Internal error";
+    d.message = std::string("the compiled program fails verification: ") + e.what();
+    res.diagnostics.push_back(d);
+    res.program = Program();
+  }
   return res;
 }
 
@@ -268,12 +280,18 @@ std::function<void(std::string_view)> orStderr(const std::function<void(std::str
   return [](std::string_view s) { std::cerr << s; };
 }
 
+// On failure returns nullptr and sets rc: 2 for bytecode the linker rejects, else 1.
 std::unique_ptr<VM> makeVM(const Program& program, const RunOptions& opts,
-                           const std::function<void(std::string_view)>& err, bool& ok) {
+                           const std::function<void(std::string_view)>& err, bool& ok, int& rc) {
   ok = false;
+  rc = 1;
   std::shared_ptr<const LinkedProgram> lp;
   try {
     lp = linkProgram(program, Registry::standard());
+  } catch (const VerifyError& e) {
+    err(std::string("invalid bytecode: ") + e.what() + "\n");
+    rc = 2;
+    return nullptr;
   } catch (std::exception& e) {
     err(std::string("error: ") + e.what() + "\n");
     return nullptr;
@@ -298,8 +316,9 @@ Value argsCollection(const RunOptions& opts) {
 int runProgram(const Program& program, const RunOptions& opts) {
   auto err = orStderr(opts.err);
   bool ok;
-  std::unique_ptr<VM> vm = makeVM(program, opts, err, ok);
-  if (!ok) return 1;
+  int rc;
+  std::unique_ptr<VM> vm = makeVM(program, opts, err, ok, rc);
+  if (!ok) return rc;
   int code = 0;
   try {
     vm->call(program.scriptFunction, {});
@@ -322,8 +341,9 @@ int runTests(const Program& program, const RunOptions& opts) {
   auto err = orStderr(opts.err);
   auto out = orStdout(opts.out);
   bool ok;
-  std::unique_ptr<VM> vm = makeVM(program, opts, err, ok);
-  if (!ok) return 1;
+  int rc;
+  std::unique_ptr<VM> vm = makeVM(program, opts, err, ok, rc);
+  if (!ok) return rc;
   try {
     vm->call(program.scriptFunction, {});
   } catch (ThrownError& e) {

@@ -93,7 +93,7 @@ int loadProgram(const std::string& path, const Common& c, Program& out) {
     try {
       out = decodeProgram(bytes);
     } catch (std::exception& e) {
-      std::cerr << path << ": invalid .tgb file: " << e.what() << "\n";
+      std::cerr << path << ": invalid bytecode: " << e.what() << "\n";
       return 2;
     }
     return 0;

@@ -3,6 +3,7 @@
 #include <cstring>
 #include <functional>
 #include <map>
+#include <stdexcept>
 #include <unordered_map>
 
 #include "compiler/optimizer.h"
@@ -21,19 +22,25 @@ class Emitter {
 
   void at(const SrcPos& p) { pos_ = p; }
 
-  // Emits `op` with operands; `delta` is the net stack effect.
-  void emit(Op op, std::initializer_list<int32_t> operands, int delta) {
+  // Emits `op` with operands; its stack effect comes from the opcode table (opcodes.h), the
+  // one the verifier checks the result against. A depth below zero is a compiler bug.
+  void emit(Op op, std::initializer_list<int32_t> operands) {
     markLoc();
+    const int at = pc();
     f_.code.push_back(static_cast<int32_t>(op));
     for (int32_t x : operands) f_.code.push_back(x);
-    depth_ += delta;
+    const StackEffect e = opStackEffect(op, operands.begin(), static_cast<int>(operands.size()));
+    if (e.pops > depth_)
+      throw std::logic_error("internal compiler error: " + f_.name + " pc " + std::to_string(at) + ": " +
+                             opInfo(op).name + " pops " + std::to_string(e.pops) +
+                             " value(s) but the stack holds " + std::to_string(depth_));
+    depth_ += static_cast<int>(e.pushes - e.pops);
     if (depth_ > f_.maxStack) f_.maxStack = depth_;
-    if (depth_ < 0) depth_ = 0;  // defensive: never underflow the accounting
   }
 
   // Emits a jump-like instruction whose last operand is patched later; returns its slot.
-  int emitJump(Op op, std::initializer_list<int32_t> operands, int delta) {
-    emit(op, operands, delta);
+  int emitJump(Op op, std::initializer_list<int32_t> operands) {
+    emit(op, operands);
     f_.code.push_back(-1);
     return pc() - 1;
   }
@@ -187,24 +194,24 @@ class Compiler {
         if (!ended) {
           if (fp.returnsValue) {
             if (fi.decl) em.at(fi.decl->range.end);
-            em.emit(Op::MISSING_RETURN, {}, 0);
+            em.emit(Op::MISSING_RETURN, {});
           } else {
-            em.emit(Op::RETURN_NONE, {}, 0);
+            em.emit(Op::RETURN_NONE, {});
           }
         }
         break;
       }
       case FunctionInfo::Kind::Script: {
         fp.numParams = 0;
-        for (auto& [module, alias] : c_.imports) em.emit(Op::IMPORT_MODULE, {str(module), str(alias)}, 0);
+        for (auto& [module, alias] : c_.imports) em.emit(Op::IMPORT_MODULE, {str(module), str(alias)});
         compileStmtList(fi.body);
-        em.emit(Op::RETURN_NONE, {}, 0);
+        em.emit(Op::RETURN_NONE, {});
         break;
       }
       case FunctionInfo::Kind::Test: {
         fp.numParams = 0;
         compileStmtList(fi.body);
-        em.emit(Op::RETURN_NONE, {}, 0);
+        em.emit(Op::RETURN_NONE, {});
         break;
       }
       case FunctionInfo::Kind::ParforBody: {
@@ -219,7 +226,7 @@ class Compiler {
           compileStmtList(fi.body);
           if (skip >= 0) em.patch(skip);
         });
-        em.emit(Op::RETURN_NONE, {}, 0);
+        em.emit(Op::RETURN_NONE, {});
         break;
       }
       case FunctionInfo::Kind::Constructor: compileConstructor(fi, fp); break;
@@ -227,7 +234,6 @@ class Compiler {
     fp.numLocals = std::max(fi.numLocals, fp.numParams);
     fp.localNames = fi.localNames;
     fp.localNames.resize(fp.numLocals);
-    fp.maxStack += 2;
     em_ = nullptr;
   }
 
@@ -236,25 +242,25 @@ class Compiler {
     const SpecialInfo& sp = c_.specials[fi.special];
     fp.numParams = static_cast<int>(fi.params.size());
     em.at(sp.range.begin);  // constructor code maps to the special's declaration
-    em.emit(Op::NEW_SPECIAL, {fi.special}, 1);
-    em.emit(Op::STORE_LOCAL, {fi.selfSlot}, -1);
+    em.emit(Op::NEW_SPECIAL, {fi.special});
+    em.emit(Op::STORE_LOCAL, {fi.selfSlot});
     for (size_t i = 0; i < sp.fields.size(); ++i) {
       const FieldInfo& f = sp.fields[i];
       if (!f.init) continue;
       em.at(f.init->range.begin);
-      em.emit(Op::LOAD_LOCAL, {fi.selfSlot}, 1);
+      em.emit(Op::LOAD_LOCAL, {fi.selfSlot});
       expr(*f.init);
-      em.emit(Op::FIELD_SET, {static_cast<int32_t>(i)}, -2);
+      em.emit(Op::FIELD_SET, {static_cast<int32_t>(i)});
     }
     em.at(sp.range.begin);
     if (fi.initFunction >= 0) {
-      em.emit(Op::LOAD_LOCAL, {fi.selfSlot}, 1);
-      for (int i = 0; i < fp.numParams; ++i) em.emit(Op::LOAD_LOCAL, {i}, 1);
-      em.emit(Op::CALL, {fi.initFunction, fp.numParams + 1}, -fp.numParams);
-      em.emit(Op::POP, {}, -1);
+      em.emit(Op::LOAD_LOCAL, {fi.selfSlot});
+      for (int i = 0; i < fp.numParams; ++i) em.emit(Op::LOAD_LOCAL, {i});
+      em.emit(Op::CALL, {fi.initFunction, fp.numParams + 1});
+      em.emit(Op::POP, {});
     }
-    em.emit(Op::LOAD_LOCAL, {fi.selfSlot}, 1);
-    em.emit(Op::RETURN, {}, -1);
+    em.emit(Op::LOAD_LOCAL, {fi.selfSlot});
+    em.emit(Op::RETURN, {});
   }
 
   // ---------- statements ----------
@@ -288,25 +294,25 @@ class Compiler {
       case StmtKind::Assign: assign(s); break;
       case StmtKind::ExprStmt:
         expr(*s.value);
-        em.emit(Op::POP, {}, -1);
+        em.emit(Op::POP, {});
         break;
       case StmtKind::Print:
         for (const ExprPtr& a : s.args) expr(*a);
         em.at(s.range.begin);
-        em.emit(Op::PRINT, {static_cast<int32_t>(s.args.size())}, -static_cast<int>(s.args.size()));
+        em.emit(Op::PRINT, {static_cast<int32_t>(s.args.size())});
         break;
       case StmtKind::Return:
         if (fn_->decl && fn_->decl->isInit) {
-          em.emit(Op::RETURN_NONE, {}, 0);
+          em.emit(Op::RETURN_NONE, {});
         } else if (s.value && !s.value->type.is(TypeKind::None)) {
           expr(*s.value);
-          em.emit(Op::RETURN, {}, -1);
+          em.emit(Op::RETURN, {});
         } else {
           if (s.value) {
             expr(*s.value);
-            em.emit(Op::POP, {}, -1);
+            em.emit(Op::POP, {});
           }
-          em.emit(Op::RETURN_NONE, {}, 0);
+          em.emit(Op::RETURN_NONE, {});
         }
         break;
       case StmtKind::If: ifStmt(s); break;
@@ -331,19 +337,19 @@ class Compiler {
       case StmtKind::Throw:
         if (s.rethrow) {
           expr(*s.value);
-          em.emit(Op::RETHROW, {}, -1);
+          em.emit(Op::RETHROW, {});
         } else {
           if (!s.value) {
-            em.emit(Op::PUSH_CONST, {constString("")}, 1);
+            em.emit(Op::PUSH_CONST, {constString("")});
           } else if (s.value->type.is(TypeKind::String)) {
             expr(*s.value);
           } else {
-            em.emit(Op::PUSH_CONST, {constString("")}, 1);
+            em.emit(Op::PUSH_CONST, {constString("")});
             expr(*s.value);
-            em.emit(Op::CONCAT, {}, -1);
+            em.emit(Op::CONCAT, {});
           }
           em.at(s.range.begin);
-          em.emit(Op::THROW, {str(s.name)}, -1);
+          em.emit(Op::THROW, {str(s.name)});
         }
         break;
       case StmtKind::Try: tryStmt(s); break;
@@ -353,7 +359,7 @@ class Compiler {
   }
 
   void storeVar(bool global, int slot) {
-    em_->emit(global ? Op::STORE_GLOBAL : Op::STORE_LOCAL, {slot}, -1);
+    em_->emit(global ? Op::STORE_GLOBAL : Op::STORE_LOCAL, {slot});
   }
 
   void varDecl(const Stmt& s) {
@@ -363,13 +369,13 @@ class Compiler {
     } else if (s.calleeRes == Res::Constructor) {
       for (const ExprPtr& a : s.ctorArgs) expr(*a);
       int n = static_cast<int>(s.ctorArgs.size());
-      em.emit(Op::CALL, {s.calleeIndex, n}, 1 - n);
+      em.emit(Op::CALL, {s.calleeIndex, n});
     } else if (s.calleeRes == Res::NativeCtor) {
       for (const ExprPtr& a : s.ctorArgs) expr(*a);
       int n = static_cast<int>(s.ctorArgs.size());
-      em.emit(Op::CALL_NATIVE, {native(s.calleeIndex), n}, 1 - n);
+      em.emit(Op::CALL_NATIVE, {native(s.calleeIndex), n});
     } else {
-      em.emit(Op::PUSH_DEFAULT, {typeDesc(s.varType)}, 1);
+      em.emit(Op::PUSH_DEFAULT, {typeDesc(s.varType)});
     }
     storeVar(s.isGlobal, s.slot);
   }
@@ -390,12 +396,12 @@ class Compiler {
         const Expr& rhs = *v.args[1];
         if (t.type.is(TypeKind::Int) && v.type.is(TypeKind::Int)) {
           if (intLocal(rhs)) {
-            em.emit(Op::ADD_LOCAL_TO_LOCAL_I, {t.slot, rhs.slot}, 0);
+            em.emit(Op::ADD_LOCAL_TO_LOCAL_I, {t.slot, rhs.slot});
           } else if (rhs.kind == ExprKind::IntLit && fitsImm(rhs.ival)) {
-            em.emit(Op::INC_LOCAL_I, {t.slot, static_cast<int32_t>(rhs.ival)}, 0);
+            em.emit(Op::INC_LOCAL_I, {t.slot, static_cast<int32_t>(rhs.ival)});
           } else {
             expr(rhs);
-            em.emit(Op::ADD_TO_LOCAL_I, {t.slot}, -1);
+            em.emit(Op::ADD_TO_LOCAL_I, {t.slot});
           }
           return;
         }
@@ -403,16 +409,16 @@ class Compiler {
           // s = s + x: appends in place when s holds the only reference (linear, not quadratic)
           expr(rhs);
           em.at(v.range.begin);
-          em.emit(Op::CONCAT_TO_LOCAL, {t.slot}, -1);
+          em.emit(Op::CONCAT_TO_LOCAL, {t.slot});
           return;
         }
         if (t.type.is(TypeKind::Double) && v.type.is(TypeKind::Double)) {
           if (rhs.kind == ExprKind::Name && rhs.res == Res::Local && rhs.conv == Conv::None &&
               rhs.type.is(TypeKind::Double)) {
-            em.emit(Op::ADD_LOCAL_TO_LOCAL_D, {t.slot, rhs.slot}, 0);
+            em.emit(Op::ADD_LOCAL_TO_LOCAL_D, {t.slot, rhs.slot});
           } else {
             expr(rhs);
-            em.emit(Op::ADD_TO_LOCAL_D, {t.slot}, -1);
+            em.emit(Op::ADD_TO_LOCAL_D, {t.slot});
           }
           return;
         }
@@ -420,7 +426,7 @@ class Compiler {
       if (!global && v.kind == ExprKind::Binary && v.op == Tok::Minus && v.conv == Conv::None &&
           isLocalRef(*v.args[0], t.slot) && t.type.is(TypeKind::Int) && v.type.is(TypeKind::Int) &&
           v.args[1]->kind == ExprKind::IntLit && fitsImm(-v.args[1]->ival)) {
-        em.emit(Op::INC_LOCAL_I, {t.slot, static_cast<int32_t>(-v.args[1]->ival)}, 0);
+        em.emit(Op::INC_LOCAL_I, {t.slot, static_cast<int32_t>(-v.args[1]->ival)});
         return;
       }
       expr(v);
@@ -436,7 +442,7 @@ class Compiler {
         expr(v);
         em.at(t.range.begin);
         em.emit(at.elem == ElemType::Double ? Op::ASTORE_LL_D : Op::ASTORE_LL_I,
-                {t.object->slot, t.args[0]->slot}, -1);
+                {t.object->slot, t.args[0]->slot});
         return;
       }
       if (!at.is(TypeKind::Array) && t.args.size() == 1 && localRef(*t.object)) {
@@ -444,7 +450,7 @@ class Compiler {
         expr(*t.args[0]);
         expr(v);
         em.at(t.range.begin);
-        em.emit(Op::INDEX_SET_L, {t.object->slot}, -2);
+        em.emit(Op::INDEX_SET_L, {t.object->slot});
         return;
       }
       expr(*t.object);
@@ -459,15 +465,15 @@ class Compiler {
         else if (ot.elem == ElemType::Int) op = Op::ASTORE_I;
         else if (ot.elem == ElemType::Bool) op = Op::ASTORE_B;
       }
-      em.emit(op, {n}, -(n + 2));
+      em.emit(op, {n});
       return;
     }
     if (t.kind == ExprKind::Field) {
       expr(*t.object);
       expr(v);
       em.at(t.range.begin);
-      if (t.res == Res::SpecialField) em.emit(Op::FIELD_SET, {t.slot}, -2);
-      else em.emit(Op::FIELD_SET_DYN, {str(t.name)}, -2);
+      if (t.res == Res::SpecialField) em.emit(Op::FIELD_SET, {t.slot});
+      else em.emit(Op::FIELD_SET_DYN, {str(t.name)});
     }
   }
 
@@ -493,7 +499,7 @@ class Compiler {
       int next = condJumpFalse(*s.conds[i]);
       bool ended = compileBlock(s.blocks[i]);
       if (i + 1 < s.conds.size() || s.hasElse) {
-        if (!ended) ends.push_back(em.emitJump(Op::JUMP, {}, 0));
+        if (!ended) ends.push_back(em.emitJump(Op::JUMP, {}));
       }
       em.patch(next);
     }
@@ -513,7 +519,7 @@ class Compiler {
     LoopCtx lc = endLoopCtx();
     for (int c : lc.continues) em.patchTo(c, top);
     em.at(s.range.begin);
-    em.emit(Op::JUMP, {top}, 0);
+    em.emit(Op::JUMP, {top});
     if (exit >= 0) em.patch(exit);
     for (int b : lc.breaks) em.patch(b);
   }
@@ -533,9 +539,9 @@ class Compiler {
     Emitter& em = *em_;
     if (loops_.empty()) return;
     LoopCtx& lc = loops_.back();
-    for (int i = lc.tryDepth; i < tryDepth_; ++i) em.emit(Op::END_TRY, {}, 0);
-    if (isBreak) lc.breaks.push_back(em.emitJump(Op::JUMP, {}, 0));
-    else lc.continues.push_back(em.emitJump(Op::JUMP, {}, 0));
+    for (int i = lc.tryDepth; i < tryDepth_; ++i) em.emit(Op::END_TRY, {});
+    if (isBreak) lc.breaks.push_back(em.emitJump(Op::JUMP, {}));
+    else lc.continues.push_back(em.emitJump(Op::JUMP, {}));
   }
 
   // Counted loop over slots base (var), base+1 (limit), base+2 (step).
@@ -549,7 +555,7 @@ class Compiler {
       prep = inclusive ? Op::FOR_PREP_INCL : Op::FOR_PREP;
       loop = inclusive ? Op::FOR_LOOP_INCL : Op::FOR_LOOP;
     }
-    int exit = em.emitJump(prep, {base}, 0);
+    int exit = em.emitJump(prep, {base});
     int bodyStart = em.pc();
     beginLoop();
     int skip = -1;
@@ -558,7 +564,7 @@ class Compiler {
     LoopCtx lc = endLoopCtx();
     if (skip >= 0) em.patch(skip);
     for (int c : lc.continues) em.patch(c);
-    em.emit(loop, {base, bodyStart}, 0);
+    em.emit(loop, {base, bodyStart});
     em.patch(exit);
     for (int b : lc.breaks) em.patch(b);
   }
@@ -568,17 +574,17 @@ class Compiler {
     bool dbl = s.varType.is(TypeKind::Double);
     int base = s.tempBase;
     expr(*s.from);
-    em.emit(Op::STORE_LOCAL, {base}, -1);
+    em.emit(Op::STORE_LOCAL, {base});
     expr(*s.to);
-    em.emit(Op::STORE_LOCAL, {base + 1}, -1);
+    em.emit(Op::STORE_LOCAL, {base + 1});
     if (s.by) {
       expr(*s.by);
     } else if (dbl) {
-      em.emit(Op::PUSH_CONST, {constDouble(1.0)}, 1);
+      em.emit(Op::PUSH_CONST, {constDouble(1.0)});
     } else {
-      em.emit(Op::PUSH_INT, {1}, 1);
+      em.emit(Op::PUSH_INT, {1});
     }
-    em.emit(Op::STORE_LOCAL, {base + 2}, -1);
+    em.emit(Op::STORE_LOCAL, {base + 2});
     em.at(s.range.begin);
     countedLoop(base, dbl, s.inclusive, s.when.get(), [&] { compileBlock(s.body); });
   }
@@ -588,23 +594,23 @@ class Compiler {
     Emitter& em = *em_;
     int view = s.tempBase, index = s.tempBase + 1;
     expr(*s.value);
-    em.emit(Op::ITER_PREP, {}, 0);
-    em.emit(Op::STORE_LOCAL, {view}, -1);
-    em.emit(Op::PUSH_INT, {0}, 1);
-    em.emit(Op::STORE_LOCAL, {index}, -1);
+    em.emit(Op::ITER_PREP, {});
+    em.emit(Op::STORE_LOCAL, {view});
+    em.emit(Op::PUSH_INT, {0});
+    em.emit(Op::STORE_LOCAL, {index});
     int top = em.pc();
-    em.emit(Op::LOAD_LOCAL, {index}, 1);
-    em.emit(Op::ITER_LEN, {view}, 1);
-    em.emit(Op::LT_I, {}, -1);
-    int exit = em.emitJump(Op::JUMP_IF_FALSE, {}, -1);
+    em.emit(Op::LOAD_LOCAL, {index});
+    em.emit(Op::ITER_LEN, {view});
+    em.emit(Op::LT_I, {});
+    int exit = em.emitJump(Op::JUMP_IF_FALSE, {});
     int valueSlot = s.kind == StmtKind::ForEnumerate ? s.varSlots[1] : s.varSlots[0];
     if (s.kind == StmtKind::ForEnumerate) {
-      em.emit(Op::LOAD_LOCAL, {index}, 1);
-      em.emit(Op::STORE_LOCAL, {s.varSlots[0]}, -1);
+      em.emit(Op::LOAD_LOCAL, {index});
+      em.emit(Op::STORE_LOCAL, {s.varSlots[0]});
     }
-    em.emit(Op::ITER_GET, {view, index}, 1);
+    em.emit(Op::ITER_GET, {view, index});
     iterElemCheck(s.varType);
-    em.emit(Op::STORE_LOCAL, {valueSlot}, -1);
+    em.emit(Op::STORE_LOCAL, {valueSlot});
     beginLoop();
     int skip = -1;
     if (s.when) skip = condJumpFalse(*s.when);
@@ -612,8 +618,8 @@ class Compiler {
     LoopCtx lc = endLoopCtx();
     if (skip >= 0) em.patch(skip);
     for (int c : lc.continues) em.patch(c);
-    em.emit(Op::INC_LOCAL_I, {index, 1}, 0);
-    em.emit(Op::JUMP, {top}, 0);
+    em.emit(Op::INC_LOCAL_I, {index, 1});
+    em.emit(Op::JUMP, {top});
     em.patch(exit);
     for (int b : lc.breaks) em.patch(b);
   }
@@ -629,22 +635,22 @@ class Compiler {
     int n = static_cast<int>(s.args.size());
     for (int i = 0; i < n; ++i) {
       expr(*s.args[i]);
-      em.emit(Op::ITER_PREP, {}, 0);
-      em.emit(Op::STORE_LOCAL, {s.tempBase + 2 + i}, -1);
+      em.emit(Op::ITER_PREP, {});
+      em.emit(Op::STORE_LOCAL, {s.tempBase + 2 + i});
     }
-    em.emit(Op::PUSH_INT, {0}, 1);
-    em.emit(Op::STORE_LOCAL, {index}, -1);
+    em.emit(Op::PUSH_INT, {0});
+    em.emit(Op::STORE_LOCAL, {index});
     int top = em.pc();
     std::vector<int> exits;
     for (int i = 0; i < n; ++i) {
-      em.emit(Op::LOAD_LOCAL, {index}, 1);
-      em.emit(Op::ITER_LEN, {s.tempBase + 2 + i}, 1);
-      em.emit(Op::LT_I, {}, -1);
-      exits.push_back(em.emitJump(Op::JUMP_IF_FALSE, {}, -1));
+      em.emit(Op::LOAD_LOCAL, {index});
+      em.emit(Op::ITER_LEN, {s.tempBase + 2 + i});
+      em.emit(Op::LT_I, {});
+      exits.push_back(em.emitJump(Op::JUMP_IF_FALSE, {}));
     }
     for (int i = 0; i < n && i < static_cast<int>(s.varSlots.size()); ++i) {
-      em.emit(Op::ITER_GET, {s.tempBase + 2 + i, index}, 1);
-      em.emit(Op::STORE_LOCAL, {s.varSlots[i]}, -1);
+      em.emit(Op::ITER_GET, {s.tempBase + 2 + i, index});
+      em.emit(Op::STORE_LOCAL, {s.varSlots[i]});
     }
     beginLoop();
     int skip = -1;
@@ -653,8 +659,8 @@ class Compiler {
     LoopCtx lc = endLoopCtx();
     if (skip >= 0) em.patch(skip);
     for (int c : lc.continues) em.patch(c);
-    em.emit(Op::INC_LOCAL_I, {index, 1}, 0);
-    em.emit(Op::JUMP, {top}, 0);
+    em.emit(Op::INC_LOCAL_I, {index, 1});
+    em.emit(Op::JUMP, {top});
     for (int e : exits) em.patch(e);
     for (int b : lc.breaks) em.patch(b);
   }
@@ -666,18 +672,18 @@ class Compiler {
     for (int d = 0; d < n; ++d) {
       int base = s.tempBase + 3 * d;
       expr(*s.args[d]);
-      em.emit(Op::STORE_LOCAL, {base + 1}, -1);
-      em.emit(Op::PUSH_INT, {1}, 1);
-      em.emit(Op::STORE_LOCAL, {base + 2}, -1);
+      em.emit(Op::STORE_LOCAL, {base + 1});
+      em.emit(Op::PUSH_INT, {1});
+      em.emit(Op::STORE_LOCAL, {base + 2});
     }
     beginLoop();  // the grid's break target
     std::vector<int> exits;
     std::vector<int> starts;
     for (int d = 0; d < n; ++d) {
       int base = s.tempBase + 3 * d;
-      em.emit(Op::PUSH_INT, {0}, 1);
-      em.emit(Op::STORE_LOCAL, {base}, -1);
-      exits.push_back(em.emitJump(Op::FOR_PREP, {base}, 0));
+      em.emit(Op::PUSH_INT, {0});
+      em.emit(Op::STORE_LOCAL, {base});
+      exits.push_back(em.emitJump(Op::FOR_PREP, {base}));
       starts.push_back(em.pc());
     }
     int skip = -1;
@@ -688,7 +694,7 @@ class Compiler {
     for (int c : lc.continues) em.patch(c);
     for (int d = n - 1; d >= 0; --d) {
       int base = s.tempBase + 3 * d;
-      em.emit(Op::FOR_LOOP, {base, starts[d]}, 0);
+      em.emit(Op::FOR_LOOP, {base, starts[d]});
       em.patch(exits[d]);
     }
     for (int b : lc.breaks) em.patch(b);
@@ -701,7 +707,7 @@ class Compiler {
       expr(*s.from);
       expr(*s.to);
       if (s.by) expr(*s.by);
-      else em.emit(Op::PUSH_INT, {1}, 1);
+      else em.emit(Op::PUSH_INT, {1});
       inclusive = s.inclusive;
     } else {
       // the body runs k = 0 .. count-1 over views/extents computed once here
@@ -710,48 +716,48 @@ class Compiler {
       if (s.kind == StmtKind::ForGrid) {
         for (int i = 0; i < n; ++i) {
           expr(*s.args[i]);
-          em.emit(Op::STORE_LOCAL, {s.tempBase + i}, -1);
+          em.emit(Op::STORE_LOCAL, {s.tempBase + i});
         }
         std::vector<int> empty;
-        for (int i = 0; i < n; ++i) empty.push_back(em.emitJump(Op::JUMP_IF_NOT_GT_LK_I, {s.tempBase + i, 0}, 0));
-        em.emit(Op::PUSH_INT, {1}, 1);
+        for (int i = 0; i < n; ++i) empty.push_back(em.emitJump(Op::JUMP_IF_NOT_GT_LK_I, {s.tempBase + i, 0}));
+        em.emit(Op::PUSH_INT, {1});
         for (int i = 0; i < n; ++i) {
-          em.emit(Op::LOAD_LOCAL, {s.tempBase + i}, 1);
-          em.emit(Op::MUL_I, {}, -1);
+          em.emit(Op::LOAD_LOCAL, {s.tempBase + i});
+          em.emit(Op::MUL_I, {});
         }
-        em.emit(Op::STORE_LOCAL, {count}, -1);
-        int done = em.emitJump(Op::JUMP, {}, 0);
+        em.emit(Op::STORE_LOCAL, {count});
+        int done = em.emitJump(Op::JUMP, {});
         for (int e : empty) em.patch(e);
-        em.emit(Op::PUSH_INT, {0}, 1);
-        em.emit(Op::STORE_LOCAL, {count}, -1);
+        em.emit(Op::PUSH_INT, {0});
+        em.emit(Op::STORE_LOCAL, {count});
         em.patch(done);
       } else {
         for (int i = 0; i < n; ++i) {
           expr(s.kind == StmtKind::ForZip ? *s.args[i] : *s.value);
-          em.emit(Op::ITER_PREP, {}, 0);
-          em.emit(Op::STORE_LOCAL, {s.tempBase + i}, -1);
+          em.emit(Op::ITER_PREP, {});
+          em.emit(Op::STORE_LOCAL, {s.tempBase + i});
         }
-        em.emit(Op::ITER_LEN, {s.tempBase}, 1);
-        em.emit(Op::STORE_LOCAL, {count}, -1);
+        em.emit(Op::ITER_LEN, {s.tempBase});
+        em.emit(Op::STORE_LOCAL, {count});
         for (int i = 1; i < n; ++i) {  // zip stops at the shortest
           int scratch = count + 1;
-          em.emit(Op::ITER_LEN, {s.tempBase + i}, 1);
-          em.emit(Op::STORE_LOCAL, {scratch}, -1);
-          int skip = em.emitJump(Op::JUMP_IF_NOT_LT_LL_I, {scratch, count}, 0);
-          em.emit(Op::LOAD_LOCAL, {scratch}, 1);
-          em.emit(Op::STORE_LOCAL, {count}, -1);
+          em.emit(Op::ITER_LEN, {s.tempBase + i});
+          em.emit(Op::STORE_LOCAL, {scratch});
+          int skip = em.emitJump(Op::JUMP_IF_NOT_LT_LL_I, {scratch, count});
+          em.emit(Op::LOAD_LOCAL, {scratch});
+          em.emit(Op::STORE_LOCAL, {count});
           em.patch(skip);
         }
       }
-      em.emit(Op::PUSH_INT, {0}, 1);
-      em.emit(Op::LOAD_LOCAL, {count}, 1);
-      em.emit(Op::PUSH_INT, {1}, 1);
+      em.emit(Op::PUSH_INT, {0});
+      em.emit(Op::LOAD_LOCAL, {count});
+      em.emit(Op::PUSH_INT, {1});
     }
-    for (int slot : s.captureSlots) em.emit(Op::LOAD_LOCAL, {slot}, 1);
+    for (int slot : s.captureSlots) em.emit(Op::LOAD_LOCAL, {slot});
     if (s.when) parforWhen_[s.parforFunction] = s.when.get();
     int n = static_cast<int>(s.captureSlots.size());
     em.at(s.range.begin);
-    em.emit(Op::PARFOR, {s.parforFunction, n, inclusive ? 1 : 0}, -(3 + n));
+    em.emit(Op::PARFOR, {s.parforFunction, n, inclusive ? 1 : 0});
   }
 
   // Top of a lifted parfor body: set the loop variables from the linear index k (slot 0).
@@ -760,34 +766,34 @@ class Compiler {
     int firstHidden = 3 + static_cast<int>(s.captureSlots.size()) - s.parforHidden;
     switch (s.kind) {
       case StmtKind::ForIter:
-        em.emit(Op::ITER_GET, {firstHidden, 0}, 1);
-        em.emit(Op::STORE_LOCAL, {s.varSlots[0]}, -1);
+        em.emit(Op::ITER_GET, {firstHidden, 0});
+        em.emit(Op::STORE_LOCAL, {s.varSlots[0]});
         break;
       case StmtKind::ForEnumerate:
-        em.emit(Op::LOAD_LOCAL, {0}, 1);
-        em.emit(Op::STORE_LOCAL, {s.varSlots[0]}, -1);
-        em.emit(Op::ITER_GET, {firstHidden, 0}, 1);
-        em.emit(Op::STORE_LOCAL, {s.varSlots[1]}, -1);
+        em.emit(Op::LOAD_LOCAL, {0});
+        em.emit(Op::STORE_LOCAL, {s.varSlots[0]});
+        em.emit(Op::ITER_GET, {firstHidden, 0});
+        em.emit(Op::STORE_LOCAL, {s.varSlots[1]});
         break;
       case StmtKind::ForZip:
         for (size_t i = 0; i < s.varSlots.size(); ++i) {
-          em.emit(Op::ITER_GET, {firstHidden + static_cast<int>(i), 0}, 1);
-          em.emit(Op::STORE_LOCAL, {s.varSlots[i]}, -1);
+          em.emit(Op::ITER_GET, {firstHidden + static_cast<int>(i), 0});
+          em.emit(Op::STORE_LOCAL, {s.varSlots[i]});
         }
         break;
       case StmtKind::ForGrid: {
         // row-major: the last index varies fastest
-        em.emit(Op::LOAD_LOCAL, {0}, 1);
-        em.emit(Op::STORE_LOCAL, {s.parforTmp}, -1);
+        em.emit(Op::LOAD_LOCAL, {0});
+        em.emit(Op::STORE_LOCAL, {s.parforTmp});
         for (int d = static_cast<int>(s.varSlots.size()) - 1; d >= 0; --d) {
-          em.emit(Op::LOAD_LOCAL, {s.parforTmp}, 1);
-          em.emit(Op::LOAD_LOCAL, {firstHidden + d}, 1);
-          em.emit(Op::MOD_I, {}, -1);
-          em.emit(Op::STORE_LOCAL, {s.varSlots[d]}, -1);
-          em.emit(Op::LOAD_LOCAL, {s.parforTmp}, 1);
-          em.emit(Op::LOAD_LOCAL, {firstHidden + d}, 1);
-          em.emit(Op::DIV_I, {}, -1);
-          em.emit(Op::STORE_LOCAL, {s.parforTmp}, -1);
+          em.emit(Op::LOAD_LOCAL, {s.parforTmp});
+          em.emit(Op::LOAD_LOCAL, {firstHidden + d});
+          em.emit(Op::MOD_I, {});
+          em.emit(Op::STORE_LOCAL, {s.varSlots[d]});
+          em.emit(Op::LOAD_LOCAL, {s.parforTmp});
+          em.emit(Op::LOAD_LOCAL, {firstHidden + d});
+          em.emit(Op::DIV_I, {});
+          em.emit(Op::STORE_LOCAL, {s.parforTmp});
         }
         break;
       }
@@ -799,32 +805,32 @@ class Compiler {
   void tryStmt(const Stmt& s) {
     Emitter& em = *em_;
     int depth = em.depth();
-    int handler = em.emitJump(Op::TRY, {}, 0);
+    int handler = em.emitJump(Op::TRY, {});
     ++tryDepth_;
     compileBlock(s.body);
     --tryDepth_;
-    em.emit(Op::END_TRY, {}, 0);
+    em.emit(Op::END_TRY, {});
     std::vector<int> ends;
-    ends.push_back(em.emitJump(Op::JUMP, {}, 0));
+    ends.push_back(em.emitJump(Op::JUMP, {}));
     em.patch(handler);
     em.setDepth(depth + 1);  // the VM pushes the caught error
     for (const CatchClause& c : s.catches) {
       em.at(c.range.begin);
       int next = -1;
       if (!c.category.empty()) {
-        em.emit(Op::ERROR_MATCH, {str(c.category)}, 1);
-        next = em.emitJump(Op::JUMP_IF_FALSE, {}, -1);
+        em.emit(Op::ERROR_MATCH, {str(c.category)});
+        next = em.emitJump(Op::JUMP_IF_FALSE, {});
       }
-      em.emit(Op::STORE_LOCAL, {c.bindSlot}, -1);
+      em.emit(Op::STORE_LOCAL, {c.bindSlot});
       compileBlock(c.body);
-      ends.push_back(em.emitJump(Op::JUMP, {}, 0));
+      ends.push_back(em.emitJump(Op::JUMP, {}));
       em.setDepth(depth + 1);
       if (next >= 0) em.patch(next);
       if (c.category.empty()) break;  // a catch-all ends the chain
     }
     bool hasCatchAll = false;
     for (const CatchClause& c : s.catches) hasCatchAll |= c.category.empty();
-    if (!hasCatchAll) em.emit(Op::RETHROW, {}, -1);
+    if (!hasCatchAll) em.emit(Op::RETHROW, {});
     for (int e : ends) em.patch(e);
     em.setDepth(depth);
   }
@@ -865,33 +871,33 @@ class Compiler {
           case Tok::Ne: op = Op::JUMP_IF_NOT_NE_LK_I; break;
           default: ok = false; op = Op::NOP;
         }
-        if (ok) return em.emitJump(op, {l.slot, static_cast<int32_t>(r.ival)}, 0);
+        if (ok) return em.emitJump(op, {l.slot, static_cast<int32_t>(r.ival)});
       }
       if (intLocal(l) && intLocal(r) && c.op == Tok::Lt)
-        return em.emitJump(Op::JUMP_IF_NOT_LT_LL_I, {l.slot, r.slot}, 0);
+        return em.emitJump(Op::JUMP_IF_NOT_LT_LL_I, {l.slot, r.slot});
       if (c.op == Tok::AndAnd && l.type.is(TypeKind::Bool) && r.type.is(TypeKind::Bool)) {
         int a = condJumpFalse(l);
         int b = condJumpFalse(r);
-        int over = em.emitJump(Op::JUMP, {}, 0);  // both true: continue past the landing
+        int over = em.emitJump(Op::JUMP, {});  // both true: continue past the landing
         em.patchTo(a, em.pc());
         em.patchTo(b, em.pc());
-        int tail = em.emitJump(Op::JUMP, {}, 0);  // either false: on to the caller's target
+        int tail = em.emitJump(Op::JUMP, {});  // either false: on to the caller's target
         em.patch(over);
         return tail;
       }
     }
     if (c.kind == ExprKind::Unary && c.op == Tok::Bang && c.conv == Conv::None && c.type.is(TypeKind::Bool)) {
       expr(*c.args[0]);
-      return em.emitJump(Op::JUMP_IF_TRUE, {}, -1);
+      return em.emitJump(Op::JUMP_IF_TRUE, {});
     }
     expr(c);
-    return em.emitJump(Op::JUMP_IF_FALSE, {}, -1);
+    return em.emitJump(Op::JUMP_IF_FALSE, {});
   }
 
   // ---------- expressions ----------
   void applyConv(const Expr& e) {
-    if (e.conv == Conv::IntToDouble) em_->emit(Op::I2D, {}, 0);
-    else if (e.conv == Conv::Check) em_->emit(Op::CHECK_TYPE, {typeDesc(e.convType)}, 0);
+    if (e.conv == Conv::IntToDouble) em_->emit(Op::I2D, {});
+    else if (e.conv == Conv::Check) em_->emit(Op::CHECK_TYPE, {typeDesc(e.convType)});
   }
 
   void expr(const Expr& e) {
@@ -900,23 +906,23 @@ class Compiler {
     switch (e.kind) {
       case ExprKind::IntLit:
         if (e.conv == Conv::IntToDouble) {
-          em.emit(Op::PUSH_CONST, {constDouble(static_cast<double>(e.ival))}, 1);
+          em.emit(Op::PUSH_CONST, {constDouble(static_cast<double>(e.ival))});
           return;
         }
-        if (fitsImm(e.ival)) em.emit(Op::PUSH_INT, {static_cast<int32_t>(e.ival)}, 1);
-        else em.emit(Op::PUSH_CONST, {constInt(e.ival)}, 1);
+        if (fitsImm(e.ival)) em.emit(Op::PUSH_INT, {static_cast<int32_t>(e.ival)});
+        else em.emit(Op::PUSH_CONST, {constInt(e.ival)});
         break;
-      case ExprKind::DoubleLit: em.emit(Op::PUSH_CONST, {constDouble(e.dval)}, 1); break;
-      case ExprKind::BoolLit: em.emit(e.bval ? Op::PUSH_TRUE : Op::PUSH_FALSE, {}, 1); break;
-      case ExprKind::StringLit: em.emit(Op::PUSH_CONST, {constString(e.name)}, 1); break;
-      case ExprKind::NoneLit: em.emit(Op::PUSH_NONE, {}, 1); break;
+      case ExprKind::DoubleLit: em.emit(Op::PUSH_CONST, {constDouble(e.dval)}); break;
+      case ExprKind::BoolLit: em.emit(e.bval ? Op::PUSH_TRUE : Op::PUSH_FALSE, {}); break;
+      case ExprKind::StringLit: em.emit(Op::PUSH_CONST, {constString(e.name)}); break;
+      case ExprKind::NoneLit: em.emit(Op::PUSH_NONE, {}); break;
       case ExprKind::Name:
       case ExprKind::ModuleName:
-        if (e.res == Res::Local) em.emit(Op::LOAD_LOCAL, {e.slot}, 1);
-        else if (e.res == Res::Global) em.emit(Op::LOAD_GLOBAL, {e.slot}, 1);
-        else if (e.res == Res::EmptyCollection) em.emit(Op::BUILD_VECTOR, {0}, 1);
+        if (e.res == Res::Local) em.emit(Op::LOAD_LOCAL, {e.slot});
+        else if (e.res == Res::Global) em.emit(Op::LOAD_GLOBAL, {e.slot});
+        else if (e.res == Res::EmptyCollection) em.emit(Op::BUILD_VECTOR, {0});
         else if (e.res == Res::Constant) pushLibraryConstant(e.slot);
-        else em.emit(Op::PUSH_NONE, {}, 1);
+        else em.emit(Op::PUSH_NONE, {});
         break;
       case ExprKind::Unary: unary(e); break;
       case ExprKind::Binary: binary(e); break;
@@ -925,8 +931,8 @@ class Compiler {
       case ExprKind::Field:
         expr(*e.object);
         em.at(e.range.begin);
-        if (e.res == Res::SpecialField) em.emit(Op::FIELD_GET, {e.slot}, 0);
-        else em.emit(Op::FIELD_GET_DYN, {str(e.name)}, 0);
+        if (e.res == Res::SpecialField) em.emit(Op::FIELD_GET, {e.slot});
+        else em.emit(Op::FIELD_GET_DYN, {str(e.name)});
         break;
       case ExprKind::Index: index(e); break;
       case ExprKind::Vector: case ExprKind::Matrix: literal(e); break;
@@ -934,7 +940,7 @@ class Compiler {
         for (const ExprPtr& a : e.args) expr(*a);
         int n = static_cast<int>(e.args.size() / 2);
         em.at(e.range.begin);
-        em.emit(Op::BUILD_TABLE, {n}, 1 - 2 * n);
+        em.emit(Op::BUILD_TABLE, {n});
         break;
       }
     }
@@ -944,11 +950,11 @@ class Compiler {
   void pushLibraryConstant(int i) {
     const NativeConstSig& c = lib_.constants[i];
     switch (c.type.kind) {
-      case TypeKind::Int: em_->emit(Op::PUSH_CONST, {constInt(c.ival)}, 1); break;
-      case TypeKind::Double: em_->emit(Op::PUSH_CONST, {constDouble(c.dval)}, 1); break;
-      case TypeKind::String: em_->emit(Op::PUSH_CONST, {constString(c.sval)}, 1); break;
-      case TypeKind::Bool: em_->emit(c.ival ? Op::PUSH_TRUE : Op::PUSH_FALSE, {}, 1); break;
-      default: em_->emit(Op::PUSH_NONE, {}, 1);
+      case TypeKind::Int: em_->emit(Op::PUSH_CONST, {constInt(c.ival)}); break;
+      case TypeKind::Double: em_->emit(Op::PUSH_CONST, {constDouble(c.dval)}); break;
+      case TypeKind::String: em_->emit(Op::PUSH_CONST, {constString(c.sval)}); break;
+      case TypeKind::Bool: em_->emit(c.ival ? Op::PUSH_TRUE : Op::PUSH_FALSE, {}); break;
+      default: em_->emit(Op::PUSH_NONE, {});
     }
   }
 
@@ -958,12 +964,12 @@ class Compiler {
     expr(a);
     em.at(e.range.begin);
     if (e.op == Tok::Minus) {
-      if (e.type.is(TypeKind::Int)) em.emit(Op::NEG_I, {}, 0);
-      else if (e.type.is(TypeKind::Double)) em.emit(Op::NEG_D, {}, 0);
-      else em.emit(Op::UNARY, {static_cast<int32_t>(UnOp::Neg)}, 0);
+      if (e.type.is(TypeKind::Int)) em.emit(Op::NEG_I, {});
+      else if (e.type.is(TypeKind::Double)) em.emit(Op::NEG_D, {});
+      else em.emit(Op::UNARY, {static_cast<int32_t>(UnOp::Neg)});
     } else {
-      if (e.type.is(TypeKind::Bool) && a.type.is(TypeKind::Bool)) em.emit(Op::NOT, {}, 0);
-      else em.emit(Op::UNARY, {static_cast<int32_t>(UnOp::Not)}, 0);
+      if (e.type.is(TypeKind::Bool) && a.type.is(TypeKind::Bool)) em.emit(Op::NOT, {});
+      else em.emit(Op::UNARY, {static_cast<int32_t>(UnOp::Not)});
     }
   }
 
@@ -1000,12 +1006,12 @@ class Compiler {
     TypeKind lk = effKind(l), rk = effKind(r);
     if ((e.op == Tok::AndAnd || e.op == Tok::OrOr) && lk == TypeKind::Bool && rk == TypeKind::Bool) {
       expr(l);
-      int shortCut = em.emitJump(e.op == Tok::AndAnd ? Op::JUMP_IF_FALSE : Op::JUMP_IF_TRUE, {}, -1);
+      int shortCut = em.emitJump(e.op == Tok::AndAnd ? Op::JUMP_IF_FALSE : Op::JUMP_IF_TRUE, {});
       expr(r);
-      int end = em.emitJump(Op::JUMP, {}, 0);
+      int end = em.emitJump(Op::JUMP, {});
       em.patch(shortCut);
       em.setDepth(em.depth() - 1);
-      em.emit(e.op == Tok::AndAnd ? Op::PUSH_FALSE : Op::PUSH_TRUE, {}, 1);
+      em.emit(e.op == Tok::AndAnd ? Op::PUSH_FALSE : Op::PUSH_TRUE, {});
       em.patch(end);
       return;
     }
@@ -1015,16 +1021,16 @@ class Compiler {
     if (ints && e.type.is(TypeKind::Int) && intLocal(l)) {
       if (intLocal(r) && (e.op == Tok::Plus || e.op == Tok::Minus || e.op == Tok::Star)) {
         Op op = e.op == Tok::Plus ? Op::ADD_LL_I : e.op == Tok::Minus ? Op::SUB_LL_I : Op::MUL_LL_I;
-        em.emit(op, {l.slot, r.slot}, 1);
+        em.emit(op, {l.slot, r.slot});
         return;
       }
       if (smallIntLit(r) && (e.op == Tok::Plus || e.op == Tok::Minus || e.op == Tok::Star)) {
         Op op = e.op == Tok::Plus ? Op::ADD_LK_I : e.op == Tok::Minus ? Op::SUB_LK_I : Op::MUL_LK_I;
-        em.emit(op, {l.slot, static_cast<int32_t>(r.ival)}, 1);
+        em.emit(op, {l.slot, static_cast<int32_t>(r.ival)});
         return;
       }
       if (smallIntLit(r) && e.op == Tok::Percent && r.ival != 0) {
-        em.emit(Op::MOD_LK_I, {l.slot, static_cast<int32_t>(r.ival)}, 1);
+        em.emit(Op::MOD_LK_I, {l.slot, static_cast<int32_t>(r.ival)});
         return;
       }
     }
@@ -1034,21 +1040,21 @@ class Compiler {
       // x op constant: the constant is an operand, not a push
       expr(l);
       Op op = e.op == Tok::Plus ? Op::ADD_K_D : e.op == Tok::Minus ? Op::SUB_K_D : e.op == Tok::Star ? Op::MUL_K_D : Op::DIV_K_D;
-      em.emit(op, {constDouble(k)}, 0);
+      em.emit(op, {constDouble(k)});
       return;
     }
     if (dbls && e.type.is(TypeKind::Double) && l.kind == ExprKind::Name && r.kind == ExprKind::Name &&
         l.res == Res::Local && r.res == Res::Local && l.conv == Conv::None && r.conv == Conv::None &&
         (e.op == Tok::Plus || e.op == Tok::Minus || e.op == Tok::Star)) {
       Op op = e.op == Tok::Plus ? Op::ADD_LL_D : e.op == Tok::Minus ? Op::SUB_LL_D : Op::MUL_LL_D;
-      em.emit(op, {l.slot, r.slot}, 1);
+      em.emit(op, {l.slot, r.slot});
       return;
     }
     expr(l);
     expr(r);
     em.at(e.range.begin);
     if (e.type.is(TypeKind::String) && e.op == Tok::Plus) {
-      em.emit(Op::CONCAT, {}, -1);
+      em.emit(Op::CONCAT, {});
       return;
     }
     Op op = Op::NOP;
@@ -1088,8 +1094,8 @@ class Compiler {
       if (e.op == Tok::Eq) op = Op::EQ_B;
       else if (e.op == Tok::Ne) op = Op::NE_B;
     }
-    if (op != Op::NOP) em.emit(op, {}, -1);
-    else em.emit(Op::BINARY, {static_cast<int32_t>(binOpOf(e.op))}, -1);
+    if (op != Op::NOP) em.emit(op, {});
+    else em.emit(Op::BINARY, {static_cast<int32_t>(binOpOf(e.op))});
   }
 
   void call(const Expr& e) {
@@ -1098,10 +1104,10 @@ class Compiler {
     int n = static_cast<int>(e.args.size());
     em.at(e.range.begin);
     switch (e.res) {
-      case Res::UserFunction: case Res::Constructor: em.emit(Op::CALL, {e.slot, n}, 1 - n); break;
-      case Res::Native: case Res::NativeCtor: em.emit(Op::CALL_NATIVE, {native(e.slot), n}, 1 - n); break;
+      case Res::UserFunction: case Res::Constructor: em.emit(Op::CALL, {e.slot, n}); break;
+      case Res::Native: case Res::NativeCtor: em.emit(Op::CALL_NATIVE, {native(e.slot), n}); break;
       default:
-        em.emit(Op::CALL_BY_NAME, {str(e.name), n}, 1 - n);
+        em.emit(Op::CALL_BY_NAME, {str(e.name), n});
         break;
     }
   }
@@ -1113,9 +1119,9 @@ class Compiler {
     int n = static_cast<int>(e.args.size());
     em.at(e.range.begin);
     switch (e.res) {
-      case Res::UserFunction: em.emit(Op::CALL, {e.slot, n + 1}, -n); break;
-      case Res::Native: em.emit(Op::CALL_NATIVE, {native(e.slot), n + 1}, -n); break;
-      default: em.emit(Op::CALL_METHOD, {str(e.name), n}, -n); break;
+      case Res::UserFunction: em.emit(Op::CALL, {e.slot, n + 1}); break;
+      case Res::Native: em.emit(Op::CALL_NATIVE, {native(e.slot), n + 1}); break;
+      default: em.emit(Op::CALL_METHOD, {str(e.name), n}); break;
     }
   }
 
@@ -1127,13 +1133,13 @@ class Compiler {
         e.args.size() == 1 && e.object->kind == ExprKind::Name && e.object->res == Res::Local &&
         e.object->conv == Conv::None && intLocal(*e.args[0])) {
       em.at(e.range.begin);
-      em.emit(at.elem == ElemType::Double ? Op::ALOAD_LL_D : Op::ALOAD_LL_I, {e.object->slot, e.args[0]->slot}, 1);
+      em.emit(at.elem == ElemType::Double ? Op::ALOAD_LL_D : Op::ALOAD_LL_I, {e.object->slot, e.args[0]->slot});
       return;
     }
     if (!at.is(TypeKind::Array) && e.args.size() == 1 && localRef(*e.object)) {
       expr(*e.args[0]);
       em.at(e.range.begin);
-      em.emit(Op::INDEX_GET_L, {e.object->slot}, 0);
+      em.emit(Op::INDEX_GET_L, {e.object->slot});
       return;
     }
     expr(*e.object);
@@ -1147,7 +1153,7 @@ class Compiler {
       else if (ot.elem == ElemType::Int) op = Op::ALOAD_I;
       else if (ot.elem == ElemType::Bool) op = Op::ALOAD_B;
     }
-    em.emit(op, {n}, -n);
+    em.emit(op, {n});
   }
 
   static int32_t dtypeCode(ElemType e) {
@@ -1164,22 +1170,22 @@ class Compiler {
     int n = static_cast<int>(e.args.size());
     em.at(e.range.begin);
     if (e.literalAsCollection) {
-      em.emit(Op::BUILD_VECTOR, {n}, 1 - n);
+      em.emit(Op::BUILD_VECTOR, {n});
       return;
     }
     if (e.rowLengths.size() == 1 && e.rowLengths[0] == -1) {
-      em.emit(Op::STACK_ROWS, {n}, 1 - n);
+      em.emit(Op::STACK_ROWS, {n});
       return;
     }
     const Type& t = e.type;
-    if (t.elem == ElemType::Unknown) em.emit(Op::BUILD_ARRAY_DYN, {n}, 1 - n);
-    else em.emit(Op::BUILD_ARRAY, {dtypeCode(t.elem), n}, 1 - n);
+    if (t.elem == ElemType::Unknown) em.emit(Op::BUILD_ARRAY_DYN, {n});
+    else em.emit(Op::BUILD_ARRAY, {dtypeCode(t.elem), n});
     std::vector<int64_t> shape;
     if (e.kind == ExprKind::Matrix) shape = {static_cast<int64_t>(e.rowLengths.size()), e.rowLengths[0]};
     if (!e.withShape.empty()) shape = e.withShape;
     if (!shape.empty()) {
-      for (int64_t d : shape) em.emit(Op::PUSH_INT, {static_cast<int32_t>(d)}, 1);
-      em.emit(Op::RESHAPE, {static_cast<int32_t>(shape.size())}, -static_cast<int>(shape.size()));
+      for (int64_t d : shape) em.emit(Op::PUSH_INT, {static_cast<int32_t>(d)});
+      em.emit(Op::RESHAPE, {static_cast<int32_t>(shape.size())});
     }
   }
 

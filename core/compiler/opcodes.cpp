@@ -8,7 +8,8 @@ namespace tg {
 namespace {
 
 constexpr OpInfo kOpTable[] = {
-#define TG_OP_INFO(name, operands, doc) OpInfo{#name, operands, doc},
+#define TG_OP_INFO(name, operands, pops, perCount, pushes, doc) \
+  OpInfo{#name, operands, pops, perCount, pushes, doc},
     TG_OPCODES(TG_OP_INFO)
 #undef TG_OP_INFO
 };
@@ -18,12 +19,24 @@ static_assert(sizeof(kOpTable) / sizeof(kOpTable[0]) == static_cast<size_t>(kOpC
               "opcode table out of sync with enum Op");
 
 constexpr int kOperandCounts[] = {
-#define TG_OP_COUNT(name, operands, doc) static_cast<int>(sizeof(operands) - 1),
+#define TG_OP_COUNT(name, operands, pops, perCount, pushes, doc) static_cast<int>(sizeof(operands) - 1),
     TG_OPCODES(TG_OP_COUNT)
 #undef TG_OP_COUNT
 };
 
-const OpInfo kInvalidOp{"<invalid>", "", "not an opcode"};
+const OpInfo kInvalidOp{"<invalid>", "", 0, 0, 0, "not an opcode"};
+
+// Variable stack effects are counted by the C operand, so an opcode has at most one.
+constexpr bool atMostOneCount(const char* kinds) {
+  int n = 0;
+  for (; *kinds; ++kinds) n += *kinds == 'C';
+  return n <= 1;
+}
+#define TG_OP_CHECK(name, operands, pops, perCount, pushes, doc)                     \
+  static_assert(atMostOneCount(operands) && (perCount == 0 || sizeof(operands) > 1), \
+                #name ": PER_C needs exactly one C operand");
+TG_OPCODES(TG_OP_CHECK)
+#undef TG_OP_CHECK
 
 }  // namespace
 
@@ -37,6 +50,19 @@ int opOperandCount(Op op) {
   const int i = static_cast<int>(op);
   if (i < 0 || i >= kOpCount) return 0;
   return kOperandCounts[i];
+}
+
+StackEffect opStackEffect(Op op, const int32_t* operands, int numOperands) {
+  const OpInfo& info = opInfo(op);
+  StackEffect e{info.pops, info.pushes};
+  if (info.popsPerCount != 0) {
+    int64_t count = -1;
+    for (int k = 0; info.operands[k]; ++k)
+      if (info.operands[k] == 'C' && k < numOperands) count = operands[k];
+    if (count < 0) count = 0;  // missing or negative C: the verifier rejects it separately
+    e.pops += static_cast<int64_t>(info.popsPerCount) * count;
+  }
+  return e;
 }
 
 const char* binOpName(BinOp op) {

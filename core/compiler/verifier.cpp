@@ -1,5 +1,8 @@
 #include "compiler/verifier.h"
 
+#include <algorithm>
+#include <cstring>
+#include <deque>
 #include <vector>
 
 namespace tg {
@@ -65,6 +68,7 @@ class FunctionVerifier {
       }
       pc += 1 + opOperandCount(op);
     }
+    flow();
     locs();
   }
 
@@ -150,6 +154,223 @@ class FunctionVerifier {
       default:
         failAt(pc, opName + ": unknown operand kind '" + std::string(1, kind) + "' (operand " +
                        std::to_string(k) + ")");
+    }
+  }
+
+
+  // ---- pass 3: abstract interpretation over every path from pc 0.
+  //
+  // The state at an instruction start is the operand-stack depth, the number of open TRY
+  // regions of this frame, and the kinds of the top kKindWindow slots where the bytecode
+  // fixes them (a PUSH_INT, the result of ADD_I, ...; Any otherwise, e.g. a LOAD_LOCAL or a
+  // call's result). Every path must reach an instruction with the same depth and try
+  // depth; kinds merge to Any. Typed opcodes whose operand kind is known to be wrong are
+  // rejected; those on Any operands are made memory-safe by the VM instead (see
+  // docs/architecture.md, "The verifier").
+  enum class Kind : uint8_t { Any, Int, Double, Bool, None, String, Object };
+  static constexpr int kKindWindow = 8;
+  struct State {
+    int64_t depth = -1;  // -1: not reached yet
+    int32_t tryDepth = 0;
+    Kind kinds[kKindWindow] = {};  // kinds[0] is the top of the stack
+  };
+
+  static const char* kindName(Kind k) {
+    switch (k) {
+      case Kind::Any: return "a value";
+      case Kind::Int: return "an int";
+      case Kind::Double: return "a double";
+      case Kind::Bool: return "a bool";
+      case Kind::None: return "none";
+      case Kind::String: return "a string";
+      case Kind::Object: return "an object";
+    }
+    return "?";
+  }
+
+  Kind constKind(int32_t k) const {
+    switch (p_.constants[static_cast<size_t>(k)].kind) {
+      case Constant::Kind::Int: return Kind::Int;
+      case Constant::Kind::Double: return Kind::Double;
+      case Constant::Kind::String: return Kind::String;
+    }
+    return Kind::Any;
+  }
+
+  // Operand `i` from the top (0 = top) must be of kind `want` unless unknown.
+  void need(size_t pc, const State& s, int i, Kind want) const {
+    const Kind k = i < kKindWindow ? s.kinds[i] : Kind::Any;
+    if (k != Kind::Any && k != want)
+      failAt(pc, std::string(opInfo(static_cast<Op>(f_.code[pc])).name) + " needs " + kindName(want) +
+                     (i == 0 ? " on top of the stack" : " at stack slot top-" + std::to_string(i)) +
+                     " but finds " + kindName(k));
+  }
+
+  // Checks the typed operands of the instruction at pc; returns the kind of what it pushes
+  // (for one push; DUP and ERROR_MATCH are handled by the caller).
+  Kind typedOperands(size_t pc, Op op, const State& s) const {
+    const int32_t* a = &f_.code[pc + 1];
+    switch (op) {
+      case Op::ADD_I: case Op::SUB_I: case Op::MUL_I: case Op::DIV_I: case Op::MOD_I: case Op::POW_I:
+        need(pc, s, 0, Kind::Int); need(pc, s, 1, Kind::Int); return Kind::Int;
+      case Op::LT_I: case Op::LE_I: case Op::GT_I: case Op::GE_I: case Op::EQ_I: case Op::NE_I:
+        need(pc, s, 0, Kind::Int); need(pc, s, 1, Kind::Int); return Kind::Bool;
+      case Op::ADD_D: case Op::SUB_D: case Op::MUL_D: case Op::DIV_D: case Op::MOD_D: case Op::POW_D:
+        need(pc, s, 0, Kind::Double); need(pc, s, 1, Kind::Double); return Kind::Double;
+      case Op::LT_D: case Op::LE_D: case Op::GT_D: case Op::GE_D: case Op::EQ_D: case Op::NE_D:
+        need(pc, s, 0, Kind::Double); need(pc, s, 1, Kind::Double); return Kind::Bool;
+      case Op::EQ_B: case Op::NE_B: need(pc, s, 0, Kind::Bool); need(pc, s, 1, Kind::Bool); return Kind::Bool;
+      case Op::NEG_I: need(pc, s, 0, Kind::Int); return Kind::Int;
+      case Op::NEG_D: need(pc, s, 0, Kind::Double); return Kind::Double;
+      case Op::I2D: need(pc, s, 0, Kind::Int); return Kind::Double;
+      case Op::NOT: need(pc, s, 0, Kind::Bool); return Kind::Bool;
+      case Op::JUMP_IF_FALSE: case Op::JUMP_IF_TRUE: need(pc, s, 0, Kind::Bool); return Kind::Any;
+      case Op::ADD_TO_LOCAL_I: need(pc, s, 0, Kind::Int); return Kind::Any;
+      case Op::ADD_TO_LOCAL_D: need(pc, s, 0, Kind::Double); return Kind::Any;
+      case Op::ADD_K_D: case Op::SUB_K_D: case Op::MUL_K_D: case Op::DIV_K_D:
+        if (constKind(a[0]) != Kind::Double)
+          failAt(pc, std::string(opInfo(op).name) + ": constant K" + std::to_string(a[0]) +
+                         " is not a double");
+        need(pc, s, 0, Kind::Double);
+        return Kind::Double;
+      case Op::PUSH_INT: case Op::ADD_LL_I: case Op::SUB_LL_I: case Op::MUL_LL_I: case Op::ADD_LK_I:
+      case Op::SUB_LK_I: case Op::MUL_LK_I: case Op::MOD_LK_I: case Op::ITER_LEN: return Kind::Int;
+      case Op::ADD_LL_D: case Op::SUB_LL_D: case Op::MUL_LL_D: return Kind::Double;
+      case Op::PUSH_TRUE: case Op::PUSH_FALSE: case Op::TRUTH: return Kind::Bool;
+      case Op::PUSH_NONE: return Kind::None;
+      case Op::PUSH_CONST: return constKind(a[0]);
+      case Op::CONCAT: return Kind::String;
+      case Op::NEW_SPECIAL: case Op::BUILD_ARRAY: case Op::BUILD_ARRAY_DYN: case Op::BUILD_VECTOR:
+      case Op::BUILD_TABLE: case Op::STACK_ROWS: return Kind::Object;
+      default: return Kind::Any;
+    }
+  }
+
+  static bool ticks(Op op) {  // the opcodes whose jumps poll the interrupt flag and the budget
+    switch (op) {
+      case Op::JUMP: case Op::FOR_LOOP: case Op::FOR_LOOP_INCL: case Op::FOR_LOOP_D:
+      case Op::FOR_LOOP_INCL_D: return true;
+      default: return false;
+    }
+  }
+
+  static bool endsFlow(Op op) {  // no fall-through successor
+    switch (op) {
+      case Op::JUMP: case Op::RETURN: case Op::RETURN_NONE: case Op::MISSING_RETURN:
+      case Op::THROW: case Op::RETHROW: return true;
+      default: return false;
+    }
+  }
+
+  void flow() {
+    const size_t n = f_.code.size();
+    if (n == 0) fail("empty code (a function must end in a return)");
+    std::vector<State> at(n);
+    std::deque<size_t> work;
+    auto merge = [&](size_t from, size_t to, const State& s) {
+      if (to == n) failAt(from, "control falls off the end of the code");
+      State& t = at[to];
+      if (t.depth < 0) {
+        t = s;
+        work.push_back(to);
+        return;
+      }
+      if (t.depth != s.depth)
+        failAt(from, "stack depth " + std::to_string(s.depth) + " on this path to pc " + std::to_string(to) +
+                         ", " + std::to_string(t.depth) + " on another");
+      if (t.tryDepth != s.tryDepth)
+        failAt(from, std::to_string(s.tryDepth) + " open try region(s) on this path to pc " + std::to_string(to) +
+                         ", " + std::to_string(t.tryDepth) + " on another");
+      bool changed = false;
+      for (int i = 0; i < kKindWindow; ++i)
+        if (t.kinds[i] != s.kinds[i] && t.kinds[i] != Kind::Any) {
+          t.kinds[i] = Kind::Any;
+          changed = true;
+        }
+      if (changed) work.push_back(to);
+    };
+    at[0].depth = 0;
+    work.push_back(0);
+    while (!work.empty()) {
+      const size_t pc = work.front();
+      work.pop_front();
+      const State s = at[pc];
+      const Op op = static_cast<Op>(f_.code[pc]);
+      const OpInfo& info = opInfo(op);
+      const int nops = opOperandCount(op);
+      const int32_t* a = &f_.code[pc + 1];
+      const StackEffect e = opStackEffect(op, a, nops);
+      if (s.depth < e.pops)
+        failAt(pc, std::string("stack underflow: ") + info.name + " pops " + std::to_string(e.pops) +
+                       " value(s) but the stack holds " + std::to_string(s.depth));
+      const Kind pushed = typedOperands(pc, op, s);
+      State out = s;
+      out.depth = s.depth - e.pops + e.pushes;
+      if (out.depth > f_.maxStack)
+        failAt(pc, std::string("stack overflow: ") + info.name + " leaves " + std::to_string(out.depth) +
+                       " value(s) on the stack, above the function's maxStack " + std::to_string(f_.maxStack));
+      // the kinds window: drop the pops, push the results
+      Kind shifted[kKindWindow];
+      for (int i = 0; i < kKindWindow; ++i) {
+        const int64_t from = i - e.pushes + e.pops;  // index in s.kinds of new slot i
+        shifted[i] = i < e.pushes ? Kind::Any : (from < kKindWindow ? s.kinds[from] : Kind::Any);
+      }
+      if (e.pushes == 1) shifted[0] = pushed;
+      if (op == Op::DUP) shifted[0] = shifted[1] = s.kinds[0];
+      if (op == Op::ERROR_MATCH) {
+        shifted[0] = Kind::Bool;
+        shifted[1] = s.kinds[0];
+      }
+      std::memcpy(out.kinds, shifted, sizeof shifted);
+
+      switch (op) {
+        case Op::CALL: {
+          const FunctionProto& callee = p_.functions[static_cast<size_t>(a[0])];
+          if (a[1] != callee.numParams)
+            failAt(pc, "CALL passes " + std::to_string(a[1]) + " argument(s) to " + callee.name + ", which takes " +
+                           std::to_string(callee.numParams));
+          break;
+        }
+        case Op::PARFOR: {
+          const FunctionProto& body = p_.functions[static_cast<size_t>(a[0])];
+          if (static_cast<int64_t>(a[1]) + 3 != body.numParams)
+            failAt(pc, "PARFOR passes 3 + " + std::to_string(a[1]) + " argument(s) to " + body.name +
+                           ", which takes " + std::to_string(body.numParams));
+          break;
+        }
+        case Op::END_TRY:
+          if (s.tryDepth < 1) failAt(pc, "END_TRY without an open TRY in this function");
+          out.tryDepth = s.tryDepth - 1;
+          break;
+        default: break;
+      }
+
+      // jump targets (verified to be instruction starts or the end of the code)
+      for (int k = 0; k < nops; ++k) {
+        if (info.operands[k] != 'J') continue;
+        const size_t target = static_cast<size_t>(a[k]);
+        if (target <= pc && !ticks(op))
+          failAt(pc, std::string(info.name) + " jumps back to pc " + std::to_string(target) +
+                         " (only JUMP and FOR_LOOP may close a loop: they poll for interrupts)");
+        if (op == Op::TRY) {
+          State h = s;  // the VM enters the handler with the caught error pushed, the region closed
+          h.depth = s.depth + 1;
+          if (h.depth > f_.maxStack)
+            failAt(pc, "stack overflow: the handler at pc " + std::to_string(target) + " starts with " +
+                           std::to_string(h.depth) + " value(s), above the function's maxStack " +
+                           std::to_string(f_.maxStack));
+          std::memmove(h.kinds + 1, s.kinds, sizeof(Kind) * (kKindWindow - 1));
+          h.kinds[0] = Kind::Object;
+          merge(pc, target, h);
+        } else {
+          merge(pc, target, out);
+        }
+      }
+      if (op == Op::TRY) {
+        if (s.tryDepth >= kMaxCount) failAt(pc, "TRY regions nested deeper than " + std::to_string(kMaxCount));
+        out.tryDepth = s.tryDepth + 1;
+      }
+      if (op != Op::JUMP && !endsFlow(op)) merge(pc, pc + 1 + static_cast<size_t>(nops), out);
     }
   }
 

@@ -49,32 +49,32 @@ bool VM::runFastPath(FastRegs& r, size_t entryDepth) {
       case Op::LOAD_GLOBAL: sp->copyIntoEmpty((*globals_)[*ip++]); ++sp; break;
 
       // ---- typed int and double
-      case Op::ADD_I: sp[-2].intRef() = wrapAdd(sp[-2].asInt(), sp[-1].asInt()); --sp; break;
-      case Op::SUB_I: sp[-2].intRef() = wrapSub(sp[-2].asInt(), sp[-1].asInt()); --sp; break;
-      case Op::MUL_I: sp[-2].intRef() = wrapMul(sp[-2].asInt(), sp[-1].asInt()); --sp; break;
+      case Op::ADD_I: sp[-2].setIntRaw(wrapAdd(sp[-2].asInt(), sp[-1].asInt())); --sp; break;
+      case Op::SUB_I: sp[-2].setIntRaw(wrapSub(sp[-2].asInt(), sp[-1].asInt())); --sp; break;
+      case Op::MUL_I: sp[-2].setIntRaw(wrapMul(sp[-2].asInt(), sp[-1].asInt())); --sp; break;
       case Op::DIV_I:
         if (sp[-1].asInt() == 0) HAND_BACK();
-        sp[-2].intRef() = divNonZero(sp[-2].asInt(), sp[-1].asInt());
+        sp[-2].setIntRaw(divNonZero(sp[-2].asInt(), sp[-1].asInt()));
         --sp;
         break;
       case Op::MOD_I:
         if (sp[-1].asInt() == 0) HAND_BACK();
-        sp[-2].intRef() = modNonZero(sp[-2].asInt(), sp[-1].asInt());
+        sp[-2].setIntRaw(modNonZero(sp[-2].asInt(), sp[-1].asInt()));
         --sp;
         break;
-      case Op::NEG_I: sp[-1].intRef() = wrapSub(0, sp[-1].asInt()); break;
-      case Op::ADD_D: sp[-2].doubleRef() = sp[-2].asDouble() + sp[-1].asDouble(); --sp; break;
-      case Op::SUB_D: sp[-2].doubleRef() = sp[-2].asDouble() - sp[-1].asDouble(); --sp; break;
-      case Op::MUL_D: sp[-2].doubleRef() = sp[-2].asDouble() * sp[-1].asDouble(); --sp; break;
-      case Op::DIV_D: sp[-2].doubleRef() = sp[-2].asDouble() / sp[-1].asDouble(); --sp; break;
-      case Op::MOD_D: sp[-2].doubleRef() = std::fmod(sp[-2].asDouble(), sp[-1].asDouble()); --sp; break;
+      case Op::NEG_I: sp[-1].setIntRaw(wrapSub(0, sp[-1].asInt())); break;
+      case Op::ADD_D: sp[-2].setDoubleRaw(sp[-2].asDouble() + sp[-1].asDouble()); --sp; break;
+      case Op::SUB_D: sp[-2].setDoubleRaw(sp[-2].asDouble() - sp[-1].asDouble()); --sp; break;
+      case Op::MUL_D: sp[-2].setDoubleRaw(sp[-2].asDouble() * sp[-1].asDouble()); --sp; break;
+      case Op::DIV_D: sp[-2].setDoubleRaw(sp[-2].asDouble() / sp[-1].asDouble()); --sp; break;
+      case Op::MOD_D: sp[-2].setDoubleRaw(std::fmod(sp[-2].asDouble(), sp[-1].asDouble())); --sp; break;
       case Op::POW_D: {
         const double x = sp[-2].asDouble(), y = sp[-1].asDouble();
-        sp[-2].doubleRef() = y == 2.0 ? x * x : std::pow(x, y);
+        sp[-2].setDoubleRaw(y == 2.0 ? x * x : std::pow(x, y));
         --sp;
         break;
       }
-      case Op::NEG_D: sp[-1].doubleRef() = -sp[-1].asDouble(); break;
+      case Op::NEG_D: sp[-1].setDoubleRaw(-sp[-1].asDouble()); break;
       case Op::I2D: sp[-1].setDoubleRaw(static_cast<double>(sp[-1].asInt())); break;
 #define CMP(name, T, op)                                  \
   case Op::name:                                          \
@@ -106,15 +106,15 @@ bool VM::runFastPath(FastRegs& r, size_t entryDepth) {
       case Op::ADD_LL_D: sp->setDoubleRaw(base[ip[0]].asDouble() + base[ip[1]].asDouble()); ++sp; ip += 2; break;
       case Op::SUB_LL_D: sp->setDoubleRaw(base[ip[0]].asDouble() - base[ip[1]].asDouble()); ++sp; ip += 2; break;
       case Op::MUL_LL_D: sp->setDoubleRaw(base[ip[0]].asDouble() * base[ip[1]].asDouble()); ++sp; ip += 2; break;
-      case Op::ADD_K_D: sp[-1].doubleRef() = sp[-1].asDouble() + K[*ip++].asDouble(); break;
-      case Op::SUB_K_D: sp[-1].doubleRef() = sp[-1].asDouble() - K[*ip++].asDouble(); break;
-      case Op::MUL_K_D: sp[-1].doubleRef() = sp[-1].asDouble() * K[*ip++].asDouble(); break;
-      case Op::DIV_K_D: sp[-1].doubleRef() = sp[-1].asDouble() / K[*ip++].asDouble(); break;
-      case Op::INC_LOCAL_I: base[ip[0]].intRef() = wrapAdd(base[ip[0]].asInt(), ip[1]); ip += 2; break;
-      case Op::ADD_TO_LOCAL_I: --sp; base[*ip].intRef() = wrapAdd(base[*ip].asInt(), sp->asInt()); ++ip; break;
-      case Op::ADD_TO_LOCAL_D: --sp; base[*ip].doubleRef() = base[*ip].asDouble() + sp->asDouble(); ++ip; break;
-      case Op::ADD_LOCAL_TO_LOCAL_I: base[ip[0]].intRef() = wrapAdd(base[ip[0]].asInt(), base[ip[1]].asInt()); ip += 2; break;
-      case Op::ADD_LOCAL_TO_LOCAL_D: base[ip[0]].doubleRef() += base[ip[1]].asDouble(); ip += 2; break;
+      case Op::ADD_K_D: sp[-1].setDoubleRaw(sp[-1].asDouble() + K[*ip++].asDouble()); break;
+      case Op::SUB_K_D: sp[-1].setDoubleRaw(sp[-1].asDouble() - K[*ip++].asDouble()); break;
+      case Op::MUL_K_D: sp[-1].setDoubleRaw(sp[-1].asDouble() * K[*ip++].asDouble()); break;
+      case Op::DIV_K_D: sp[-1].setDoubleRaw(sp[-1].asDouble() / K[*ip++].asDouble()); break;
+      case Op::INC_LOCAL_I: base[ip[0]].setIntRaw(wrapAdd(base[ip[0]].asInt(), ip[1])); ip += 2; break;
+      case Op::ADD_TO_LOCAL_I: --sp; base[*ip].setIntRaw(wrapAdd(base[*ip].asInt(), sp->asInt())); ++ip; break;
+      case Op::ADD_TO_LOCAL_D: --sp; base[*ip].setDoubleRaw(base[*ip].asDouble() + sp->asDouble()); ++ip; break;
+      case Op::ADD_LOCAL_TO_LOCAL_I: base[ip[0]].setIntRaw(wrapAdd(base[ip[0]].asInt(), base[ip[1]].asInt())); ip += 2; break;
+      case Op::ADD_LOCAL_TO_LOCAL_D: base[ip[0]].setDoubleRaw(base[ip[0]].asDouble() + base[ip[1]].asDouble()); ip += 2; break;
 
       // ---- elements: rank-1 typed arrays, collections and dense tables held in locals
 #define ALOAD_LL(name, DT, buf, setter)                                                        \
@@ -170,13 +170,18 @@ bool VM::runFastPath(FastRegs& r, size_t entryDepth) {
         break;
       }
       case Op::FIELD_GET: {
-        if (!sp[-1].isKind(ObjKind::Special)) HAND_BACK();
+        // the field number is an immediate: checked against the instance (execute() raises)
+        if (!sp[-1].isKind(ObjKind::Special) ||
+            static_cast<uint32_t>(*ip) >= sp[-1].as<SpecialObject>()->fields.size())
+          HAND_BACK();
         Value v = sp[-1].as<SpecialObject>()->fields[*ip++];
         sp[-1] = std::move(v);
         break;
       }
       case Op::FIELD_SET:
-        if (!sp[-2].isKind(ObjKind::Special)) HAND_BACK();
+        if (!sp[-2].isKind(ObjKind::Special) ||
+            static_cast<uint32_t>(*ip) >= sp[-2].as<SpecialObject>()->fields.size())
+          HAND_BACK();
         sp[-2].as<SpecialObject>()->fields[*ip++] = std::move(sp[-1]);
         sp[-2] = Value();
         sp -= 2;
@@ -210,20 +215,20 @@ bool VM::runFastPath(FastRegs& r, size_t entryDepth) {
     ip = run ? ip + 2 : code + ip[1];                                                           \
     break;                                                                                      \
   }
-#define FOR_LOOP(name, T, REF, LT, GT)                                                          \
+#define FOR_LOOP(name, T, SET, LT, GT)                                                          \
   case Op::name: {                                                                              \
     COUNT_TICK();                                                                               \
     Value* v = base + ip[0];                                                                    \
     const auto step = v[2].as##T();                                                             \
-    v[0].REF() += step;                                                                         \
+    v[0].SET(v[0].as##T() + step);                                                              \
     const bool run = step > 0 ? (v[0].as##T() LT v[1].as##T()) : (v[0].as##T() GT v[1].as##T()); \
     ip = run ? code + ip[1] : ip + 2;                                                           \
     break;                                                                                      \
   }
-      FOR_PREP(FOR_PREP, Int, <, >) FOR_LOOP(FOR_LOOP, Int, intRef, <, >)
-      FOR_PREP(FOR_PREP_INCL, Int, <=, >=) FOR_LOOP(FOR_LOOP_INCL, Int, intRef, <=, >=)
-      FOR_PREP(FOR_PREP_D, Double, <, >) FOR_LOOP(FOR_LOOP_D, Double, doubleRef, <, >)
-      FOR_PREP(FOR_PREP_INCL_D, Double, <=, >=) FOR_LOOP(FOR_LOOP_INCL_D, Double, doubleRef, <=, >=)
+      FOR_PREP(FOR_PREP, Int, <, >) FOR_LOOP(FOR_LOOP, Int, setIntRaw, <, >)
+      FOR_PREP(FOR_PREP_INCL, Int, <=, >=) FOR_LOOP(FOR_LOOP_INCL, Int, setIntRaw, <=, >=)
+      FOR_PREP(FOR_PREP_D, Double, <, >) FOR_LOOP(FOR_LOOP_D, Double, setDoubleRaw, <, >)
+      FOR_PREP(FOR_PREP_INCL_D, Double, <=, >=) FOR_LOOP(FOR_LOOP_INCL_D, Double, setDoubleRaw, <=, >=)
 #undef FOR_PREP
 #undef FOR_LOOP
 
@@ -332,15 +337,18 @@ bool VM::runFastPath(FastRegs& r, size_t entryDepth) {
       }
       case Op::ITER_GET: {
         const Value& v = base[ip[0]];
-        const int64_t i = base[ip[1]].asInt();  // 0 <= i < the length: the compiled loop checks
+        // the compiled loop keeps 0 <= i < the length, but the bytecode is not trusted with it
+        const int64_t i = base[ip[1]].asInt();
         ip += 2;
-        if (v.isKind(ObjKind::Collection)) {
+        if (v.isKind(ObjKind::Collection) &&
+            static_cast<uint64_t>(i) < v.as<CollectionObject>()->items.size()) {
           sp->copyIntoEmpty(v.as<CollectionObject>()->items[static_cast<size_t>(i)]);
-        } else if (const ArrayObject* a = typedArray(v, DType::Double); a && a->rank() == 1) {
+        } else if (const ArrayObject* a = typedArray(v, DType::Double);
+                   a && a->rank() == 1 && static_cast<uint64_t>(i) < static_cast<uint64_t>(a->shape[0])) {
           sp->setDoubleRaw(a->d[static_cast<size_t>(i)]);
         } else {
           SYNC_FOR_CALL();
-          *sp = iterItem(v, i);
+          *sp = iterItem(v, i);  // checks the kind and the index
         }
         ++sp;
         break;

@@ -196,6 +196,36 @@ Value stackRows(Value* rows, int n) {
   return m.value();
 }
 
+// FIELD_GET/FIELD_SET's field number is an immediate of the bytecode: the instance decides.
+template <class Sync>
+void checkFieldIndex(const SpecialObject& so, int i, Sync sync) {
+  if (TG_UNLIKELY(i < 0 || static_cast<size_t>(i) >= so.fields.size())) {
+    sync();
+    throwError(errc::Runtime, "invalid bytecode: special '" + so.layout->name + "' has no field #" +
+                                  std::to_string(i) + " (it has " + std::to_string(so.fields.size()) + ")");
+  }
+}
+
+// RESHAPE: the compiler passes a fresh array and int dims whose product is its size; the
+// bytecode is checked here instead of trusted (kinds, signs, overflow of the product).
+void reshapeInPlace(const Value& target, const Value* dims, int n) {
+  if (!target.isKind(ObjKind::Array)) throwError(errc::Type, "cannot reshape " + runtimeTypeName(target));
+  ArrayObject* a = target.as<ArrayObject>();
+  std::vector<int64_t> shape;
+  int64_t total = 1;
+  bool overflow = false;
+  for (int i = 0; i < n; ++i) {
+    if (!dims[i].isInt() || dims[i].asInt() < 0)
+      throwError(errc::Value, "reshape dimensions must be non-negative ints, got " + formatValue(dims[i]));
+    shape.push_back(dims[i].asInt());
+    overflow |= __builtin_mul_overflow(total, dims[i].asInt(), &total);
+  }
+  if (n == 0 || overflow || total != a->size())
+    throwError(errc::Value, "cannot reshape " + std::to_string(a->size()) + " elements into " +
+                                (overflow ? std::string("more than 2^63") : std::to_string(total)));
+  a->shape = std::move(shape);
+}
+
 }  // namespace
 
 // ---- shared with the fast path (declared in vm/interpreter_support.h)
@@ -309,6 +339,13 @@ int64_t iterLength(const Value& v) {
 }
 
 Value iterItem(const Value& v, int64_t i) {
+  // ITER_GET's index and view come from the bytecode: check both before reading
+  const int64_t n = iterLength(v);
+  if (!(v.isKind(ObjKind::Array) || v.isKind(ObjKind::Collection) || v.isKind(ObjKind::String) ||
+        v.isKind(ObjKind::Native)))
+    throwError(errc::Type, "cannot iterate over " + runtimeTypeName(v));
+  if (i < 0 || i >= n)
+    throwError(errc::Bounds, "iteration index " + std::to_string(i) + " out of range for length " + std::to_string(n));
   if (v.isKind(ObjKind::Array)) {
     const ArrayObject& a = *v.as<ArrayObject>();
     if (a.rank() <= 1) return a.get(i);
@@ -330,7 +367,7 @@ Value iterItem(const Value& v, int64_t i) {
 bool VM::execute(size_t entryDepth, int64_t* budget) {
 #if TG_COMPUTED_GOTO
   static void* const kLabels[] = {
-#define TG_LABEL(name, operands, doc) &&L_##name,
+#define TG_LABEL(name, operands, pops, perCount, pushes, doc) &&L_##name,
       TG_OPCODES(TG_LABEL)
 #undef TG_LABEL
   };
@@ -381,6 +418,8 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
       tick = 4096;                                                                      \
       if (opts_.interrupt && opts_.interrupt->load(std::memory_order_relaxed))          \
         throwError(errc::Interrupt, "interrupted");                                     \
+      if (opts_.maxTicks > 0 && (ticksUsed_ += 4096) > opts_.maxTicks)                  \
+        throwError(errc::Interrupt, "tick limit reached");                              \
       if (budget && (*budget -= 4096) <= 0) {                                           \
         SYNC();                                                                         \
         return false;                                                                   \
@@ -449,9 +488,9 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
       }
 
       // ---- typed arithmetic (the fast path hands DIV_I/MOD_I/MOD_LK_I back for a zero divisor)
-      CASE(DIV_I) { FAST_FIRST(); SYNC(); sp[-2].intRef() = intDiv(sp[-2].asInt(), sp[-1].asInt()); --sp; NEXT; }
-      CASE(MOD_I) { FAST_FIRST(); SYNC(); sp[-2].intRef() = intMod(sp[-2].asInt(), sp[-1].asInt()); --sp; NEXT; }
-      CASE(POW_I) { SYNC(); sp[-2].intRef() = intPow(sp[-2].asInt(), sp[-1].asInt()); --sp; NEXT; }
+      CASE(DIV_I) { FAST_FIRST(); SYNC(); sp[-2].setIntRaw(intDiv(sp[-2].asInt(), sp[-1].asInt())); --sp; NEXT; }
+      CASE(MOD_I) { FAST_FIRST(); SYNC(); sp[-2].setIntRaw(intMod(sp[-2].asInt(), sp[-1].asInt())); --sp; NEXT; }
+      CASE(POW_I) { SYNC(); sp[-2].setIntRaw(intPow(sp[-2].asInt(), sp[-1].asInt())); --sp; NEXT; }
       CASE(MOD_LK_I) { FAST_FIRST(); sp->setIntRaw(intMod(base[ip[0]].asInt(), ip[1])); ++sp; ip += 2; NEXT; }
       // the fast path handed these back: not a rank-1 array of the type, or out of bounds
       CASE(ALOAD_LL_D) CASE(ALOAD_LL_I) {
@@ -518,12 +557,12 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
     ip = run ? ip + 2 : code + ip[1];                                                   \
     NEXT;                                                                               \
   }
-#define FOR_LOOP_BODY(T, REF, LT, GT)                                                   \
+#define FOR_LOOP_BODY(T, SET, LT, GT)                                                   \
   {                                                                                     \
     FAST_FIRST();                                                                       \
     Value* v = base + ip[0];                                                            \
     auto step = v[2].as##T();                                                           \
-    v[0].REF() += step;                                                                 \
+    v[0].SET(v[0].as##T() + step);                                                      \
     bool run = step > 0 ? (v[0].as##T() LT v[1].as##T()) : (v[0].as##T() GT v[1].as##T()); \
     if (run) {                                                                          \
       ip = code + ip[1];                                                                \
@@ -534,13 +573,13 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
     NEXT;                                                                               \
   }
       CASE(FOR_PREP) FOR_PREP_BODY(Int, <, >)
-      CASE(FOR_LOOP) FOR_LOOP_BODY(Int, intRef, <, >)
+      CASE(FOR_LOOP) FOR_LOOP_BODY(Int, setIntRaw, <, >)
       CASE(FOR_PREP_INCL) FOR_PREP_BODY(Int, <=, >=)
-      CASE(FOR_LOOP_INCL) FOR_LOOP_BODY(Int, intRef, <=, >=)
+      CASE(FOR_LOOP_INCL) FOR_LOOP_BODY(Int, setIntRaw, <=, >=)
       CASE(FOR_PREP_D) FOR_PREP_BODY(Double, <, >)
-      CASE(FOR_LOOP_D) FOR_LOOP_BODY(Double, doubleRef, <, >)
+      CASE(FOR_LOOP_D) FOR_LOOP_BODY(Double, setDoubleRaw, <, >)
       CASE(FOR_PREP_INCL_D) FOR_PREP_BODY(Double, <=, >=)
-      CASE(FOR_LOOP_INCL_D) FOR_LOOP_BODY(Double, doubleRef, <=, >=)
+      CASE(FOR_LOOP_INCL_D) FOR_LOOP_BODY(Double, setDoubleRaw, <=, >=)
 #undef FOR_PREP_BODY
 #undef FOR_LOOP_BODY
       CASE(ITER_PREP) {
@@ -558,7 +597,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
         Value* args = sp - ncap - 3;
         SYNC();
         int64_t hi = args[1].asInt(), step = args[2].asInt();
-        if (inclusive) hi += step > 0 ? 1 : -1;  // `through`: the bound itself runs too
+        if (inclusive) hi = wrapAdd(hi, step > 0 ? 1 : -1);  // `through`: the bound itself runs too
         runParfor(fn, args[0].asInt(), hi, step, args + 3, ncap);
         sp = popTo(args, sp);
         NEXT;
@@ -661,6 +700,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
             SYNC();
             throwError(errc::Type, "cannot read a field of " + runtimeTypeName(sp[-1]));
           }
+          checkFieldIndex(*sp[-1].as<SpecialObject>(), i, [&] { SYNC(); });
           Value v = sp[-1].as<SpecialObject>()->fields[i];
           sp[-1] = std::move(v);
         }
@@ -673,6 +713,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
           SYNC();
           throwError(errc::Type, "cannot set a field of " + runtimeTypeName(sp[-2]));
         }
+        checkFieldIndex(*sp[-2].as<SpecialObject>(), i, [&] { SYNC(); });
         sp[-2].as<SpecialObject>()->fields[i] = std::move(sp[-1]);
         sp[-2] = Value();
         sp -= 2;
@@ -747,19 +788,9 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
         {  // scoped: locals must be destroyed before the dispatch jump
           int n = *ip++;
           Value* dims = sp - n;
-          ArrayObject* a = dims[-1].as<ArrayObject>();
-          std::vector<int64_t> shape;
-          int64_t total = 1;
-          for (int i = 0; i < n; ++i) {
-            shape.push_back(dims[i].asInt());
-            total *= dims[i].asInt();
-          }
-          if (total != a->size()) {
-            SYNC();
-            throwError(errc::Value, "cannot reshape " + std::to_string(a->size()) + " elements into " + std::to_string(total));
-          }
-          a->shape = std::move(shape);
-          sp = dims;
+          SYNC();
+          reshapeInPlace(dims[-1], dims, n);
+          sp = popTo(dims, sp);
         }
         NEXT;
       }
@@ -882,6 +913,11 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
         NEXT;
       }
       CASE(END_TRY) {
+        // the verifier proves a TRY of this frame is open; cheap to make sure
+        if (TG_UNLIKELY(handlers_.empty() || handlers_.back().frame != frames_.size() - 1)) {
+          SYNC();
+          throwError(errc::Runtime, "invalid bytecode: END_TRY without a TRY in this function");
+        }
         handlers_.pop_back();
         NEXT;
       }

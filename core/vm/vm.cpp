@@ -8,18 +8,49 @@
 #include <iostream>
 #include <stdexcept>
 
+#include "compiler/verifier.h"
 #include "runtime/errors.h"
 #include "runtime/format.h"
 #include "vm/thread_pool.h"
 
 namespace tg {
 
+// Natives count on being called with the arguments their signature declares (the checker
+// guarantees it for compiled code, but a .tgb file could pass any count): every CALL_NATIVE
+// must pass the signature's count (the receiver too, for a method; at least the fixed
+// ones for a variadic native). The Program has been verified, so the code walk is safe.
+static void checkNativeArity(const Program& p, const Registry& r, const std::vector<int>& nativeIndex,
+                             const std::vector<std::vector<Type>>& params, const std::vector<bool>& variadic,
+                             const std::vector<bool>& parsed) {
+  for (const FunctionProto& f : p.functions) {
+    for (size_t pc = 0; pc < f.code.size(); pc += 1 + static_cast<size_t>(opOperandCount(static_cast<Op>(f.code[pc])))) {
+      if (static_cast<Op>(f.code[pc]) != Op::CALL_NATIVE || pc + 2 >= f.code.size()) continue;
+      const int k = f.code[pc + 1], given = f.code[pc + 2];
+      if (k < 0 || static_cast<size_t>(k) >= nativeIndex.size()) continue;  // the verifier's job
+      const int i = nativeIndex[static_cast<size_t>(k)];
+      const NativeFunction& nf = r.functions()[static_cast<size_t>(i)];
+      const int self = nf.receiver.empty() || nf.name == "init" ? 0 : 1;  // `T x(args)` passes no receiver
+      const int fixed = static_cast<int>(params[static_cast<size_t>(i)].size()) - (variadic[static_cast<size_t>(i)] ? 1 : 0);
+      if (!parsed[static_cast<size_t>(i)]) continue;  // no signature to check against
+      const bool ok = variadic[static_cast<size_t>(i)] ? given >= fixed + self : given == fixed + self;
+      if (!ok)
+        throw VerifyError("function " + f.name + " pc " + std::to_string(pc) + ": CALL_NATIVE passes " +
+                              std::to_string(given) + " argument(s) to " + p.natives[static_cast<size_t>(k)] +
+                              ", which takes " + (variadic[static_cast<size_t>(i)] ? "at least " : "") +
+                              std::to_string(fixed + self) + (self ? " (receiver included)" : ""),
+                          -1, static_cast<int>(pc));
+    }
+  }
+}
+
 std::shared_ptr<const LinkedProgram> linkProgram(Program p, const Registry& r) {
   auto lp = std::make_shared<LinkedProgram>();
   lp->registry = &r;
+  std::vector<int> nativeIndex;
   for (const std::string& key : p.natives) {
     int i = r.indexOfKey(key);
     if (i < 0) throw std::runtime_error("this runtime does not provide the native '" + key + "'");
+    nativeIndex.push_back(i);
     lp->natives.push_back(r.functions()[i].fn);
     const NativeFunction& nf = r.functions()[i];
     LinkedProgram::Inline in = LinkedProgram::Inline::None;
@@ -61,14 +92,17 @@ std::shared_ptr<const LinkedProgram> linkProgram(Program p, const Registry& r) {
   const auto& fns = r.functions();
   lp->registryParams.resize(fns.size());
   lp->registryVariadic.resize(fns.size());
+  std::vector<bool> parsed(fns.size());
   for (size_t i = 0; i < fns.size(); ++i) {
     Signature sig;
     if (parseSignature(fns[i].signature, sig)) {
+      parsed[i] = true;
       lp->registryParams[i] = sig.params;
       lp->registryVariadic[i] = sig.variadic;
     }
     if (!fns[i].receiver.empty()) lp->methodsByKey[fns[i].receiver + "." + fns[i].name].push_back(static_cast<int>(i));
   }
+  checkNativeArity(p, r, nativeIndex, lp->registryParams, lp->registryVariadic, parsed);
   lp->program = std::move(p);
   return lp;
 }
@@ -99,6 +133,8 @@ VM::VM(std::shared_ptr<const LinkedProgram> prog, VMOptions opts,
 
 VM::~VM() {
   flushOutput();
+  // a VM destroyed while suspended (sliced runs) still owns its frames' cache keys
+  for (size_t i = 0; i < frames_.size(); ++i) delete frames_[i].cacheKey;
   // release whatever objects are still referenced from the stack (after an error, say)
   for (Value* p = stack_; p < stackEnd_ && p < sp_ + 64; ++p) *p = Value();
   std::free(stack_);
@@ -620,6 +656,7 @@ void VM::parallelFor(int64_t n, const std::function<void(NativeContext&, int64_t
     wo.stackSlots = std::max<size_t>(opts_.stackSlots / 8, 1 << 14);
     wo.scriptPath = opts_.scriptPath;
     wo.interrupt = opts_.interrupt;
+    wo.maxTicks = opts_.maxTicks;
     workers.push_back(std::unique_ptr<VM>(new VM(prog_, wo, globals_, true)));
   }
   std::vector<std::exception_ptr> errors(T);
@@ -646,17 +683,20 @@ void VM::parallelFor(int64_t n, const std::function<void(NativeContext&, int64_t
 
 void VM::runParfor(int function, int64_t lo, int64_t hi, int64_t step, const Value* caps, int ncap) {
   if (step == 0) throwError(errc::Value, "for step must not be zero");
-  int64_t count = 0;
-  if (step > 0 && hi > lo) count = (hi - lo + step - 1) / step;
-  if (step < 0 && hi < lo) count = (lo - hi + (-step) - 1) / (-step);
+  // in unsigned arithmetic: the bounds come from the bytecode, any int64 must not overflow
+  uint64_t ucount = 0;
+  if (step > 0 && hi > lo) ucount = (static_cast<uint64_t>(hi) - static_cast<uint64_t>(lo) - 1) / static_cast<uint64_t>(step) + 1;
+  if (step < 0 && hi < lo) ucount = (static_cast<uint64_t>(lo) - static_cast<uint64_t>(hi) - 1) / (0 - static_cast<uint64_t>(step)) + 1;
+  if (ucount > static_cast<uint64_t>(INT64_MAX)) throwError(errc::Value, "parfor range too large");
+  const int64_t count = static_cast<int64_t>(ucount);
   if (count <= 0) return;
   std::vector<Value> capture(caps, caps + ncap);
   parallelFor(count, [&](NativeContext& ctx, int64_t b, int64_t e) {
     // one call per chunk: the body function loops from its first to its limit value
     VM& vm = static_cast<VM&>(ctx);
     std::vector<Value> args(3 + ncap);
-    args[0] = Value::integer(lo + b * step);
-    args[1] = Value::integer(lo + e * step);
+    args[0] = Value::integer(static_cast<int64_t>(static_cast<uint64_t>(lo) + static_cast<uint64_t>(b) * static_cast<uint64_t>(step)));
+    args[1] = Value::integer(static_cast<int64_t>(static_cast<uint64_t>(lo) + static_cast<uint64_t>(e) * static_cast<uint64_t>(step)));
     args[2] = Value::integer(step);
     for (int i = 0; i < ncap; ++i) args[3 + i] = capture[i];
     vm.invokeFromNative(function, args.data(), 3 + ncap);

@@ -55,6 +55,10 @@ struct VMOptions {
   std::function<void(std::string_view)> out;  // program stdout (default: std::cout)
   std::string scriptPath;
   std::atomic<bool>* interrupt = nullptr;     // host-owned stop flag, polled at back-edges
+  // When > 0: back-edges and calls (the unit of resume()'s budget) after which the run
+  // raises tgInterrupt "tick limit reached", counted over every execute() of this VM,
+  // natives' callbacks included (for untrusted programs, e.g. the fuzzer).
+  int64_t maxTicks = 0;
 };
 
 struct FastRegs;  // vm/interpreter_support.h
@@ -165,6 +169,7 @@ class VM final : public NativeContext {
   Value result_;
   Ref<ErrorObject> error_;
   size_t sliceDepth_ = 0;
+  int64_t ticksUsed_ = 0;  // towards opts_.maxTicks
 };
 
 }  // namespace tg

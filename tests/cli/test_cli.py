@@ -89,7 +89,7 @@ def main():
     with open(os.path.join(d, "bad.tgb"), "wb") as f:
         f.write(b"\xa1\x65magic\x64TGBX")
     code, _, err = run(exe, ["run", "bad.tgb"], d)
-    check("malformed .tgb is rejected cleanly", code == 2 and "invalid .tgb" in err, err)
+    check("malformed .tgb is rejected cleanly", code == 2 and "invalid bytecode" in err, err)
 
     # test mode over a directory: per-file results and one summary line
     write(d, "suite/a.tg", 'import "testing" as t;\ntest "one" { t.assertTrue(true); }\n'.replace("t.", "t::"))

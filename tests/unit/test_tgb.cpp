@@ -155,6 +155,7 @@ Program sampleProgram() {
     const int prep = emit(f, Op::FOR_PREP, {1, 0});
     const int body = emit(f, Op::LOAD_LOCAL, {1});
     emit(f, Op::CALL_NATIVE, {0, 1});
+    emit(f, Op::POP);  // the loop body must leave the stack as it found it
     emit(f, Op::FOR_LOOP, {1, body});
     const int after = emit(f, Op::PUSH_CONST, {3});
     emit(f, Op::PRINT, {1});
@@ -555,8 +556,8 @@ TEST(Verifier, RejectsBadJumpTarget) {
   ASSERT_EQ(f.code[12], static_cast<int32_t>(Op::FOR_PREP));
   f.code[14] = 16;
   expectVerifyError(p, "function main pc 12: FOR_PREP: jump target 16 is not an instruction start");
-  f.code[14] = static_cast<int32_t>(f.code.size());  // == code.size() is allowed
-  EXPECT_NO_THROW(verifyProgram(p));
+  f.code[14] = static_cast<int32_t>(f.code.size());  // a valid target, but control must not run off the end
+  expectVerifyError(p, "function main pc 12: control falls off the end of the code");
   f.code[14] = static_cast<int32_t>(f.code.size()) + 1;
   expectVerifyError(p, "function main pc 12: FOR_PREP: jump target");
   f.code[14] = -1;
@@ -671,11 +672,11 @@ TEST(Disasm, ListsTablesAndInstructions) {
   EXPECT_TRUE(contains(text, "func <script> params=0 locals=1 stack=3\n"));
   EXPECT_TRUE(contains(text, "  0000  PUSH_CONST          K1 (2.5)\n"));
   EXPECT_TRUE(contains(text, "  0002  STORE_GLOBAL        G0 (total)\n"));
-  EXPECT_TRUE(contains(text, "  0012  FOR_PREP            L1 (i), -> 0023\n"));
+  EXPECT_TRUE(contains(text, "  0012  FOR_PREP            L1 (i), -> 0024\n"));
   EXPECT_TRUE(contains(text, "  0017  CALL_NATIVE         N0 (io::print(int)), #1\n"));
-  EXPECT_TRUE(contains(text, "  0020  FOR_LOOP            L1 (i), -> 0015\n"));
-  EXPECT_TRUE(contains(text, "  0023  PUSH_CONST          K3 (\"done\")\n"));
-  EXPECT_TRUE(contains(text, "  0031  CALL                F1 (area), #2\n"));
+  EXPECT_TRUE(contains(text, "  0021  FOR_LOOP            L1 (i), -> 0015\n"));
+  EXPECT_TRUE(contains(text, "  0024  PUSH_CONST          K3 (\"done\")\n"));
+  EXPECT_TRUE(contains(text, "  0032  CALL                F1 (area), #2\n"));
   EXPECT_TRUE(contains(text, "  0004  BINARY              * (2)\n"));
   EXPECT_TRUE(contains(text, "  0006  RETURN\n"));
   EXPECT_TRUE(contains(text, "FIELD_GET_DYN       S2 \"width\"\n"));
@@ -693,7 +694,7 @@ TEST(Disasm, InterleavesSource) {
                              "   4 |   for i from 0 to n {\n"
                              "  0000  PUSH_INT            0\n"));
   EXPECT_TRUE(contains(text, "   5 |     print(i)\n  0015  LOAD_LOCAL          L1 (i)\n"));
-  EXPECT_TRUE(contains(text, "   7 |   print(\"done\")\n  0023  PUSH_CONST"));
+  EXPECT_TRUE(contains(text, "   7 |   print(\"done\")\n  0024  PUSH_CONST"));
   // Same line (locs at pc 0 and 4 of <script> are both line 1): printed once.
   const std::string line1 = "   1 | let total: double = 2.5\n";
   const size_t first = text.find(line1);
