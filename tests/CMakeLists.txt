@@ -13,6 +13,8 @@ if(TG_UNIT_SOURCES)
   include(GoogleTest)
   add_executable(tg_unit_tests ${TG_UNIT_SOURCES})
   target_link_libraries(tg_unit_tests PRIVATE tgcore GTest::gtest_main)
+  # tests that read the conformance corpus (test_bytecode_safety.cpp)
+  target_compile_definitions(tg_unit_tests PRIVATE TG_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   # PRE_TEST: discovery happens when ctest runs, so a crashing test fails its test
   # instead of the build.
   gtest_discover_tests(tg_unit_tests
@@ -113,3 +115,11 @@ foreach(_tg ${TG_EXAMPLES})
     set_tests_properties("example/${_name}" PROPERTIES TIMEOUT 120 LABELS example)
   endif()
 endforeach()
+
+# ---------------------------------------------------------------- (e) hostile bytecode
+# Hand-made .tgb files (stack underflow/overflow, bad jumps, wrong operand kinds, truncated
+# sections, huge counts): each must exit 2 with "invalid bytecode: ..." naming the defect.
+add_test(NAME "bytecode/hostile"
+         COMMAND Python3::Interpreter "${CMAKE_CURRENT_SOURCE_DIR}/bytecode/hostile.py"
+                 --exe "$<TARGET_FILE:tglang>" --out "${CMAKE_BINARY_DIR}/hostile-tgb")
+set_tests_properties("bytecode/hostile" PROPERTIES TIMEOUT 300)

@@ -110,11 +110,11 @@ bool VM::runFastPath(FastRegs& r, size_t entryDepth) {
       case Op::SUB_K_D: sp[-1].setDoubleRaw(sp[-1].asDouble() - K[*ip++].asDouble()); break;
       case Op::MUL_K_D: sp[-1].setDoubleRaw(sp[-1].asDouble() * K[*ip++].asDouble()); break;
       case Op::DIV_K_D: sp[-1].setDoubleRaw(sp[-1].asDouble() / K[*ip++].asDouble()); break;
-      case Op::INC_LOCAL_I: base[ip[0]].setIntRaw(wrapAdd(base[ip[0]].asInt(), ip[1])); ip += 2; break;
-      case Op::ADD_TO_LOCAL_I: --sp; base[*ip].setIntRaw(wrapAdd(base[*ip].asInt(), sp->asInt())); ++ip; break;
-      case Op::ADD_TO_LOCAL_D: --sp; base[*ip].setDoubleRaw(base[*ip].asDouble() + sp->asDouble()); ++ip; break;
+      case Op::INC_LOCAL_I: base[ip[0]].addIntRaw(ip[1]); ip += 2; break;
+      case Op::ADD_TO_LOCAL_I: --sp; base[*ip].addIntRaw(sp->asInt()); ++ip; break;
+      case Op::ADD_TO_LOCAL_D: --sp; base[*ip].addDoubleRaw(sp->asDouble()); ++ip; break;
       case Op::ADD_LOCAL_TO_LOCAL_I: base[ip[0]].setIntRaw(wrapAdd(base[ip[0]].asInt(), base[ip[1]].asInt())); ip += 2; break;
-      case Op::ADD_LOCAL_TO_LOCAL_D: base[ip[0]].setDoubleRaw(base[ip[0]].asDouble() + base[ip[1]].asDouble()); ip += 2; break;
+      case Op::ADD_LOCAL_TO_LOCAL_D: base[ip[0]].addDoubleRaw(base[ip[1]].asDouble()); ip += 2; break;
 
       // ---- elements: rank-1 typed arrays, collections and dense tables held in locals
 #define ALOAD_LL(name, DT, buf, setter)                                                        \
@@ -220,15 +220,15 @@ bool VM::runFastPath(FastRegs& r, size_t entryDepth) {
     COUNT_TICK();                                                                               \
     Value* v = base + ip[0];                                                                    \
     const auto step = v[2].as##T();                                                             \
-    v[0].SET(v[0].as##T() + step);                                                              \
+    v[0].SET(step); /* sets the tag too: v[0] may hold anything */                              \
     const bool run = step > 0 ? (v[0].as##T() LT v[1].as##T()) : (v[0].as##T() GT v[1].as##T()); \
     ip = run ? code + ip[1] : ip + 2;                                                           \
     break;                                                                                      \
   }
-      FOR_PREP(FOR_PREP, Int, <, >) FOR_LOOP(FOR_LOOP, Int, setIntRaw, <, >)
-      FOR_PREP(FOR_PREP_INCL, Int, <=, >=) FOR_LOOP(FOR_LOOP_INCL, Int, setIntRaw, <=, >=)
-      FOR_PREP(FOR_PREP_D, Double, <, >) FOR_LOOP(FOR_LOOP_D, Double, setDoubleRaw, <, >)
-      FOR_PREP(FOR_PREP_INCL_D, Double, <=, >=) FOR_LOOP(FOR_LOOP_INCL_D, Double, setDoubleRaw, <=, >=)
+      FOR_PREP(FOR_PREP, Int, <, >) FOR_LOOP(FOR_LOOP, Int, addIntRaw, <, >)
+      FOR_PREP(FOR_PREP_INCL, Int, <=, >=) FOR_LOOP(FOR_LOOP_INCL, Int, addIntRaw, <=, >=)
+      FOR_PREP(FOR_PREP_D, Double, <, >) FOR_LOOP(FOR_LOOP_D, Double, addDoubleRaw, <, >)
+      FOR_PREP(FOR_PREP_INCL_D, Double, <=, >=) FOR_LOOP(FOR_LOOP_INCL_D, Double, addDoubleRaw, <=, >=)
 #undef FOR_PREP
 #undef FOR_LOOP
 

@@ -562,7 +562,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
     FAST_FIRST();                                                                       \
     Value* v = base + ip[0];                                                            \
     auto step = v[2].as##T();                                                           \
-    v[0].SET(v[0].as##T() + step);                                                      \
+    v[0].SET(step);                                                                     \
     bool run = step > 0 ? (v[0].as##T() LT v[1].as##T()) : (v[0].as##T() GT v[1].as##T()); \
     if (run) {                                                                          \
       ip = code + ip[1];                                                                \
@@ -573,13 +573,13 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
     NEXT;                                                                               \
   }
       CASE(FOR_PREP) FOR_PREP_BODY(Int, <, >)
-      CASE(FOR_LOOP) FOR_LOOP_BODY(Int, setIntRaw, <, >)
+      CASE(FOR_LOOP) FOR_LOOP_BODY(Int, addIntRaw, <, >)
       CASE(FOR_PREP_INCL) FOR_PREP_BODY(Int, <=, >=)
-      CASE(FOR_LOOP_INCL) FOR_LOOP_BODY(Int, setIntRaw, <=, >=)
+      CASE(FOR_LOOP_INCL) FOR_LOOP_BODY(Int, addIntRaw, <=, >=)
       CASE(FOR_PREP_D) FOR_PREP_BODY(Double, <, >)
-      CASE(FOR_LOOP_D) FOR_LOOP_BODY(Double, setDoubleRaw, <, >)
+      CASE(FOR_LOOP_D) FOR_LOOP_BODY(Double, addDoubleRaw, <, >)
       CASE(FOR_PREP_INCL_D) FOR_PREP_BODY(Double, <=, >=)
-      CASE(FOR_LOOP_INCL_D) FOR_LOOP_BODY(Double, setDoubleRaw, <=, >=)
+      CASE(FOR_LOOP_INCL_D) FOR_LOOP_BODY(Double, addDoubleRaw, <=, >=)
 #undef FOR_PREP_BODY
 #undef FOR_LOOP_BODY
       CASE(ITER_PREP) {

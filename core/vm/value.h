@@ -133,6 +133,11 @@ class Value {
   void setBoolRaw(bool b) { type_ = ValueType::Bool; u_.b = b; }
   int64_t& intRef() { return u_.i; }
   double& doubleRef() { return u_.d; }
+  // x += y on a typed slot that may hold anything (untrusted bytecode): the payload is
+  // updated in place and the tag set, so a slot that held an object can never be left
+  // tagged as one with a forged pointer (the object is leaked, never freed twice).
+  void addIntRaw(int64_t y) { u_.i = static_cast<int64_t>(static_cast<uint64_t>(u_.i) + static_cast<uint64_t>(y)); type_ = ValueType::Int; }
+  void addDoubleRaw(double y) { u_.d += y; type_ = ValueType::Double; }
 
  private:
   ValueType type_;
