@@ -190,6 +190,36 @@ Value stackRows(Value* rows, int n) {
   return m.value();
 }
 
+// FIELD_GET/FIELD_SET's field number is an immediate of the bytecode: the instance decides.
+template <class Sync>
+void checkFieldIndex(const SpecialObject& so, int i, Sync sync) {
+  if (TG_UNLIKELY(i < 0 || static_cast<size_t>(i) >= so.fields.size())) {
+    sync();
+    throwError(errc::Runtime, "invalid bytecode: special '" + so.layout->name + "' has no field #" +
+                                  std::to_string(i) + " (it has " + std::to_string(so.fields.size()) + ")");
+  }
+}
+
+// RESHAPE: the compiler passes a fresh array and int dims whose product is its size; the
+// bytecode is checked here instead of trusted (kinds, signs, overflow of the product).
+void reshapeInPlace(const Value& target, const Value* dims, int n) {
+  if (!target.isKind(ObjKind::Array)) throwError(errc::Type, "cannot reshape " + runtimeTypeName(target));
+  ArrayObject* a = target.as<ArrayObject>();
+  std::vector<int64_t> shape;
+  int64_t total = 1;
+  bool overflow = false;
+  for (int i = 0; i < n; ++i) {
+    if (!dims[i].isInt() || dims[i].asInt() < 0)
+      throwError(errc::Value, "reshape dimensions must be non-negative ints, got " + formatValue(dims[i]));
+    shape.push_back(dims[i].asInt());
+    overflow |= __builtin_mul_overflow(total, dims[i].asInt(), &total);
+  }
+  if (n == 0 || overflow || total != a->size())
+    throwError(errc::Value, "cannot reshape " + std::to_string(a->size()) + " elements into " +
+                                (overflow ? std::string("more than 2^63") : std::to_string(total)));
+  a->shape = std::move(shape);
+}
+
 }  // namespace
 
 // ---- shared with the fast path (declared in vm/interpreter_support.h)
@@ -303,6 +333,13 @@ int64_t iterLength(const Value& v) {
 }
 
 Value iterItem(const Value& v, int64_t i) {
+  // ITER_GET's index and view come from the bytecode: check both before reading
+  const int64_t n = iterLength(v);
+  if (!(v.isKind(ObjKind::Array) || v.isKind(ObjKind::Collection) || v.isKind(ObjKind::String) ||
+        v.isKind(ObjKind::Native)))
+    throwError(errc::Type, "cannot iterate over " + runtimeTypeName(v));
+  if (i < 0 || i >= n)
+    throwError(errc::Bounds, "iteration index " + std::to_string(i) + " out of range for length " + std::to_string(n));
   if (v.isKind(ObjKind::Array)) {
     const ArrayObject& a = *v.as<ArrayObject>();
     if (a.rank() <= 1) return a.get(i);
@@ -324,7 +361,7 @@ Value iterItem(const Value& v, int64_t i) {
 bool VM::execute(size_t entryDepth, int64_t* budget) {
 #if TG_COMPUTED_GOTO
   static void* const kLabels[] = {
-#define TG_LABEL(name, operands, doc) &&L_##name,
+#define TG_LABEL(name, operands, pops, perCount, pushes, doc) &&L_##name,
       TG_OPCODES(TG_LABEL)
 #undef TG_LABEL
   };
@@ -375,6 +412,8 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
       tick = 4096;                                                                      \
       if (opts_.interrupt && opts_.interrupt->load(std::memory_order_relaxed))          \
         throwError(errc::Interrupt, "interrupted");                                     \
+      if (opts_.maxTicks > 0 && (ticksUsed_ += 4096) > opts_.maxTicks)                  \
+        throwError(errc::Interrupt, "tick limit reached");                              \
       if (budget && (*budget -= 4096) <= 0) {                                           \
         SYNC();                                                                         \
         return false;                                                                   \
@@ -426,7 +465,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
       CASE(STORE_GLOBAL) {
         FAST_FIRST();
         int g = *ip++;
-        if (TG_UNLIKELY(worker_ || serialParallel_)) {
+        if (TG_UNLIKELY(inParallelIteration())) {
           SYNC();
           throwError(errc::Runtime, "cannot assign the global '" + P.globals[g].name + "' inside a parallel iteration");
         }
@@ -439,7 +478,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
         FAST_FIRST();
         int g = *ip++;
         SYNC();
-        if (TG_UNLIKELY(worker_))
+        if (TG_UNLIKELY(inParallelIteration()))
           throwError(errc::Runtime, "cannot assign the global '" + P.globals[g].name + "' inside a parallel iteration");
         Value rhs = std::move(*--sp);
         G[g] = genericBinary(BinOp::Add, Value(G[g]), std::move(rhs));
@@ -456,9 +495,9 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
       }
 
       // ---- typed arithmetic (the fast path hands DIV_I/MOD_I/MOD_LK_I back for a zero divisor)
-      CASE(DIV_I) { FAST_FIRST(); SYNC(); sp[-2].intRef() = intDiv(sp[-2].asInt(), sp[-1].asInt()); --sp; NEXT; }
-      CASE(MOD_I) { FAST_FIRST(); SYNC(); sp[-2].intRef() = intMod(sp[-2].asInt(), sp[-1].asInt()); --sp; NEXT; }
-      CASE(POW_I) { SYNC(); sp[-2].intRef() = intPow(sp[-2].asInt(), sp[-1].asInt()); --sp; NEXT; }
+      CASE(DIV_I) { FAST_FIRST(); SYNC(); sp[-2].setIntRaw(intDiv(sp[-2].asInt(), sp[-1].asInt())); --sp; NEXT; }
+      CASE(MOD_I) { FAST_FIRST(); SYNC(); sp[-2].setIntRaw(intMod(sp[-2].asInt(), sp[-1].asInt())); --sp; NEXT; }
+      CASE(POW_I) { SYNC(); sp[-2].setIntRaw(intPow(sp[-2].asInt(), sp[-1].asInt())); --sp; NEXT; }
       CASE(MOD_LK_I) { FAST_FIRST(); sp->setIntRaw(intMod(base[ip[0]].asInt(), ip[1])); ++sp; ip += 2; NEXT; }
       // the fast path handed these back: not a rank-1 array of the type, or out of bounds
       CASE(ALOAD_LL_D) CASE(ALOAD_LL_I) {
@@ -551,11 +590,11 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
 #define FOR_STEP_Int                                                                    \
   int64_t next;                                                                         \
   const bool wrapped = TG_UNLIKELY(__builtin_add_overflow(v[0].asInt(), step, &next));  \
-  v[0].intRef() = next;                                                                 \
+  v[0].setIntRaw(next); /* the tag too: v[0] may hold anything */                       \
   bool run = !wrapped && (step > 0 ? (next FOR_LT v[1].asInt()) : (next FOR_GT v[1].asInt()));
 #define FOR_STEP_Double                                                                 \
-  v[4].doubleRef() += 1.0;                                                              \
-  v[0].doubleRef() = v[3].asDouble() + v[4].asDouble() * step;                          \
+  v[4].setDoubleRaw(v[4].asDouble() + 1.0);                                             \
+  v[0].setDoubleRaw(v[3].asDouble() + v[4].asDouble() * step);                          \
   bool run = step > 0 ? (v[0].asDouble() FOR_LT v[1].asDouble()) : (v[0].asDouble() FOR_GT v[1].asDouble());
       CASE(FOR_PREP) FOR_PREP_BODY(Int, <, >)
 #define FOR_LT <
@@ -694,6 +733,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
             SYNC();
             throwError(errc::Type, "cannot read a field of " + runtimeTypeName(sp[-1]));
           }
+          checkFieldIndex(*sp[-1].as<SpecialObject>(), i, [&] { SYNC(); });
           Value v = sp[-1].as<SpecialObject>()->fields[i];
           sp[-1] = std::move(v);
         }
@@ -706,6 +746,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
           SYNC();
           throwError(errc::Type, "cannot set a field of " + runtimeTypeName(sp[-2]));
         }
+        checkFieldIndex(*sp[-2].as<SpecialObject>(), i, [&] { SYNC(); });
         sp[-2].as<SpecialObject>()->fields[i] = std::move(sp[-1]);
         sp[-2] = Value();
         sp -= 2;
@@ -798,17 +839,9 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
         {  // scoped: locals must be destroyed before the dispatch jump
           int n = *ip++;
           Value* dims = sp - n;
-          ArrayObject* a = dims[-1].as<ArrayObject>();
-          std::vector<int64_t> shape;
-          for (int i = 0; i < n; ++i) shape.push_back(dims[i].asInt());
           SYNC();
-          const int64_t total = shapeElementCount(shape);  // checked: a wrapped product could match
-          if (total != a->size()) {
-            SYNC();
-            throwError(errc::Value, "cannot reshape " + std::to_string(a->size()) + " elements into " + std::to_string(total));
-          }
-          a->shape = std::move(shape);
-          sp = dims;
+          reshapeInPlace(dims[-1], dims, n);
+          sp = popTo(dims, sp);
         }
         NEXT;
       }
@@ -933,6 +966,11 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
         NEXT;
       }
       CASE(END_TRY) {
+        // the verifier proves a TRY of this frame is open; cheap to make sure
+        if (TG_UNLIKELY(handlers_.empty() || handlers_.back().frame != frames_.size() - 1)) {
+          SYNC();
+          throwError(errc::Runtime, "invalid bytecode: END_TRY without a TRY in this function");
+        }
         handlers_.pop_back();
         NEXT;
       }

@@ -8,6 +8,7 @@
 #include <iostream>
 #include <stdexcept>
 
+#include "bytecode/verifier.h"
 #include "object/compare.h"
 #include "object/errors.h"
 #include "object/format.h"
@@ -15,12 +16,49 @@
 
 namespace tg {
 
+// Natives count on being called with the arguments their signature declares (the checker
+// guarantees it for compiled code, but a .tgb file could pass any count): every CALL_NATIVE
+// must pass the signature's count (the receiver too, for a method; at least the fixed
+// ones for a variadic native). The Program has been verified, so the code walk is safe.
+// CALL_NATIVE's argument count must match the native's signature (the verifier cannot
+// know it: natives are bound here). Only the natives the program names are parsed.
+static void checkNativeArity(const Program& p, const Registry& r, const std::vector<int>& nativeIndex,
+                             const NativeTypeTest& isNative) {
+  std::vector<int> fixed(nativeIndex.size(), -1);  // -1: no signature to check against
+  std::vector<bool> variadic(nativeIndex.size());
+  for (size_t k = 0; k < nativeIndex.size(); ++k) {
+    const NativeFunction& nf = r.functions()[static_cast<size_t>(nativeIndex[k])];
+    Signature sig;
+    if (!parseSignature(nf.signature, sig, isNative)) continue;
+    const int self = nf.receiver.empty() || nf.name == "init" ? 0 : 1;  // `T x(args)` passes no receiver
+    variadic[k] = sig.variadic;
+    fixed[k] = static_cast<int>(sig.params.size()) - (sig.variadic ? 1 : 0) + self;
+  }
+  for (const FunctionProto& f : p.functions) {
+    for (size_t pc = 0; pc < f.code.size(); pc += 1 + static_cast<size_t>(opOperandCount(static_cast<Op>(f.code[pc])))) {
+      if (static_cast<Op>(f.code[pc]) != Op::CALL_NATIVE || pc + 2 >= f.code.size()) continue;
+      const int k = f.code[pc + 1], given = f.code[pc + 2];
+      if (k < 0 || static_cast<size_t>(k) >= nativeIndex.size()) continue;  // the verifier's job
+      const int want = fixed[static_cast<size_t>(k)];
+      if (want < 0) continue;
+      const bool var = variadic[static_cast<size_t>(k)];
+      if (var ? given >= want : given == want) continue;
+      throw VerifyError("function " + f.name + " pc " + std::to_string(pc) + ": CALL_NATIVE passes " +
+                            std::to_string(given) + " argument(s) to " + p.natives[static_cast<size_t>(k)] +
+                            ", which takes " + (var ? "at least " : "") + std::to_string(want),
+                        -1, static_cast<int>(pc));
+    }
+  }
+}
+
 std::shared_ptr<const LinkedProgram> linkProgram(Program p, const Registry& r) {
   auto lp = std::make_shared<LinkedProgram>();
   lp->registry = &r;
+  std::vector<int> nativeIndex;
   for (const std::string& key : p.natives) {
     int i = r.indexOfKey(key);
     if (i < 0) throw std::runtime_error("this runtime does not provide the native '" + key + "'");
+    nativeIndex.push_back(i);
     lp->natives.push_back(r.functions()[i].fn);
     const NativeFunction& nf = r.functions()[i];
     LinkedProgram::Inline in = LinkedProgram::Inline::None;
@@ -67,6 +105,7 @@ std::shared_ptr<const LinkedProgram> linkProgram(Program p, const Registry& r) {
       if (!parseTypeString(fp.paramTypes[k], params[k], isNative)) params[k] = Type::of(TypeKind::Any);
     lp->functionParamTypes.push_back(std::move(params));
   }
+  checkNativeArity(p, r, nativeIndex, isNative);
   lp->program = std::move(p);
   return lp;
 }
@@ -123,6 +162,8 @@ VM::VM(std::shared_ptr<const LinkedProgram> prog, VMOptions opts,
 
 VM::~VM() {
   flushOutput();
+  // a VM destroyed while suspended (sliced runs) still owns its frames' cache keys
+  for (size_t i = 0; i < frames_.size(); ++i) delete frames_[i].cacheKey;
   // release whatever objects are still referenced from the stack (after an error, say)
   for (Value* p = stack_; p < stackEnd_ && p < sp_ + 64; ++p) *p = Value();
   std::free(stack_);
@@ -663,6 +704,7 @@ void VM::parallelFor(int64_t n, const std::function<void(NativeContext&, int64_t
     wo.stackSlots = std::max<size_t>(opts_.stackSlots / 8, 1 << 14);
     wo.scriptPath = opts_.scriptPath;
     wo.interrupt = opts_.interrupt;
+    wo.maxTicks = opts_.maxTicks;
     workers.push_back(std::unique_ptr<VM>(new VM(prog_, wo, globals_, true)));
   }
   std::vector<std::exception_ptr> errors(T);

@@ -68,6 +68,10 @@ struct VMOptions {
   std::function<void(std::string_view)> out;  // program stdout (default: std::cout)
   std::string scriptPath;
   std::atomic<bool>* interrupt = nullptr;     // host-owned stop flag, polled at back-edges
+  // When > 0: back-edges and calls (the unit of resume()'s budget) after which the run
+  // raises tgInterrupt "tick limit reached", counted over every execute() of this VM,
+  // natives' callbacks included (for untrusted programs, e.g. the fuzzer).
+  int64_t maxTicks = 0;
 };
 
 struct FastRegs;  // vm/interpreter_support.h
@@ -205,9 +209,12 @@ class VM final : public NativeContext {
   // parallelFor running its iterations on this VM itself (1 thread, wasm): global stores
   // fail as on a worker, so the rule does not depend on the thread count
   int serialParallel_ = 0;
+  // Inside a parallel iteration (on a worker, or serially on this VM): globals are read-only.
+  bool inParallelIteration() const { return worker_ || serialParallel_ != 0; }
   Value result_;
   Ref<ErrorObject> error_;
   size_t sliceDepth_ = 0;
+  int64_t ticksUsed_ = 0;  // towards opts_.maxTicks
 };
 
 }  // namespace tg
