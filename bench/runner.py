@@ -14,7 +14,10 @@ at least once), then times --timed-runs more runs and prints
 so interpreter start-up, compilation and set-up are excluded. The runner checks that
 all implementations (and all repetitions) print the same checksum, takes the median of
 each process's timed runs as its sample and the median of the samples, and prints a
-table. `--write` also stores it in bench/RESULTS.md.
+table. `--write` also stores it in bench/RESULTS.md. `--baseline PATH` also runs every
+.tg workload with a second native tglang (an older build, say), each repetition next to
+the main binary's, and adds "baseline ms" and "tgVM/baseline" columns (ratios above
+1.03 marked '!').
 
 Usually started through bench/run, which installs Lua/NumPy, builds what is missing and
 compiles the Lua wall-clock helper; see bench/README.md.
@@ -78,6 +81,8 @@ WORKLOADS = [
 STARTUP_TARGET_MS = 5.0       # the issue's goal for `tglang run` of print(1)
 STARTUP_TARGET_RSS_KB = 5 * 1024
 TOPLEVEL_TARGET = 1.10        # top-level code within 10% of the same code in func main
+
+BASELINE_TOLERANCE = 1.03  # tgVM/baseline above this is marked '!' (more than 3% slower)
 
 REL_TOL = 1e-12  # checksums that are floats may differ in the last digit (libm sin)
 
@@ -198,6 +203,8 @@ class Impls:
     def __init__(self, args):
         self.tmp = tempfile.mkdtemp(prefix="tgbench-")
         self.native = self._snapshot([args.native], "native")
+        # a second native binary (--baseline), copied like the others
+        self.baseline = self._snapshot([args.baseline], "baseline") if args.baseline else None
         self.wasm = None
         if not args.no_wasm:
             wasm_dir = os.path.dirname(args.wasm)
@@ -231,10 +238,10 @@ class Impls:
     def cleanup(self):
         shutil.rmtree(self.tmp, ignore_errors=True)
 
-    def tg(self, w, n, threads):
+    def tg(self, w, n, threads, binary=None):
         t = [] if threads is None else ["--threads", str(threads)]
-        return [self.native, "run"] + t + [w.name + ".tg", str(n), str(self.warmup_ms),
-                                           self.timed_runs]
+        return [binary or self.native, "run"] + t + [w.name + ".tg", str(n),
+                                                     str(self.warmup_ms), self.timed_runs]
 
     def tg_wasm(self, w, n, node_flags=()):
         # --stack-size as the build's pre-js would set it (TG_NODE_STACK_KB, default
@@ -246,9 +253,11 @@ class Impls:
 
     def process_cmds(self, w):
         """Whole-process workloads: the plain command a user would time."""
-        cmds = {("tg", None): [self.native, "run", w.name + ".tg"],
-                ("lua", None): [self.lua, w.name + ".lua"],
-                ("py", None): [self.python, w.name + ".py"]}
+        cmds = {("tg", None): [self.native, "run", w.name + ".tg"]}
+        if self.baseline:
+            cmds[("base", None)] = [self.baseline, "run", w.name + ".tg"]
+        cmds.update({("lua", None): [self.lua, w.name + ".lua"],
+                     ("py", None): [self.python, w.name + ".py"]})
         if self.wasm:
             kb = os.environ.get("TG_NODE_STACK_KB", "4000")
             stack = [f"--stack-size={kb}"] if kb not in ("", "0") else []
@@ -278,6 +287,14 @@ def fmt_ratio(a, b):
     if a is None or b is None or b <= 0:
         return "—"
     return f"{a / b:.2f}"
+
+
+def fmt_base_ratio(a, b):
+    """tgVM/baseline with three decimals (the tolerance is 3%), '!' when above it."""
+    if a is None or b is None or b <= 0:
+        return "—"
+    r = a / b
+    return f"{r:.3f}" + (" !" if r > BASELINE_TOLERANCE else "")
 
 
 def target_cell(w, tg, lua, py, main_tg=None):
@@ -363,6 +380,13 @@ def main():
                     help="skip the second wasm run under node --no-liftoff")
     ap.add_argument("--only", default="", help="comma-separated workload names")
     ap.add_argument("--native", default=os.path.join(ROOT, "build/native/tglang"))
+    ap.add_argument("--baseline", default="", metavar="PATH",
+                    help="a second native tglang (e.g. built from an older commit) that runs "
+                         "every .tg workload too, each repetition next to the main binary's "
+                         "(alternating which goes first); adds the columns 'baseline ms' and "
+                         "'tgVM/baseline' (above 1.03 marked '!')")
+    ap.add_argument("--baseline-label", default="", metavar="LABEL",
+                    help="name of the baseline in the notes and RESULTS.md (default: its path)")
     ap.add_argument("--wasm", default=os.path.join(ROOT, "build/wasm/tglang.js"))
     ap.add_argument("--lua", default=shutil.which("lua5.4") or "lua5.4")
     ap.add_argument("--python", default="/usr/bin/python3",
@@ -374,6 +398,9 @@ def main():
     ap.add_argument("--procrun", default=os.path.join(BENCH, ".build", "procrun"),
                     help="the whole-process timer (bench/procrun.c, built by bench/run)")
     args = ap.parse_args()
+    if args.baseline:
+        args.baseline = os.path.abspath(args.baseline)
+        args.baseline_label = args.baseline_label or args.baseline
     reps = 1 if args.quick else max(1, args.reps)
     wasm_reps = max(1, min(reps, args.wasm_reps))
 
@@ -400,6 +427,9 @@ def main():
           f"{impls.timed_runs} timed run(s) each"
           f"{' (quick sizes)' if args.quick else ''}, "
           f"{info['nproc']} cores, {info['cpu']}, load {info['load']}", flush=True)
+    if impls.baseline:
+        print(f"# baseline: {args.baseline_label} ({args.baseline}), run next to tgVM in "
+              "every repetition", flush=True)
     started = time.monotonic()
     failures = []
     cpu_clock_lua = False
@@ -414,6 +444,8 @@ def main():
         else:
             for t in w.threads:
                 cmds[("tg", t)] = impls.tg(w, n, t)
+                if impls.baseline:
+                    cmds[("base", t)] = impls.tg(w, n, t, impls.baseline)
             cmds[("lua", None)] = impls.lua_cmd(w, n)
             cmds[("py", None)] = impls.py_cmd(w, n)
         if impls.wasm and w.kind != "process":
@@ -424,9 +456,21 @@ def main():
         samples = {k: [] for k in cmds}  # per process: the median of its timed runs
         ref = None  # (checksum, key)
         bad = False
+        base_bad = False  # the baseline failed: its cells stay empty, the rest goes on
         for rep in range(reps):
-            for key, cmd in cmds.items():
+            order = list(cmds)
+            if rep % 2 == 1:
+                # the baseline goes first in odd repetitions, so a drift of the machine's
+                # speed within a repetition favours neither binary
+                for i, key in enumerate(order):
+                    if key[0] == "tg" and ("base", key[1]) in cmds:
+                        j = order.index(("base", key[1]))
+                        order[i], order[j] = order[j], order[i]
+            for key in order:
+                cmd = cmds[key]
                 if key[0].startswith("wasm") and rep >= wasm_reps:
+                    continue
+                if key[0] == "base" and base_bad:
                     continue
                 try:
                     label = key[0] if key[1] is None else f"{key[0]}@{key[1]}t"
@@ -439,6 +483,9 @@ def main():
                     msg = f"{w.name} [{key[0]}]: {e}"
                     print(f"bench: FAILED {msg}", file=sys.stderr, flush=True)
                     failures.append(msg)
+                    if key[0] == "base":
+                        base_bad = True
+                        continue
                     bad = True
                     break
                 if out.get("clock") == "cpu":
@@ -450,28 +497,40 @@ def main():
                            f"{out['result']} but {ref[1][0]} printed result={ref[0]}")
                     print(f"bench: {msg}", file=sys.stderr, flush=True)
                     failures.append(msg)
+                    if key[0] == "base":
+                        # (the reference is always tgVM's: it runs first in repetition 0)
+                        base_bad = True
+                        continue
                     bad = True
                     break
                 samples[key].append(out["ms"])
             if bad:
                 break
+        if base_bad:
+            for k in samples:
+                if k[0] == "base":
+                    samples[k] = []
         med = {k: (statistics.median(v) if v and not bad else None)
                for k, v in samples.items()}
         for t in w.threads:
             rows.append((w, t, {"tg": med[("tg", t)], "lua": med[("lua", None)],
                                 "py": med[("py", None)],
+                                "base": med.get(("base", t)),
                                 "wasm": med.get(("wasm", None)) if t in (None, 1) else None,
                                 "wasmtf": med.get(("wasmtf", None)) if t in (None, 1) else None},
                          {k[0] + ("" if k[1] is None else f"@{k[1]}t"): v
                           for k, v in samples.items()
-                          if k == ("tg", t) or (k[0] != "tg" and t in (None, 1))}))
+                          if (k[1] == t if k[0] in ("tg", "base") else t in (None, 1))}))
         status = "ok" if not bad else "FAILED"
         print(f"  {w.name}: {status} ({time.monotonic() - started:.0f} s so far)",
               file=sys.stderr, flush=True)
 
     elapsed = time.monotonic() - started
-    table = render_table(rows)
+    info["load_end"] = machine_info()["load"]
+    table = render_table(rows, bool(impls.baseline))
     notes = render_notes(rows, cpu_clock_lua, failures, args)
+    notes += (f"\nLoad average (1, 5, 15 min; {info['nproc']} cores): {info['load']} at the "
+              f"start, {info['load_end']} at the end")
     print()
     print(table)
     print(notes)
@@ -489,11 +548,13 @@ def row_name(w, t):
     return w.name if t is None else f"{w.name} ({t} thread{'s' if t > 1 else ''})"
 
 
-def render_table(rows):
+def render_table(rows, baseline=False):
     head = ["workload", "tgVM ms", "Lua ms", "Python ms", "tgVM/Lua", "tgVM/Python",
             "wasm ms", "wasm/native", "wasm-TF ms", "wasm-TF/native", "target"]
+    if baseline:
+        head[2:2] = ["baseline ms", "tgVM/baseline"]
     lines = ["| " + " | ".join(head) + " |",
-             "|" + "|".join(["---"] + ["---:"] * 9 + ["---"]) + "|"]
+             "|" + "|".join(["---"] + ["---:"] * (len(head) - 2) + ["---"]) + "|"]
     main_tg = next((m["tg"] for w, _, m, _ in rows if w.name == "main_loop"), None)
     for w, t, m, _ in rows:
         py_label = fmt_ms(m["py"]) + (" (NumPy)" if w.kind in ("array", "parfor") and m["py"] else "")
@@ -502,12 +563,16 @@ def render_table(rows):
                  fmt_ms(m["wasm"]), fmt_ratio(m["wasm"], m["tg"]),
                  fmt_ms(m["wasmtf"]), fmt_ratio(m["wasmtf"], m["tg"]),
                  target_cell(w, m["tg"], m["lua"], m["py"], main_tg)]
+        if baseline:
+            cells[2:2] = [fmt_ms(m["base"]), fmt_base_ratio(m["tg"], m["base"])]
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 
 def render_notes(rows, cpu_clock_lua, failures, args):
     out = []
+    if args.baseline:
+        out.append(baseline_note(rows, args))
     par = {t: m["tg"] for w, t, m, _ in rows if w.name == "parfor_sum"}
     if par.get(1) and par.get(2):
         s = par[1] / par[2]
@@ -521,7 +586,7 @@ def render_notes(rows, cpu_clock_lua, failures, args):
     if "toplevel_loop" in procs and "main_loop" in procs:
         tl, ml = procs["toplevel_loop"], procs["main_loop"]
         out.append("top-level / func main (whole process): " + ", ".join(
-            f"{k} {tl[k] / ml[k]:.2f}x" for k in ("tg", "lua", "py", "wasm") if tl.get(k) and ml.get(k)))
+            f"{k} {tl[k] / ml[k]:.2f}x" for k in ("tg", "base", "lua", "py", "wasm") if tl.get(k) and ml.get(k)))
     for wname in ("startup", "toplevel_loop", "main_loop"):
         rss = {k: statistics.median(v) for (n, k), v in RSS_KB.items() if n == wname and v}
         if rss:
@@ -566,6 +631,28 @@ def render_notes(rows, cpu_clock_lua, failures, args):
     return "\n".join(out)
 
 
+def baseline_note(rows, args):
+    """Which rows are more than 3% slower than the baseline, with the per-repetition
+    ratios (each tgVM sample over the baseline sample of the same repetition, which ran
+    next to it), which show how much of a difference the machine's noise covers."""
+    pairs = [(row_name(w, t), m["tg"] / m["base"], t, s) for w, t, m, s in rows
+             if m.get("base") and m["tg"]]
+    if not pairs:
+        return f"baseline {args.baseline_label}: no rows timed"
+    slower = []
+    for name, r, t, s in pairs:
+        if r > BASELINE_TOLERANCE:
+            suffix = "" if t is None else f"@{t}t"
+            tg, base = s.get("tg" + suffix, []), s.get("base" + suffix, [])
+            paired = sorted(a / b for a, b in zip(tg, base) if b > 0)
+            rng = f" (per repetition {paired[0]:.3f}-{paired[-1]:.3f})" if paired else ""
+            slower.append(f"{name} {r:.3f}{rng}")
+    return (f"tgVM/baseline (baseline: {args.baseline_label}, run next to tgVM in every "
+            f"repetition): median {statistics.median(r for _, r, _, _ in pairs):.3f} over "
+            f"{len(pairs)} row{'s' if len(pairs) != 1 else ''}; more than {(BASELINE_TOLERANCE - 1) * 100:.0f}% slower: "
+            + (", ".join(slower) if slower else "none"))
+
+
 def rel(path):
     return os.path.relpath(path, ROOT)
 
@@ -577,6 +664,13 @@ def mtime(path):
         return "?"
 
 
+def baseline_line(args):
+    if not args.baseline:
+        return ""
+    return (f"\n- tgVM baseline: {args.baseline_label}, `{args.baseline}` (built "
+            f"{mtime(args.baseline)}), run next to the main binary in every repetition")
+
+
 def write_results(table, notes, rows, info, reps, wasm_reps, args, elapsed):
     path = os.path.join(BENCH, "RESULTS.md")
     lua_v = tool_version([args.lua, "-v"])
@@ -584,6 +678,8 @@ def write_results(table, notes, rows, info, reps, wasm_reps, args, elapsed):
                          "import sys, numpy; print('Python', sys.version.split()[0], "
                          "'NumPy', numpy.__version__)"])
     node_v = tool_version([args.node, "--version"])
+    wasm_line = ("wasm not run (--no-wasm)" if args.no_wasm else
+                 f"wasm `{rel(args.wasm)}` (built {mtime(args.wasm)}) under Node {node_v}")
     samples = []
     for w, t, _, s in rows:
         parts = [f"{k} " + ", ".join(fmt_ms(x) for x in v) for k, v in s.items() if v]
@@ -601,10 +697,10 @@ scalar workloads, NumPy for array workloads).
 
 - Date: {info['date']}
 - Machine: {info['nproc']} cores, {info['cpu']}, Linux {info['kernel']}
-- Load average at start: {info['load']} (1, 5, 15 min; {info['nproc']} cores)
+- Load average at start: {info['load']}, at the end: {info['load_end']} (1, 5, 15 min; {info['nproc']} cores)
 - tgLang: {git_rev()}; native `{rel(args.native)}` (built {mtime(args.native)}),
-  wasm `{rel(args.wasm)}` (built {mtime(args.wasm)}) under Node {node_v}
-- Baselines: {lua_v}; {py_v}
+  {wasm_line}
+- Baselines: {lua_v}; {py_v}{baseline_line(args)}
 - Total bench time: {elapsed:.0f} s
 
 {table}
