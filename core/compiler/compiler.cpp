@@ -561,6 +561,23 @@ class Compiler {
     else lc.continues.push_back(em.emitJump(Op::JUMP, {}));
   }
 
+  // The shape every `for` form shares: `head` (the test and the item fetch), the `when`
+  // filter, the body, then `tail` (the step and the jump back, the exit patches).
+  // `continue` and a filtered-out item land on the tail; `break` after it.
+  void forLoop(const std::function<void()>& head, const Expr* when, const std::function<void()>& body,
+               const std::function<void()>& tail) {
+    Emitter& em = *em_;
+    beginLoop();
+    head();
+    const int skip = when ? condJumpFalse(*when) : -1;
+    body();
+    LoopCtx lc = endLoopCtx();
+    if (skip >= 0) em.patch(skip);
+    for (int c : lc.continues) em.patch(c);
+    tail();
+    for (int b : lc.breaks) em.patch(b);
+  }
+
   // Counted loop over slots base (var), base+1 (limit), base+2 (step).
   void countedLoop(int base, bool dbl, bool inclusive, const Expr* when, const std::function<void()>& body) {
     Emitter& em = *em_;
@@ -572,18 +589,11 @@ class Compiler {
       prep = inclusive ? Op::FOR_PREP_INCL : Op::FOR_PREP;
       loop = inclusive ? Op::FOR_LOOP_INCL : Op::FOR_LOOP;
     }
-    int exit = em.emitJump(prep, {base});
-    int bodyStart = em.pc();
-    beginLoop();
-    int skip = -1;
-    if (when) skip = condJumpFalse(*when);
-    body();
-    LoopCtx lc = endLoopCtx();
-    if (skip >= 0) em.patch(skip);
-    for (int c : lc.continues) em.patch(c);
-    em.emit(loop, {base, bodyStart});
-    em.patch(exit);
-    for (int b : lc.breaks) em.patch(b);
+    int exit = -1, bodyStart = -1;
+    forLoop([&] { exit = em.emitJump(prep, {base}); bodyStart = em.pc(); }, when, body, [&] {
+      em.emit(loop, {base, bodyStart});
+      em.patch(exit);
+    });
   }
 
   void forRange(const Stmt& s) {
@@ -615,35 +625,27 @@ class Compiler {
     em.emit(Op::STORE_LOCAL, {view});
     em.emit(Op::PUSH_INT, {0});
     em.emit(Op::STORE_LOCAL, {index});
-    int top = em.pc();
-    em.emit(Op::LOAD_LOCAL, {index});
-    em.emit(Op::ITER_LEN, {view});
-    em.emit(Op::LT_I, {});
-    int exit = em.emitJump(Op::JUMP_IF_FALSE, {});
-    int valueSlot = s.kind == StmtKind::ForEnumerate ? s.varSlots[1] : s.varSlots[0];
-    if (s.kind == StmtKind::ForEnumerate) {
+    int top = -1, exit = -1;
+    const int valueSlot = s.kind == StmtKind::ForEnumerate ? s.varSlots[1] : s.varSlots[0];
+    auto head = [&] {
+      top = em.pc();
       em.emit(Op::LOAD_LOCAL, {index});
-      em.emit(Op::STORE_LOCAL, {s.varSlots[0]});
-    }
-    em.emit(Op::ITER_GET, {view, index});
-    iterElemCheck(s.varType);
-    em.emit(Op::STORE_LOCAL, {valueSlot});
-    beginLoop();
-    int skip = -1;
-    if (s.when) skip = condJumpFalse(*s.when);
-    compileBlock(s.body);
-    LoopCtx lc = endLoopCtx();
-    if (skip >= 0) em.patch(skip);
-    for (int c : lc.continues) em.patch(c);
-    em.emit(Op::INC_LOCAL_I, {index, 1});
-    em.emit(Op::JUMP, {top});
-    em.patch(exit);
-    for (int b : lc.breaks) em.patch(b);
+      em.emit(Op::ITER_LEN, {view});
+      em.emit(Op::LT_I, {});
+      exit = em.emitJump(Op::JUMP_IF_FALSE, {});
+      if (s.kind == StmtKind::ForEnumerate) {
+        em.emit(Op::LOAD_LOCAL, {index});
+        em.emit(Op::STORE_LOCAL, {s.varSlots[0]});
+      }
+      em.emit(Op::ITER_GET, {view, index});
+      em.emit(Op::STORE_LOCAL, {valueSlot});
+    };
+    forLoop(head, s.when.get(), [&] { compileBlock(s.body); }, [&] {
+      em.emit(Op::INC_LOCAL_I, {index, 1});
+      em.emit(Op::JUMP, {top});
+      em.patch(exit);
+    });
   }
-
-  // Items of statically typed iterables (arrays of known dtype) come out typed already;
-  // nothing to check. Kept as a hook for typed views.
-  void iterElemCheck(const Type&) {}
 
   // for (a, b) : zip(x, y): base (index), base+1 (unused), base+2.. (views)
   void forZip(const Stmt& s) {
@@ -657,29 +659,26 @@ class Compiler {
     }
     em.emit(Op::PUSH_INT, {0});
     em.emit(Op::STORE_LOCAL, {index});
-    int top = em.pc();
+    int top = -1;
     std::vector<int> exits;
-    for (int i = 0; i < n; ++i) {
-      em.emit(Op::LOAD_LOCAL, {index});
-      em.emit(Op::ITER_LEN, {s.tempBase + 2 + i});
-      em.emit(Op::LT_I, {});
-      exits.push_back(em.emitJump(Op::JUMP_IF_FALSE, {}));
-    }
-    for (int i = 0; i < n && i < static_cast<int>(s.varSlots.size()); ++i) {
-      em.emit(Op::ITER_GET, {s.tempBase + 2 + i, index});
-      em.emit(Op::STORE_LOCAL, {s.varSlots[i]});
-    }
-    beginLoop();
-    int skip = -1;
-    if (s.when) skip = condJumpFalse(*s.when);
-    compileBlock(s.body);
-    LoopCtx lc = endLoopCtx();
-    if (skip >= 0) em.patch(skip);
-    for (int c : lc.continues) em.patch(c);
-    em.emit(Op::INC_LOCAL_I, {index, 1});
-    em.emit(Op::JUMP, {top});
-    for (int e : exits) em.patch(e);
-    for (int b : lc.breaks) em.patch(b);
+    auto head = [&] {
+      top = em.pc();
+      for (int i = 0; i < n; ++i) {
+        em.emit(Op::LOAD_LOCAL, {index});
+        em.emit(Op::ITER_LEN, {s.tempBase + 2 + i});
+        em.emit(Op::LT_I, {});
+        exits.push_back(em.emitJump(Op::JUMP_IF_FALSE, {}));
+      }
+      for (int i = 0; i < n && i < static_cast<int>(s.varSlots.size()); ++i) {
+        em.emit(Op::ITER_GET, {s.tempBase + 2 + i, index});
+        em.emit(Op::STORE_LOCAL, {s.varSlots[i]});
+      }
+    };
+    forLoop(head, s.when.get(), [&] { compileBlock(s.body); }, [&] {
+      em.emit(Op::INC_LOCAL_I, {index, 1});
+      em.emit(Op::JUMP, {top});
+      for (int e : exits) em.patch(e);
+    });
   }
 
   // for (i, j) : grid(n, m): nested counted loops; break leaves the whole grid.
@@ -693,28 +692,24 @@ class Compiler {
       em.emit(Op::PUSH_INT, {1});
       em.emit(Op::STORE_LOCAL, {base + 2});
     }
-    beginLoop();  // the grid's break target
     std::vector<int> exits;
     std::vector<int> starts;
-    for (int d = 0; d < n; ++d) {
-      int base = s.tempBase + 3 * d;
-      em.emit(Op::PUSH_INT, {0});
-      em.emit(Op::STORE_LOCAL, {base});
-      exits.push_back(em.emitJump(Op::FOR_PREP, {base}));
-      starts.push_back(em.pc());
-    }
-    int skip = -1;
-    if (s.when) skip = condJumpFalse(*s.when);
-    compileBlock(s.body);
-    LoopCtx lc = endLoopCtx();
-    if (skip >= 0) em.patch(skip);
-    for (int c : lc.continues) em.patch(c);
-    for (int d = n - 1; d >= 0; --d) {
-      int base = s.tempBase + 3 * d;
-      em.emit(Op::FOR_LOOP, {base, starts[d]});
-      em.patch(exits[d]);
-    }
-    for (int b : lc.breaks) em.patch(b);
+    auto head = [&] {
+      for (int d = 0; d < n; ++d) {
+        int base = s.tempBase + 3 * d;
+        em.emit(Op::PUSH_INT, {0});
+        em.emit(Op::STORE_LOCAL, {base});
+        exits.push_back(em.emitJump(Op::FOR_PREP, {base}));
+        starts.push_back(em.pc());
+      }
+    };
+    // one loop context for the whole grid: break leaves every level
+    forLoop(head, s.when.get(), [&] { compileBlock(s.body); }, [&] {
+      for (int d = n - 1; d >= 0; --d) {
+        em.emit(Op::FOR_LOOP, {s.tempBase + 3 * d, starts[d]});
+        em.patch(exits[d]);
+      }
+    });
   }
 
   void parFor(const Stmt& s) {
