@@ -202,6 +202,39 @@ void checkFieldIndex(const SpecialObject& so, int i, Sync sync) {
 
 // RESHAPE: the compiler passes a fresh array and int dims whose product is its size; the
 // bytecode is checked here instead of trusted (kinds, signs, overflow of the product).
+// The builders and checks of literals and declarations: cold opcodes, kept out of
+// execute()'s body so its hot cases keep their registers.
+Value buildArray(DType dt, Value* items, int n) {
+  auto a = makeArray(dt, {n});
+  for (int i = 0; i < n; ++i) a->set(i, items[i]);
+  return a.value();
+}
+
+Value buildCollection(Value* items, int n) {
+  auto c = makeCollection();
+  c->items.reserve(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) c->items.push_back(std::move(items[i]));
+  return c.value();
+}
+
+Value buildTable(Value* items, int n) {
+  auto t = makeTable();
+  for (int i = 0; i < n; ++i) t->put(items[2 * i], std::move(items[2 * i + 1]));
+  return t.value();
+}
+
+// `array<double,{N,3}> a = ...;` with N a variable: the value must have exactly the shape.
+void checkShape(const Value& value, const Value* dims, int n) {
+  const ArrayObject* a = value.isKind(ObjKind::Array) ? value.as<ArrayObject>() : nullptr;
+  bool same = a && a->rank() == n;
+  for (int i = 0; same && i < n; ++i) same = dims[i].isInt() && a->shape[static_cast<size_t>(i)] == dims[i].asInt();
+  if (same) return;
+  std::string want = "[";
+  for (int i = 0; i < n; ++i) want += (i ? "," : "") + (dims[i].isInt() ? std::to_string(dims[i].asInt()) : std::string("?"));
+  throwError(errc::Value, "array of shape " + (a ? shapeString(a->shape) : runtimeTypeName(value)) +
+                              " does not match the declared shape " + want + "]");
+}
+
 void reshapeInPlace(const Value& target, const Value* dims, int n) {
   if (!target.isKind(ObjKind::Array)) throwError(errc::Type, "cannot reshape " + runtimeTypeName(target));
   ArrayObject* a = target.as<ArrayObject>();
@@ -778,9 +811,8 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
           ip += 2;
           Value* items = sp - n;
           SYNC();
-          auto a = makeArray(dt, {n});
-          for (int i = 0; i < n; ++i) a->set(i, items[i]);
-          sp = popAndPush(items, sp, a.value());
+          Value a = buildArray(dt, items, n);
+          sp = popAndPush(items, sp, std::move(a));
         }
         NEXT;
       }
@@ -798,11 +830,9 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
         {  // scoped: locals must be destroyed before the dispatch jump
           int n = *ip++;
           Value* items = sp - n;
-          auto c = makeCollection();
-          c->items.reserve(n);
-          for (Value* p = items; p < sp; ++p) c->items.push_back(std::move(*p));
-          sp = items;
-          *sp++ = c.value();
+          SYNC();
+          Value c = buildCollection(items, n);
+          sp = popAndPush(items, sp, std::move(c));
         }
         NEXT;
       }
@@ -811,9 +841,8 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
           int n = *ip++;
           Value* items = sp - 2 * n;
           SYNC();
-          auto t = makeTable();
-          for (int i = 0; i < n; ++i) t->put(items[2 * i], std::move(items[2 * i + 1]));
-          sp = popAndPush(items, sp, t.value());
+          Value t = buildTable(items, n);
+          sp = popAndPush(items, sp, std::move(t));
         }
         NEXT;
       }
@@ -821,17 +850,9 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
         {  // scoped: locals must be destroyed before the dispatch jump
           const int n = *ip++;
           Value* dims = sp - n;
-          const ArrayObject* a = dims[-1].isKind(ObjKind::Array) ? dims[-1].as<ArrayObject>() : nullptr;
-          bool same = a && a->rank() == n;
-          for (int i = 0; same && i < n; ++i) same = a->shape[static_cast<size_t>(i)] == dims[i].asInt();
-          if (!same) {
-            std::string want = "[";
-            for (int i = 0; i < n; ++i) want += (i ? "," : "") + std::to_string(dims[i].asInt());
-            SYNC();
-            throwError(errc::Value, "array of shape " + (a ? shapeString(a->shape) : runtimeTypeName(dims[-1])) +
-                                        " does not match the declared shape " + want + "]");
-          }
-          sp = dims;  // the extents are ints: nothing to release
+          SYNC();
+          checkShape(dims[-1], dims, n);
+          sp = popTo(dims, sp);  // a hostile program's extents may be objects: release them
         }
         NEXT;
       }
