@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import argparse
 import datetime
+import hashlib
 import os
 import platform
 import resource
@@ -202,6 +203,7 @@ class Impls:
 
     def __init__(self, args):
         self.tmp = tempfile.mkdtemp(prefix="tgbench-")
+        self.ident = {}  # snapshot -> "built HH:MM, sha256 ..." of the copy
         self.native = self._snapshot([args.native], "native")
         # a second native binary (--baseline), copied like the others
         self.baseline = self._snapshot([args.baseline], "baseline") if args.baseline else None
@@ -233,7 +235,12 @@ class Impls:
             if not os.path.exists(f):
                 raise BenchError(f"missing {f} (build it with scripts/build.sh)")
             shutil.copy2(f, d)
-        return os.path.join(d, os.path.basename(files[0]))
+        copy = os.path.join(d, os.path.basename(files[0]))
+        # what was timed, as copied (copy2 keeps the mtime): build/ may be rebuilt later
+        with open(copy, "rb") as fh:
+            digest = hashlib.sha256(fh.read()).hexdigest()[:12]
+        self.ident[sub] = f"built {mtime(copy)}, sha256 {digest}"
+        return copy
 
     def cleanup(self):
         shutil.rmtree(self.tmp, ignore_errors=True)
@@ -423,6 +430,7 @@ def main():
         return 2
 
     info = machine_info()
+    info["rev"] = git_rev()  # when the binaries were copied (others may commit meanwhile)
     print(f"# tgLang benchmarks: {reps} rep(s) ({wasm_reps} for wasm) of "
           f"{impls.timed_runs} timed run(s) each"
           f"{' (quick sizes)' if args.quick else ''}, "
@@ -528,7 +536,7 @@ def main():
     elapsed = time.monotonic() - started
     info["load_end"] = machine_info()["load"]
     table = render_table(rows, bool(impls.baseline))
-    notes = render_notes(rows, cpu_clock_lua, failures, args)
+    notes = render_notes(rows, cpu_clock_lua, failures, args, impls)
     notes += (f"\nLoad average (1, 5, 15 min; {info['nproc']} cores): {info['load']} at the "
               f"start, {info['load_end']} at the end")
     print()
@@ -538,7 +546,7 @@ def main():
           + ", ".join(f"{k} {v:.0f} s" for k, v in SPENT.items()) + ")")
 
     if args.write:
-        write_results(table, notes, rows, info, reps, wasm_reps, args, elapsed)
+        write_results(table, notes, rows, info, reps, wasm_reps, args, elapsed, impls)
         print(f"wrote {os.path.relpath(os.path.join(BENCH, 'RESULTS.md'), os.getcwd())}")
     impls.cleanup()
     return 1 if failures else 0
@@ -569,7 +577,7 @@ def render_table(rows, baseline=False):
     return "\n".join(lines)
 
 
-def render_notes(rows, cpu_clock_lua, failures, args):
+def render_notes(rows, cpu_clock_lua, failures, args, impls):
     out = []
     if args.baseline:
         out.append(baseline_note(rows, args))
@@ -609,8 +617,8 @@ def render_notes(rows, cpu_clock_lua, failures, args):
                        f"(target <= 1.5x; above it: {', '.join(over) if over else 'none'})")
     if not args.no_wasm:
         try:
-            lag = os.path.getmtime(args.native) - os.path.getmtime(
-                os.path.join(os.path.dirname(args.wasm), "tglang.wasm"))
+            lag = os.path.getmtime(impls.native) - os.path.getmtime(
+                os.path.join(os.path.dirname(impls.wasm), "tglang.wasm"))
         except OSError:
             lag = 0
         if lag > 600:
@@ -664,14 +672,14 @@ def mtime(path):
         return "?"
 
 
-def baseline_line(args):
+def baseline_line(args, impls):
     if not args.baseline:
         return ""
-    return (f"\n- tgVM baseline: {args.baseline_label}, `{args.baseline}` (built "
-            f"{mtime(args.baseline)}), run next to the main binary in every repetition")
+    return (f"\n- tgVM baseline: {args.baseline_label}, `{args.baseline}` "
+            f"({impls.ident['baseline']}), run next to the main binary in every repetition")
 
 
-def write_results(table, notes, rows, info, reps, wasm_reps, args, elapsed):
+def write_results(table, notes, rows, info, reps, wasm_reps, args, elapsed, impls):
     path = os.path.join(BENCH, "RESULTS.md")
     lua_v = tool_version([args.lua, "-v"])
     py_v = tool_version([args.python, "-c",
@@ -679,7 +687,7 @@ def write_results(table, notes, rows, info, reps, wasm_reps, args, elapsed):
                          "'NumPy', numpy.__version__)"])
     node_v = tool_version([args.node, "--version"])
     wasm_line = ("wasm not run (--no-wasm)" if args.no_wasm else
-                 f"wasm `{rel(args.wasm)}` (built {mtime(args.wasm)}) under Node {node_v}")
+                 f"wasm `{rel(args.wasm)}` ({impls.ident['wasm']}) under Node {node_v}")
     samples = []
     for w, t, _, s in rows:
         parts = [f"{k} " + ", ".join(fmt_ms(x) for x in v) for k, v in s.items() if v]
@@ -698,9 +706,9 @@ scalar workloads, NumPy for array workloads).
 - Date: {info['date']}
 - Machine: {info['nproc']} cores, {info['cpu']}, Linux {info['kernel']}
 - Load average at start: {info['load']}, at the end: {info['load_end']} (1, 5, 15 min; {info['nproc']} cores)
-- tgLang: {git_rev()}; native `{rel(args.native)}` (built {mtime(args.native)}),
+- tgLang: {info['rev']} when the binaries were copied; native `{rel(args.native)}` ({impls.ident['native']}),
   {wasm_line}
-- Baselines: {lua_v}; {py_v}{baseline_line(args)}
+- Baselines: {lua_v}; {py_v}{baseline_line(args, impls)}
 - Total bench time: {elapsed:.0f} s
 
 {table}
