@@ -9,6 +9,8 @@
 #include <string>
 #include <utility>
 
+#include "util/arith.h"
+
 namespace tg {
 
 enum class ValueType : uint8_t { None = 0, Bool, Int, Double, Object };
@@ -136,7 +138,7 @@ class Value {
   // x += y on a typed slot that may hold anything (untrusted bytecode): the payload is
   // updated in place and the tag set, so a slot that held an object can never be left
   // tagged as one with a forged pointer (the object is leaked, never freed twice).
-  void addIntRaw(int64_t y) { u_.i = static_cast<int64_t>(static_cast<uint64_t>(u_.i) + static_cast<uint64_t>(y)); type_ = ValueType::Int; }
+  void addIntRaw(int64_t y) { u_.i = arith::add(u_.i, y); type_ = ValueType::Int; }
   void addDoubleRaw(double y) { u_.d += y; type_ = ValueType::Double; }
 
  private:

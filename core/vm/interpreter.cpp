@@ -816,36 +816,21 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
         }
         NEXT;
       }
-      CASE(BUILD_ARRAY_DYN) {
-        {  // scoped: locals must be destroyed before the dispatch jump
-          int n = *ip++;
-          Value* items = sp - n;
-          SYNC();
-          Value a = buildArrayDyn(items, n);
-          sp = popAndPush(items, sp, std::move(a));
-        }
-        NEXT;
-      }
-      CASE(BUILD_VECTOR) {
-        {  // scoped: locals must be destroyed before the dispatch jump
-          int n = *ip++;
-          Value* items = sp - n;
-          SYNC();
-          Value c = buildCollection(items, n);
-          sp = popAndPush(items, sp, std::move(c));
-        }
-        NEXT;
-      }
-      CASE(BUILD_TABLE) {
-        {  // scoped: locals must be destroyed before the dispatch jump
-          int n = *ip++;
-          Value* items = sp - 2 * n;
-          SYNC();
-          Value t = buildTable(items, n);
-          sp = popAndPush(items, sp, std::move(t));
-        }
-        NEXT;
-      }
+// An opcode with a count operand n that replaces its WIDTH * n operands by BUILD(items, n).
+#define REPLACE_OPERANDS(WIDTH, BUILD)                 \
+  {                                                    \
+    {                                                  \
+      const int n = *ip++;                             \
+      Value* items = sp - (WIDTH) * n;                 \
+      SYNC();                                          \
+      Value built = BUILD(items, n);                   \
+      sp = popAndPush(items, sp, std::move(built));    \
+    }                                                  \
+    NEXT;                                              \
+  }
+      CASE(BUILD_ARRAY_DYN) REPLACE_OPERANDS(1, buildArrayDyn)
+      CASE(BUILD_VECTOR) REPLACE_OPERANDS(1, buildCollection)
+      CASE(BUILD_TABLE) REPLACE_OPERANDS(2, buildTable)
       CASE(CHECK_SHAPE) {
         {  // scoped: locals must be destroyed before the dispatch jump
           const int n = *ip++;
@@ -866,16 +851,8 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
         }
         NEXT;
       }
-      CASE(STACK_ROWS) {
-        {  // scoped: locals must be destroyed before the dispatch jump
-          int n = *ip++;
-          Value* rows = sp - n;
-          SYNC();
-          Value m = stackRows(rows, n);
-          sp = popAndPush(rows, sp, std::move(m));
-        }
-        NEXT;
-      }
+      CASE(STACK_ROWS) REPLACE_OPERANDS(1, stackRows)
+#undef REPLACE_OPERANDS
       CASE(INDEX_GET) {
         {  // scoped: locals must be destroyed before the dispatch jump
           int n = *ip++;

@@ -745,7 +745,7 @@ void VM::runParfor(int function, int64_t lo, int64_t hi, bool inclusive, int64_t
   // lo + k*step for 0 <= k < count is a value of the range, so it fits; computed modulo 2^64
   // because k*step alone may not
   auto at = [lo, step](int64_t k) {
-    return static_cast<int64_t>(static_cast<uint64_t>(lo) + static_cast<uint64_t>(k) * static_cast<uint64_t>(step));
+    return arith::add(lo, arith::mul(k, step));
   };
   std::vector<Value> capture(caps, caps + ncap);
   parallelFor(count, [&](NativeContext& ctx, int64_t b, int64_t e) {
