@@ -685,10 +685,14 @@ class Compiler {
   void forGrid(const Stmt& s) {
     Emitter& em = *em_;
     int n = static_cast<int>(s.args.size());
+    // extents are evaluated once, into slots after the loops' own (var, limit, step) ones:
+    // FOR_PREP turns a limit slot into the loop's last value, so an inner loop's limit is
+    // reloaded from its extent before each FOR_PREP
+    const int extents = s.tempBase + 3 * n;
     for (int d = 0; d < n; ++d) {
       int base = s.tempBase + 3 * d;
       expr(*s.args[d]);
-      em.emit(Op::STORE_LOCAL, {base + 1});
+      em.emit(Op::STORE_LOCAL, {extents + d});
       em.emit(Op::PUSH_INT, {1});
       em.emit(Op::STORE_LOCAL, {base + 2});
     }
@@ -699,6 +703,8 @@ class Compiler {
         int base = s.tempBase + 3 * d;
         em.emit(Op::PUSH_INT, {0});
         em.emit(Op::STORE_LOCAL, {base});
+        em.emit(Op::LOAD_LOCAL, {extents + d});
+        em.emit(Op::STORE_LOCAL, {base + 1});
         exits.push_back(em.emitJump(Op::FOR_PREP, {base}));
         starts.push_back(em.pc());
       }

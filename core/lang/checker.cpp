@@ -1085,7 +1085,9 @@ class Checker {
           checkExpr(*a, nullptr);
           requireInt(*a, "a grid extent");
         }
-        s.tempBase = newTemps(3 * static_cast<int>(s.args.size()));
+        // per dimension: var, limit, step; then each extent, kept for the inner loops'
+        // FOR_PREP, which turns the limit slot into the loop's last value
+        s.tempBase = newTemps(4 * static_cast<int>(s.args.size()));
         for (size_t i = 0; i < s.vars.size() && i < s.args.size(); ++i) {
           int slot = s.tempBase + 3 * static_cast<int>(i);
           s.varSlots.push_back(slot);

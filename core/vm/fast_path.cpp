@@ -270,19 +270,21 @@ bool VM::runFastPath(FastRegs& r, size_t entryDepth) {
     ip = run ? ip + 2 : code + ip[1];                                                           \
     break;                                                                                      \
   }
-#define FOR_LOOP_I(name, LT, GT)                                                                \
+// int loops: the limit slot holds the last value from here on (intLoopLast)
+#define FOR_PREP_I(name, LT, GT, INCL)                                                          \
+  case Op::name: {                                                                              \
+    Value* v = base + ip[0];                                                                    \
+    const int64_t step = v[2].asInt();                                                          \
+    if (step == 0) HAND_BACK();                                                                 \
+    const bool run = step > 0 ? (v[0].asInt() LT v[1].asInt()) : (v[0].asInt() GT v[1].asInt()); \
+    if (run) v[1].setIntRaw(intLoopLast(v[0].asInt(), v[1].asInt(), step, INCL));              \
+    ip = run ? ip + 2 : code + ip[1];                                                           \
+    break;                                                                                      \
+  }
+#define FOR_LOOP_I(name)                                                                        \
   case Op::name: {                                                                              \
     COUNT_TICK();                                                                               \
-    Value* v = base + ip[0];                                                                    \
-    const int64_t step = v[2].asInt(), limit = v[1].asInt();                                    \
-    int64_t next;                                                                               \
-    if (TG_UNLIKELY(__builtin_add_overflow(v[0].asInt(), step, &next))) { /* past any limit */  \
-      ip += 2;                                                                                  \
-      break;                                                                                    \
-    }                                                                                           \
-    v[0].setIntRaw(next); /* sets the tag too: v[0] may hold anything */                       \
-    const bool run = step > 0 ? next LT limit : next GT limit;                                  \
-    ip = run ? code + ip[1] : ip + 2;                                                           \
+    ip = intLoopStep(base + ip[0]) ? code + ip[1] : ip + 2;                                     \
     break;                                                                                      \
   }
 #define FOR_LOOP_D(name, LT, GT)                                                                \
@@ -297,11 +299,12 @@ bool VM::runFastPath(FastRegs& r, size_t entryDepth) {
     break;                                                                                      \
   }
 #define FOR_D_START v[3] = Value::number(v[0].asDouble()); v[4] = Value::number(0.0);
-      FOR_PREP(FOR_PREP, Int, <, >, ) FOR_LOOP_I(FOR_LOOP, <, >)
-      FOR_PREP(FOR_PREP_INCL, Int, <=, >=, ) FOR_LOOP_I(FOR_LOOP_INCL, <=, >=)
+      FOR_PREP_I(FOR_PREP, <, >, false) FOR_LOOP_I(FOR_LOOP)
+      FOR_PREP_I(FOR_PREP_INCL, <=, >=, true) FOR_LOOP_I(FOR_LOOP_INCL)
       FOR_PREP(FOR_PREP_D, Double, <, >, FOR_D_START) FOR_LOOP_D(FOR_LOOP_D, <, >)
       FOR_PREP(FOR_PREP_INCL_D, Double, <=, >=, FOR_D_START) FOR_LOOP_D(FOR_LOOP_INCL_D, <=, >=)
 #undef FOR_PREP
+#undef FOR_PREP_I
 #undef FOR_LOOP_I
 #undef FOR_LOOP_D
 #undef FOR_D_START

@@ -599,10 +599,15 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
     }                                                                                   \
     FOR_PREP_EXTRA_##T                                                                  \
     bool run = step > 0 ? (v[0].as##T() LT v[1].as##T()) : (v[0].as##T() GT v[1].as##T()); \
+    FOR_PREP_LAST_##T                                                                   \
     ip = run ? ip + 2 : code + ip[1];                                                   \
     NEXT;                                                                               \
   }
 #define FOR_PREP_EXTRA_Int
+#define FOR_PREP_LAST_Double
+// int loops: the limit slot holds the last value from here on (intLoopLast)
+#define FOR_PREP_LAST_Int \
+  if (run) v[1].setIntRaw(intLoopLast(v[0].asInt(), v[1].asInt(), step, FOR_INCLUSIVE));
 #define FOR_PREP_EXTRA_Double                                                           \
   v[3] = Value::number(v[0].asDouble());                                                \
   v[4] = Value::number(0.0);
@@ -621,14 +626,13 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
     NEXT;                                                                               \
   }
 #define FOR_STEP_Int                                                                    \
-  int64_t next;                                                                         \
-  const bool wrapped = TG_UNLIKELY(__builtin_add_overflow(v[0].asInt(), step, &next));  \
-  v[0].setIntRaw(next); /* the tag too: v[0] may hold anything */                       \
-  bool run = !wrapped && (step > 0 ? (next FOR_LT v[1].asInt()) : (next FOR_GT v[1].asInt()));
+  (void)step;                                                                           \
+  const bool run = intLoopStep(v);
 #define FOR_STEP_Double                                                                 \
   v[4].setDoubleRaw(v[4].asDouble() + 1.0);                                             \
   v[0].setDoubleRaw(v[3].asDouble() + v[4].asDouble() * step);                          \
   bool run = step > 0 ? (v[0].asDouble() FOR_LT v[1].asDouble()) : (v[0].asDouble() FOR_GT v[1].asDouble());
+#define FOR_INCLUSIVE false
       CASE(FOR_PREP) FOR_PREP_BODY(Int, <, >)
 #define FOR_LT <
 #define FOR_GT >
@@ -639,6 +643,8 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
 #undef FOR_GT
 #define FOR_LT <=
 #define FOR_GT >=
+#undef FOR_INCLUSIVE
+#define FOR_INCLUSIVE true
       CASE(FOR_PREP_INCL) FOR_PREP_BODY(Int, <=, >=)
       CASE(FOR_LOOP_INCL) FOR_LOOP_BODY(Int, intRef, <=, >=)
       CASE(FOR_PREP_INCL_D) FOR_PREP_BODY(Double, <=, >=)
@@ -649,6 +655,9 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
 #undef FOR_STEP_Double
 #undef FOR_PREP_EXTRA_Int
 #undef FOR_PREP_EXTRA_Double
+#undef FOR_PREP_LAST_Int
+#undef FOR_PREP_LAST_Double
+#undef FOR_INCLUSIVE
 #undef FOR_PREP_BODY
 #undef FOR_LOOP_BODY
       CASE(ITER_PREP) {

@@ -68,6 +68,28 @@ inline constexpr auto& wrapAdd = arith::add;
 inline constexpr auto& wrapSub = arith::sub;
 inline constexpr auto& wrapMul = arith::mul;
 
+// A counted int loop's last value (the range must not be empty). FOR_PREP stores it in the
+// limit slot, and FOR_LOOP goes on while the variable is short of it (var < last for a
+// positive step), so var + step never overflows, even for a range ending at the int limits,
+// and the loop test is one comparison. Exact at the limits: unsigned arithmetic.
+inline int64_t intLoopLast(int64_t first, int64_t limit, int64_t step, bool inclusive) {
+  const uint64_t f = static_cast<uint64_t>(first), l = static_cast<uint64_t>(limit);
+  const uint64_t open = inclusive ? 0 : 1;
+  if (step > 0) {
+    const uint64_t s = static_cast<uint64_t>(step), span = l - f - open;
+    return static_cast<int64_t>(f + span / s * s);
+  }
+  const uint64_t s = uint64_t{0} - static_cast<uint64_t>(step), span = f - l - open;
+  return static_cast<int64_t>(f - span / s * s);
+}
+// One step of it: false at the end; the variable's tag is set too (it may hold anything).
+inline bool intLoopStep(Value* v) {
+  const int64_t cur = v[0].asInt(), last = v[1].asInt(), step = v[2].asInt();
+  if (step > 0 ? cur >= last : cur <= last) return false;
+  v[0].setIntRaw(arith::add(cur, step));
+  return true;
+}
+
 inline ArrayObject* typedArray(const Value& v, DType dt) {
   if (TG_LIKELY(v.isKind(ObjKind::Array))) {
     ArrayObject* a = v.as<ArrayObject>();
