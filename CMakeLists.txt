@@ -17,6 +17,19 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+if(TG_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "TG_FUZZ=ON needs clang++ (-DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  # Asserts stay on (no NDEBUG) whatever the build type. Set before any target exists, so
+  # every layer is instrumented (coverage for libFuzzer, ASan).
+  foreach(_cfg DEBUG RELEASE RELWITHDEBINFO MINSIZEREL)
+    set(CMAKE_CXX_FLAGS_${_cfg} "-O1 -gline-tables-only")
+  endforeach()
+  add_compile_options(-fsanitize=fuzzer-no-link,address -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address)
+endif()
+
 # ---------------------------------------------------------------- layers
 # core/ is one static library per component (docs/architecture.md draws the graph). Each
 # layer sees only the headers of the layers it may use: its include path is a folder of

@@ -20,4 +20,12 @@ void setLimit(size_t bytes);
 void charge(size_t n);
 void discharge(size_t n);
 
+// The largest single buffer the runtime may ask for (0: no limit, the default). Arrays and
+// strings check it before allocating, so a host (the fuzzer, a sandbox) gets a catchable
+// tgRuntimeError "out of memory" instead of an allocation the system or a sanitizer
+// cannot survive.
+size_t allocationLimit();
+void setAllocationLimit(size_t bytes);
+void checkAllocation(size_t bytes);
+
 }  // namespace tg::heap

@@ -11,6 +11,8 @@
 #include <utility>
 #include <vector>
 
+#include "object/heap_account.h"
+
 #if defined(__linux__) && !defined(__EMSCRIPTEN__)
 #include <sys/mman.h>
 #define TG_HUGEPAGE_HINT 1
@@ -37,6 +39,7 @@ inline void adviseHugePages(const void* data, size_t bytes) {
 template <class T>
 void reserveHuge(std::vector<T>& v, size_t n) {
   if (n <= v.capacity()) return;
+  heap::checkAllocation(n > SIZE_MAX / sizeof(T) ? SIZE_MAX : n * sizeof(T));
   std::vector<T> fresh;
   fresh.reserve(n);
   adviseHugePages(fresh.data(), n * sizeof(T));

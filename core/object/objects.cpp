@@ -7,6 +7,7 @@
 
 #include "object/errors.h"
 #include "object/format.h"
+#include "object/heap_account.h"
 #include "object/huge_pages.h"
 
 namespace tg {
@@ -62,6 +63,7 @@ ArrayObject::ArrayObject(DType t, std::vector<int64_t> dims)
     }
   }
   const auto n = static_cast<size_t>(shapeElementCount(shape));
+  heap::checkAllocation(n * (dtype == DType::Bool ? 1 : 8));  // n * 8 fits: the count was checked
   switch (dtype) {
     case DType::Double: d.assign(n, 0.0); break;
     case DType::Int: i.assign(n, 0); break;
@@ -150,6 +152,7 @@ double ArrayObject::getDouble(int64_t flat) const {
 void ArrayObject::resizeFlat(int64_t n) {
   if (n < 0) throwError(errc::Value, "cannot resize an array to " + std::to_string(n) + " elements");
   const auto un = static_cast<size_t>(n);
+  heap::checkAllocation(un > SIZE_MAX / 8 ? SIZE_MAX : un * (dtype == DType::Bool ? 1 : 8));
   switch (dtype) {
     case DType::Double: d.resize(un, 0.0); break;
     case DType::Int: i.resize(un, 0); break;

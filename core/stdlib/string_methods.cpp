@@ -6,6 +6,7 @@
 #include <string>
 
 #include "object/format.h"
+#include "object/heap_account.h"
 #include "stdlib/native_util.h"
 #include "stdlib/stdlib.h"
 
@@ -180,6 +181,7 @@ Value sRepeat(NativeContext&, Value* a, int n) {
   if (!s.empty() && static_cast<uint64_t>(k) > (uint64_t{1} << 31) / s.size()) {
     throwError(errc::Value, "repeat: result would be too long");
   }
+  heap::checkAllocation(s.size() * static_cast<size_t>(k));
   std::string out;
   out.reserve(s.size() * static_cast<size_t>(k));
   for (int64_t j = 0; j < k; ++j) out += s;

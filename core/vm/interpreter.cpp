@@ -14,6 +14,7 @@
 #include "object/compare.h"
 #include "object/errors.h"
 #include "object/format.h"
+#include "object/heap_account.h"
 #include "vm/interpreter_support.h"
 #include "vm/vm.h"
 
@@ -316,7 +317,11 @@ Value genericBinary(BinOp op, Value&& a, Value&& b) {
     }
   }
   bool as = a.isKind(ObjKind::String), bs = b.isKind(ObjKind::String);
-  if (op == BinOp::Add && (as || bs)) return makeString(formatValue(a) + formatValue(b));
+  if (op == BinOp::Add && (as || bs)) {
+    std::string l = formatValue(a), r = formatValue(b);
+    heap::checkAllocation(l.size() + r.size());
+    return makeString(std::move(l) + r);
+  }
   if (as && bs) {
     int c = stringOf(a).compare(stringOf(b));
     switch (op) {
@@ -342,8 +347,13 @@ Value genericBinary(BinOp op, Value&& a, Value&& b) {
 // to it; that makes `s = s + x` loops linear instead of quadratic.
 void concatInto(Value& dst, const Value& rhs) {
   auto appendText = [](std::string& out, const Value& v) {
-    if (v.isKind(ObjKind::String)) out += stringOf(v);
-    else out += formatValue(v);
+    if (v.isKind(ObjKind::String)) {
+      const std::string& r = stringOf(v);
+      heap::checkAllocation(out.size() + r.size());  // a doubling string meets the limit here
+      out += r;
+    } else {
+      out += formatValue(v);
+    }
   };
   if (dst.isKind(ObjKind::String) && dst.as<StringObject>()->refs.load(std::memory_order_relaxed) == 1) {
     appendText(dst.as<StringObject>()->str, rhs);

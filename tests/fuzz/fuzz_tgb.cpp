@@ -25,6 +25,7 @@
 
 #include "bytecode/disasm.h"
 #include "bytecode/tgb.h"
+#include "object/heap_account.h"
 #include "runtime/registry.h"
 #include "stdlib/stdlib.h"
 #include "vm/vm.h"
@@ -70,6 +71,9 @@ void run(const tg::Program& program) {
     return;  // an unknown native, a malformed type descriptor, a bad native arity
   }
   overMemory.store(false);
+  // Arrays and strings refuse single buffers over 64 MB with a catchable error: ASan's
+  // operator new cannot fail softly, so a huge request must never reach it.
+  tg::heap::setAllocationLimit(size_t(64) << 20);
   tg::VMOptions vo;
   vo.threads = 1;
   vo.maxFrames = 256;

@@ -211,3 +211,27 @@ TEST(NativeProtocol, ReplTypesListsRegisteredTypes) {
 }
 
 }  // namespace
+
+namespace {
+
+// A host's single-buffer limit (heap::setAllocationLimit, as the fuzzer sets it): arrays and
+// strings past it are a catchable out-of-memory error, never an allocation attempt.
+TEST(HeapLimits, SingleBufferLimitIsACatchableError) {
+  heap::setAllocationLimit(size_t(1) << 20);
+  Outcome o = run(
+      "import \"data/array\" as arr;\n"
+      "try { array a = arr::zeros(\"double\", [1000000]); print(a.size()); }\n"
+      "catch tgRuntimeError as e { print(\"array:\", e.message()); }\n"
+      "string s = \"ab\";\n"
+      "try { for i from 0 to 64 { s = s + s; } } catch tgRuntimeError as e { print(\"string:\", s.length()); }\n"
+      "array small = arr::zeros(\"double\", [1000]);\n"
+      "print(small.size());\n");
+  heap::setAllocationLimit(0);
+  ASSERT_TRUE(o.built) << o.diagnostics;
+  EXPECT_EQ(o.code, 0) << o.err;
+  EXPECT_NE(o.out.find("array: out of memory: a buffer of 8 MB is larger than the limit of 1 MB"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("string: 1048576"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("\n1000\n"), std::string::npos) << o.out;
+}
+
+}  // namespace
