@@ -71,9 +71,10 @@ void run(const tg::Program& program) {
     return;  // an unknown native, a malformed type descriptor, a bad native arity
   }
   overMemory.store(false);
-  // Arrays and strings refuse single buffers over 64 MB with a catchable error: ASan's
+  // Arrays and strings refuse single buffers over 16 MB with a catchable error (a quarter of the 64 MB
+  // cap in __asan_default_options, as a growing string may ask for twice its size): ASan's
   // operator new cannot fail softly, so a huge request must never reach it.
-  tg::heap::setAllocationLimit(size_t(64) << 20);
+  tg::heap::setAllocationLimit(size_t(16) << 20);
   tg::VMOptions vo;
   vo.threads = 1;
   vo.maxFrames = 256;
