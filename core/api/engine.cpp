@@ -36,10 +36,6 @@ namespace tg {
 
 namespace fs = std::filesystem;
 
-static NativeTypeTest nativeTypeTest(const Registry& r) {
-  return [&r](const std::string& family) { return r.findType(family) != nullptr; };
-}
-
 LibraryInterface makeLibraryInterface(const Registry& r) {
   LibraryInterface li;
   const NativeTypeTest isNative = nativeTypeTest(r);

@@ -51,6 +51,10 @@ static void checkNativeArity(const Program& p, const Registry& r, const std::vec
   }
 }
 
+NativeTypeTest nativeTypeTest(const Registry& r) {
+  return [&r](const std::string& family) { return r.findType(family) != nullptr; };
+}
+
 std::shared_ptr<const LinkedProgram> linkProgram(Program p, const Registry& r) {
   auto lp = std::make_shared<LinkedProgram>();
   lp->registry = &r;
@@ -73,7 +77,7 @@ std::shared_ptr<const LinkedProgram> linkProgram(Program p, const Registry& r) {
       case Constant::Kind::String: lp->constValues.push_back(makeString(k.s)); break;
     }
   }
-  const NativeTypeTest isNative = [&r](const std::string& family) { return r.findType(family) != nullptr; };
+  const NativeTypeTest isNative = nativeTypeTest(r);
   for (const std::string& d : p.types) {
     Type t;
     if (!parseTypeString(d, t, isNative)) throw std::runtime_error("malformed type descriptor '" + d + "'");
@@ -116,11 +120,11 @@ const LinkedProgram::MethodIndex& LinkedProgram::methodIndex() const {
     const auto& fns = registry->functions();
     mi->params.resize(fns.size());
     mi->variadic.resize(fns.size());
+    const NativeTypeTest isNative = nativeTypeTest(*registry);
     for (size_t i = 0; i < fns.size(); ++i) {
       if (fns[i].receiver.empty()) continue;  // only methods are looked up here
       Signature sig;
-      const Registry& r = *registry;
-      if (parseSignature(fns[i].signature, sig, [&r](const std::string& f) { return r.findType(f) != nullptr; })) {
+      if (parseSignature(fns[i].signature, sig, isNative)) {
         mi->params[i] = sig.params;
         mi->variadic[i] = sig.variadic;
       }

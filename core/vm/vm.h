@@ -56,6 +56,9 @@ struct LinkedProgram {
   mutable std::unique_ptr<const MethodIndex> methodIndex_;
 };
 
+// The registry's answer to "is this bare type name a library type?", for parsing type strings.
+NativeTypeTest nativeTypeTest(const Registry& r);
+
 // Throws std::runtime_error naming the first native the registry lacks.
 std::shared_ptr<const LinkedProgram> linkProgram(Program p, const Registry& r);
 
