@@ -23,18 +23,14 @@ const char* dtypeName(DType t) {
 
 // ---------------------------------------------------------------------------- arrays
 
-namespace {
-
-std::string shapeText(const std::vector<int64_t>& dims) {
+std::string shapeString(const std::vector<int64_t>& shape) {
   std::string s = "[";
-  for (size_t k = 0; k < dims.size(); ++k) {
+  for (size_t k = 0; k < shape.size(); ++k) {
     if (k) s += ",";
-    s += std::to_string(dims[k]);
+    s += std::to_string(shape[k]);
   }
   return s + "]";
 }
-
-}  // namespace
 
 int64_t shapeElementCount(const int64_t* dims, size_t rank) {
   int64_t n = 1;
@@ -44,7 +40,7 @@ int64_t shapeElementCount(const int64_t* dims, size_t rank) {
     overflow = overflow || __builtin_mul_overflow(n, dims[k], &n);
   }
   if (overflow) {
-    throwError(errc::Value, "array shape " + shapeText(std::vector<int64_t>(dims, dims + rank)) +
+    throwError(errc::Value, "array shape " + shapeString(std::vector<int64_t>(dims, dims + rank)) +
                                 " has too many elements (more than 9223372036854775807)");
   }
   // 8 bytes per element is the widest dtype; beyond the address space no allocator can help.
@@ -59,7 +55,7 @@ ArrayObject::ArrayObject(DType t, std::vector<int64_t> dims)
   for (int64_t x : shape) {
     if (x < 0) {
       throwError(errc::Value, "negative array dimension " + std::to_string(x) + " in shape " +
-                                  shapeText(shape));
+                                  shapeString(shape));
     }
   }
   const auto n = static_cast<size_t>(shapeElementCount(shape));

@@ -48,6 +48,7 @@ struct ArrayObject : Object {
 };
 
 Ref<ArrayObject> makeArray(DType t, std::vector<int64_t> dims);
+std::string shapeString(const std::vector<int64_t>& shape);  // "[2,3]"
 
 // The element count of a shape, checked: every place that turns a shape into a count (to
 // size a buffer or compare sizes) goes through it, so a product that overflows int64 is a

@@ -60,15 +60,6 @@ Ref<ArrayObject> newArray(DType t, const std::vector<int64_t>& shape) {
 
 bool isArray(const Value& v) { return v.isKind(ObjKind::Array); }
 
-std::string shapeString(const std::vector<int64_t>& shape) {
-  std::string s = "[";
-  for (size_t k = 0; k < shape.size(); ++k) {
-    if (k) s += ",";
-    s += std::to_string(shape[k]);
-  }
-  return s + "]";
-}
-
 std::string describeArray(const ArrayObject& a) {
   return std::string("array<") + dtypeName(a.dtype) + "> of shape " + shapeString(a.shape);
 }

@@ -97,8 +97,6 @@ Ref<ArrayObject> generateArray(DType t, const std::vector<int64_t>& shape, const
 }
 
 bool isArray(const Value& v);
-// "[2,3]"
-std::string shapeString(const std::vector<int64_t>& shape);
 // "array<double> of shape [2,3]"
 std::string describeArray(const ArrayObject& a);
 // NumPy broadcast of two shapes; tgValueError naming both shapes if incompatible.
