@@ -171,6 +171,21 @@ Ref<ArrayObject> makeArray(DType t, std::vector<int64_t> dims) {
   return make<ArrayObject>(t, std::move(dims));
 }
 
+template <class T>
+Ref<ArrayObject> makeArrayView(const T* data, std::vector<int64_t> dims, Value owner,
+                               ViewedMemory* memory) {
+  constexpr DType t = std::is_same_v<T, double> ? DType::Double
+                      : std::is_same_v<T, int64_t> ? DType::Int : DType::Bool;
+  const int64_t n = shapeElementCount(dims);
+  auto a = make<ArrayObject>(t, std::vector<int64_t>{0});
+  a->shape = std::move(dims);
+  bufferOf<T>(*a).setView(data, static_cast<size_t>(n), std::move(owner), memory);
+  return a;
+}
+template Ref<ArrayObject> makeArrayView(const double*, std::vector<int64_t>, Value, ViewedMemory*);
+template Ref<ArrayObject> makeArrayView(const int64_t*, std::vector<int64_t>, Value, ViewedMemory*);
+template Ref<ArrayObject> makeArrayView(const uint8_t*, std::vector<int64_t>, Value, ViewedMemory*);
+
 namespace {
 // Containers whose last reference a container's destructor dropped, waiting to be freed by
 // the outermost destructor's loop: freeing stays one level deep however deep the nesting.

@@ -9,6 +9,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "object/array_buffer.h"
 #include "object/huge_pages.h"
 #include "object/native_object.h"
 #include "object/value.h"
@@ -27,14 +28,15 @@ enum class DType : uint8_t { Double = 0, Int = 1, Bool = 2 };
 const char* dtypeName(DType t);
 
 // Dense row-major N-d array. Exactly one of the three buffers is used, chosen by dtype;
-// a rank-0 shape is never produced (scalars are Values).
+// a rank-0 shape is never produced (scalars are Values). A buffer may be a copy-on-write
+// view of another object's memory (object/array_buffer.h, makeArrayView).
 struct ArrayObject : Object {
   ArrayObject(DType t, std::vector<int64_t> dims);  // zero-filled
   DType dtype;
   std::vector<int64_t> shape;
-  std::vector<double> d;
-  std::vector<int64_t> i;
-  std::vector<uint8_t> b;
+  ArrayBuffer<double> d;
+  ArrayBuffer<int64_t> i;
+  ArrayBuffer<uint8_t> b;
 
   int64_t size() const;
   int rank() const { return static_cast<int>(shape.size()); }
@@ -48,6 +50,24 @@ struct ArrayObject : Object {
 };
 
 Ref<ArrayObject> makeArray(DType t, std::vector<int64_t> dims);
+
+// The buffer of `a` for element type T (double, int64_t or uint8_t, matching a.dtype).
+template <class T>
+ArrayBuffer<T>& bufferOf(ArrayObject& a) {
+  if constexpr (std::is_same_v<T, double>) return a.d;
+  else if constexpr (std::is_same_v<T, int64_t>) return a.i;
+  else return a.b;
+}
+template <class T>
+const ArrayBuffer<T>& bufferOf(const ArrayObject& a) {
+  return bufferOf<T>(const_cast<ArrayObject&>(a));
+}
+// An array of shape dims over memory that `owner` (whose ViewedMemory is `memory`) owns:
+// no copy is made; see object/array_buffer.h for what writes on either side do. The
+// element type picks the dtype (double, int64_t, or uint8_t for bool).
+template <class T>
+Ref<ArrayObject> makeArrayView(const T* data, std::vector<int64_t> dims, Value owner,
+                               ViewedMemory* memory);
 std::string shapeString(const std::vector<int64_t>& shape);  // "[2,3]"
 
 // The element count of a shape, checked: every place that turns a shape into a count (to

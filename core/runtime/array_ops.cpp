@@ -28,8 +28,8 @@ namespace tg {
 namespace {
 
 template <class T>
-void sizeBuffer(std::vector<T>& v, size_t n) {
-  reserveHuge(v, n);
+void sizeBuffer(ArrayBuffer<T>& v, size_t n) {
+  v.reserve(n);
   v.resize(n);
 }
 
@@ -37,9 +37,9 @@ void sizeBuffer(std::vector<T>& v, size_t n) {
 
 void reserveArrayBuffer(ArrayObject& a, size_t n) {
   switch (a.dtype) {
-    case DType::Double: reserveHuge(a.d, n); break;
-    case DType::Int: reserveHuge(a.i, n); break;
-    case DType::Bool: reserveHuge(a.b, n); break;
+    case DType::Double: a.d.reserve(n); break;
+    case DType::Int: a.i.reserve(n); break;
+    case DType::Bool: a.b.reserve(n); break;
   }
 }
 
@@ -145,9 +145,9 @@ Ref<ArrayObject> copyArray(const ArrayObject& a) {
   auto out = makeArray(a.dtype, {0});
   out->shape = a.shape;
   switch (a.dtype) {
-    case DType::Double: reserveHuge(out->d, a.d.size()); out->d.assign(a.d.begin(), a.d.end()); break;
-    case DType::Int: reserveHuge(out->i, a.i.size()); out->i.assign(a.i.begin(), a.i.end()); break;
-    case DType::Bool: reserveHuge(out->b, a.b.size()); out->b.assign(a.b.begin(), a.b.end()); break;
+    case DType::Double: out->d.reserve(a.d.size()); out->d.assign(a.d.begin(), a.d.end()); break;
+    case DType::Int: out->i.reserve(a.i.size()); out->i.assign(a.i.begin(), a.i.end()); break;
+    case DType::Bool: out->b.reserve(a.b.size()); out->b.assign(a.b.begin(), a.b.end()); break;
   }
   return out;
 }
@@ -244,10 +244,6 @@ decltype(auto) withType(DType t, F&& f) {
   return f(double{});
 }
 
-template <class T> std::vector<T>& arr_buf(ArrayObject& o);
-template <> std::vector<double>& arr_buf<double>(ArrayObject& o) { return o.d; }
-template <> std::vector<int64_t>& arr_buf<int64_t>(ArrayObject& o) { return o.i; }
-template <> std::vector<uint8_t>& arr_buf<uint8_t>(ArrayObject& o) { return o.b; }
 
 // Flat loop; sa/sb are 1 (walk) or 0 (repeat element 0).
 template <class TO, class TA, class TB, class F>
@@ -350,7 +346,7 @@ void stridedLoop(TO* o, const TA* a, const TB* b, const Plan& p, F f) {
 template <class TO, class TA, class TB, class F>
 void runKernel(ArrayObject& out, bool fresh, const Side& A, const Side& B,
                const std::vector<int64_t>& shape, F f) {
-  std::vector<TO>& buf = arr_buf<TO>(out);
+  ArrayBuffer<TO>& buf = bufferOf<TO>(out);
   const TA* a = A.ptr<TA>();
   const TB* b = B.ptr<TB>();
   const int64_t n = shapeProduct(shape);
@@ -540,11 +536,11 @@ Value arrayUnary(UnOp op, const Value& v) {
   ArrayObject& a = arrayArg(v, op == UnOp::Neg ? "unary -" : "unary !");
   if (op == UnOp::Neg) {
     if (a.dtype == DType::Double) {
-      const double* x = a.d.data();
+      const double* x = a.d.cdata();
       return generateArray<double>(DType::Double, a.shape, [x](int64_t k) { return -x[k]; }).value();
     }
     if (a.dtype == DType::Int) {
-      const int64_t* x = a.i.data();
+      const int64_t* x = a.i.cdata();
       return generateArray<int64_t>(DType::Int, a.shape, [x](int64_t k) { return arith::neg(x[k]); }).value();
     }
     throwError(errc::Type, "operator - not supported for array<bool> (use !)");
@@ -552,7 +548,7 @@ Value arrayUnary(UnOp op, const Value& v) {
   if (a.dtype != DType::Bool) {
     throwError(errc::Type, std::string("operator ! not supported for array<") + dtypeName(a.dtype) + ">");
   }
-  const uint8_t* x = a.b.data();
+  const uint8_t* x = a.b.cdata();
   return generateArray<uint8_t>(DType::Bool, a.shape, [x](int64_t k) -> uint8_t { return x[k] ? 0 : 1; }).value();
 }
 

@@ -88,11 +88,7 @@ Ref<ArrayObject> generateArray(DType t, const std::vector<int64_t>& shape, const
   a->shape = shape;
   const int64_t n = shapeElementCount(shape);
   reserveArrayBuffer(*a, static_cast<size_t>(n));
-  std::vector<T>* v;
-  if constexpr (std::is_same_v<T, double>) v = &a->d;
-  else if constexpr (std::is_same_v<T, int64_t>) v = &a->i;
-  else v = &a->b;
-  v->assign(GenIter<T, G>{&g, 0}, GenIter<T, G>{&g, static_cast<std::ptrdiff_t>(n)});
+  bufferOf<T>(*a).assign(GenIter<T, G>{&g, 0}, GenIter<T, G>{&g, static_cast<std::ptrdiff_t>(n)});
   return a;
 }
 

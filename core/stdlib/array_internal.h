@@ -11,15 +11,6 @@
 
 namespace tg::arr {
 
-// The buffer of `a` as std::vector<T> (T = double, int64_t or uint8_t, matching a.dtype).
-template <class T> std::vector<T>& buf(ArrayObject& a);
-template <> inline std::vector<double>& buf<double>(ArrayObject& a) { return a.d; }
-template <> inline std::vector<int64_t>& buf<int64_t>(ArrayObject& a) { return a.i; }
-template <> inline std::vector<uint8_t>& buf<uint8_t>(ArrayObject& a) { return a.b; }
-template <class T> const std::vector<T>& buf(const ArrayObject& a) {
-  return buf<T>(const_cast<ArrayObject&>(a));
-}
-
 // f(T{}) with T the C++ element type of dtype t.
 template <class F>
 decltype(auto) withDType(DType t, F&& f) {

@@ -185,8 +185,8 @@ Value mTranspose(NativeContext&, Value* a, int n) {
   auto out = newArray(x.dtype, shape);
   arr::withDType(x.dtype, [&](auto tag) {
     using T = decltype(tag);
-    const T* s = arr::buf<T>(x).data();
-    T* o = arr::buf<T>(*out).data();
+    const T* s = bufferOf<T>(x).cdata();
+    T* o = bufferOf<T>(*out).data();
     if (r == 2) {
       const int64_t R = x.shape[0], C = x.shape[1];
       constexpr int64_t B = 32;  // cache blocking
@@ -238,8 +238,8 @@ Value sliceImpl(const ArrayObject& x, int64_t axisArg, int64_t start, int64_t st
   auto out = newArray(x.dtype, shape);
   arr::withDType(x.dtype, [&](auto tag) {
     using T = decltype(tag);
-    const T* src = arr::buf<T>(x).data();
-    T* o = arr::buf<T>(*out).data();
+    const T* src = bufferOf<T>(x).cdata();
+    T* o = bufferOf<T>(*out).data();
     for (int64_t r = 0; r < s.outer; ++r) {
       for (int64_t c = 0; c < count; ++c) {
         const T* from = src + (r * s.n + start + c * step) * s.inner;
@@ -277,8 +277,8 @@ Value mRow(NativeContext&, Value* a, int n) {
   const int64_t len = out->size();
   arr::withDType(x.dtype, [&](auto tag) {
     using T = decltype(tag);
-    const T* s = arr::buf<T>(x).data() + i * len;
-    std::copy(s, s + len, arr::buf<T>(*out).data());
+    const T* s = bufferOf<T>(x).cdata() + i * len;
+    std::copy(s, s + len, bufferOf<T>(*out).data());
   });
   return out.value();
 }
@@ -293,8 +293,8 @@ Value mCol(NativeContext&, Value* a, int n) {
   auto out = newArray(x.dtype, {R});
   arr::withDType(x.dtype, [&](auto tag) {
     using T = decltype(tag);
-    const T* s = arr::buf<T>(x).data();
-    T* o = arr::buf<T>(*out).data();
+    const T* s = bufferOf<T>(x).cdata();
+    T* o = bufferOf<T>(*out).data();
     for (int64_t i = 0; i < R; ++i) o[i] = s[i * C + j];
   });
   return out.value();
@@ -373,8 +373,8 @@ Value mSelect(NativeContext&, Value* a, int n) {
   auto out = newArray(x.dtype, {cnt});
   arr::withDType(x.dtype, [&](auto tag) {
     using T = decltype(tag);
-    const T* s = arr::buf<T>(x).data();
-    T* o = arr::buf<T>(*out).data();
+    const T* s = bufferOf<T>(x).cdata();
+    T* o = bufferOf<T>(*out).data();
     for (int64_t k = 0, j = 0; k < total; ++k) {
       if (mask.b[k]) o[j++] = s[k];
     }
@@ -397,8 +397,8 @@ Value mTake(NativeContext&, Value* a, int n) {
   auto out = newArray(x.dtype, idx.shape);
   arr::withDType(x.dtype, [&](auto tag) {
     using T = decltype(tag);
-    const T* s = arr::buf<T>(x).data();
-    T* o = arr::buf<T>(*out).data();
+    const T* s = bufferOf<T>(x).cdata();
+    T* o = bufferOf<T>(*out).data();
     for (int64_t k = 0; k < cnt; ++k) o[k] = s[idx.i[k]];
   });
   return out.value();
@@ -438,7 +438,7 @@ Value mExtend(NativeContext&, Value* a, int n) {
   x.resizeFlat(k + add);
   arr::withDType(x.dtype, [&](auto tag) {
     using T = decltype(tag);
-    std::copy(arr::buf<T>(*conv).begin(), arr::buf<T>(*conv).end(), arr::buf<T>(x).begin() + k);
+    std::copy(bufferOf<T>(*conv).begin(), bufferOf<T>(*conv).end(), bufferOf<T>(x).begin() + k);
   });
   return Value();
 }
@@ -481,7 +481,7 @@ Value mSum(NativeContext&, Value* a, int n) {
   if (x.dtype == DType::Double) return Value::number(sumD(x.d.data(), x.size()));
   if (x.dtype == DType::Int) {
     int64_t s = 0;
-    for (int64_t v : x.i) s = arith::add(s, v);
+    for (int64_t v : std::as_const(x.i)) s = arith::add(s, v);
     return Value::integer(s);
   }
   fail(errc::Type, "array.sum", "not defined for array<bool> (use count())");
@@ -493,7 +493,7 @@ Value mCount(NativeContext&, Value* a, int n) {
   int64_t c = 0;
   arr::withDType(x.dtype, [&](auto tag) {
     using T = decltype(tag);
-    for (T v : arr::buf<T>(x)) c += v != T{0} ? 1 : 0;
+    for (T v : std::as_const(bufferOf<T>(x))) c += v != T{0} ? 1 : 0;
   });
   return Value::integer(c);
 }
@@ -507,7 +507,7 @@ Value mMean(NativeContext&, Value* a, int n) {
   if (x.dtype == DType::Double) {
     s = sumD(x.d.data(), x.size());
   } else {
-    for (int64_t v : x.i) s += static_cast<double>(v);
+    for (int64_t v : std::as_const(x.i)) s += static_cast<double>(v);
   }
   return Value::number(s / static_cast<double>(x.size()));
 }
@@ -535,7 +535,7 @@ Value extremeAll(Value* a, int n, const char* what) {
   requireNonEmpty(x, what);
   return arr::withDType(x.dtype, [&](auto tag) -> Value {
     using T = decltype(tag);
-    const T* p = arr::buf<T>(x).data();
+    const T* p = bufferOf<T>(x).cdata();
     const int64_t k = argExtreme<T, Max>(p, x.size());
     if constexpr (Arg) return Value::integer(k);
     else return arr::boxed<T>(p[k]);
@@ -555,20 +555,20 @@ Value mNorm(NativeContext&, Value* a, int n) {
     return Value::number(std::sqrt(pairwise(x.d.data(), x.size(), [](double v) { return v * v; })));
   }
   double s = 0;
-  for (int64_t v : x.i) s += static_cast<double>(v) * static_cast<double>(v);
+  for (int64_t v : std::as_const(x.i)) s += static_cast<double>(v) * static_cast<double>(v);
   return Value::number(std::sqrt(s));
 }
 
 Value mAny(NativeContext&, Value* a, int n) {
   M m(a, n, "array.any");
   requireDType(m.self, DType::Bool, "array.any");
-  for (uint8_t v : m.self.b) if (v) return Value::boolean(true);
+  for (uint8_t v : std::as_const(m.self.b)) if (v) return Value::boolean(true);
   return Value::boolean(false);
 }
 Value mAll(NativeContext&, Value* a, int n) {
   M m(a, n, "array.all");
   requireDType(m.self, DType::Bool, "array.all");
-  for (uint8_t v : m.self.b) if (!v) return Value::boolean(false);
+  for (uint8_t v : std::as_const(m.self.b)) if (!v) return Value::boolean(false);
   return Value::boolean(true);
 }
 
@@ -592,14 +592,14 @@ Value reduceAxis(Value* a, int n, const char* what, Red op) {
     auto out = newArray(isArg ? DType::Int : x.dtype, shape);
     arr::withDType(x.dtype, [&](auto tag) {
       using T = decltype(tag);
-      const T* p = arr::buf<T>(x).data();
+      const T* p = bufferOf<T>(x).cdata();
       for (int64_t o = 0; o < s.outer; ++o) {
         for (int64_t j = 0; j < s.inner; ++j) {
           const T* base = p + o * s.n * s.inner + j;
           const int64_t k = isMax ? argExtreme<T, true>(base, s.n, s.inner) : argExtreme<T, false>(base, s.n, s.inner);
           const int64_t at = o * s.inner + j;
           if (isArg) out->i[at] = k;
-          else arr::buf<T>(*out)[at] = base[k * s.inner];
+          else bufferOf<T>(*out)[at] = base[k * s.inner];
         }
       }
     });
@@ -609,7 +609,7 @@ Value reduceAxis(Value* a, int n, const char* what, Red op) {
     auto out = newArray(DType::Int, shape);
     for (int64_t o = 0; o < s.outer; ++o)
       for (int64_t k = 0; k < s.n; ++k) {
-        const int64_t* row = x.i.data() + (o * s.n + k) * s.inner;
+        const int64_t* row = x.i.cdata() + (o * s.n + k) * s.inner;
         int64_t* acc = out->i.data() + o * s.inner;
         for (int64_t j = 0; j < s.inner; ++j) acc[j] = arith::add(acc[j], row[j]);
       }
@@ -620,7 +620,7 @@ Value reduceAxis(Value* a, int n, const char* what, Red op) {
   double* acc0 = out->d.data();
   arr::withDType(x.dtype, [&](auto tag) {
     using T = decltype(tag);
-    const T* p = arr::buf<T>(x).data();
+    const T* p = bufferOf<T>(x).cdata();
     for (int64_t o = 0; o < s.outer; ++o)
       for (int64_t k = 0; k < s.n; ++k) {
         const T* row = p + (o * s.n + k) * s.inner;
@@ -661,8 +661,8 @@ Value cumsumImpl(const ArrayObject& x, int axis, bool flat) {
   arr::withDType(x.dtype, [&](auto tag) {
     using T = decltype(tag);
     if constexpr (!std::is_same_v<T, uint8_t>) {
-      const T* p = arr::buf<T>(x).data();
-      T* o = arr::buf<T>(*out).data();
+      const T* p = bufferOf<T>(x).cdata();
+      T* o = bufferOf<T>(*out).data();
       for (int64_t r = 0; r < s.outer; ++r)
         for (int64_t k = 0; k < s.n; ++k) {
           const int64_t at = (r * s.n + k) * s.inner;
@@ -704,8 +704,8 @@ Value mDot(NativeContext&, Value* a, int n) {
   double s = 0;
   const int64_t len = x.size();
   if (x.dtype == DType::Double && y.dtype == DType::Double) {
-    const double* p = x.d.data();
-    const double* q = y.d.data();
+    const double* p = x.d.cdata();
+    const double* q = y.d.cdata();
     for (int64_t k = 0; k < len; ++k) s += p[k] * q[k];
   } else {
     for (int64_t k = 0; k < len; ++k) s += x.getDouble(k) * y.getDouble(k);
@@ -745,8 +745,8 @@ Value mMatmul(NativeContext&, Value* a, int n) {
   }
   Ref<ArrayObject> xd = x.dtype == DType::Double ? Ref<ArrayObject>(const_cast<ArrayObject*>(&x)) : convertArray(x, DType::Double);
   Ref<ArrayObject> yd = y.dtype == DType::Double ? Ref<ArrayObject>(const_cast<ArrayObject*>(&y)) : convertArray(y, DType::Double);
-  const double* A = xd->d.data();
-  const double* B = yd->d.data();
+  const double* A = xd->d.cdata();
+  const double* B = yd->d.cdata();
   double* O = out->d.data();
   for (int64_t i = 0; i < R; ++i)
     for (int64_t k = 0; k < K; ++k) {
@@ -838,8 +838,8 @@ Value mAxpy(NativeContext&, Value* a, int n) {
   if (x.shape == y.shape && x.dtype == DType::Double && y.dtype == DType::Double) {
     auto out = newArray(DType::Double, y.shape);
     const int64_t len = y.size();
-    const double* py = y.d.data();
-    const double* px = x.d.data();
+    const double* py = y.d.cdata();
+    const double* px = x.d.cdata();
     double* o = out->d.data();
     for (int64_t k = 0; k < len; ++k) o[k] = py[k] + alpha * px[k];
     return out.value();
@@ -859,7 +859,7 @@ Value mAxpyInPlace(NativeContext&, Value* a, int n) {
   const int64_t len = y.size();
   double* py = y.d.data();
   if (x.shape == y.shape && x.dtype == DType::Double) {
-    const double* px = x.d.data();
+    const double* px = x.d.cdata();
     for (int64_t k = 0; k < len; ++k) py[k] += alpha * px[k];
     return Value();
   }
@@ -923,7 +923,7 @@ Value inPlace(Value* a, int n, BinOp op, const char* what) {
           default: for (int64_t k = 0; k < len; ++k) p[k] /= s; break;
         }
       } else {
-        const double* q = y->d.data();
+        const double* q = y->d.cdata();
         switch (op) {
           case BinOp::Add: for (int64_t k = 0; k < len; ++k) p[k] += q[k]; break;
           case BinOp::Sub: for (int64_t k = 0; k < len; ++k) p[k] -= q[k]; break;
@@ -977,8 +977,8 @@ Value mapToDouble(NativeContext& ctx, Value* a, int n, const char* what, F f) {
     auto out = newArray(DType::Double, x.shape);
     double* o = out->d.data();
     const bool dbl = x.dtype == DType::Double;
-    const double* pd = x.d.data();
-    const int64_t* pi = x.i.data();
+    const double* pd = x.d.cdata();
+    const int64_t* pi = x.i.cdata();
     forChunks(ctx, len, [&](int64_t lo, int64_t hi) {
       if (dbl) {
         for (int64_t k = lo; k < hi; ++k) o[k] = f(pd[k]);
@@ -989,10 +989,10 @@ Value mapToDouble(NativeContext& ctx, Value* a, int n, const char* what, F f) {
     return out.value();
   }
   if (x.dtype == DType::Double) {
-    const double* p = x.d.data();
+    const double* p = x.d.cdata();
     return generateArray<double>(DType::Double, x.shape, [p, f](int64_t k) { return f(p[k]); }).value();
   }
-  const int64_t* p = x.i.data();
+  const int64_t* p = x.i.cdata();
   return generateArray<double>(DType::Double, x.shape, [p, f](int64_t k) { return f(static_cast<double>(p[k])); }).value();
 }
 
@@ -1006,7 +1006,7 @@ Value mapToDoubleBlocks(NativeContext& ctx, Value* a, int n, const char* what,
   const int64_t len = x.size();
   auto out = newArray(DType::Double, x.shape);
   double* o = out->d.data();
-  const double* src = x.d.data();
+  const double* src = x.d.cdata();
   if (x.dtype != DType::Double) {
     for (int64_t k = 0; k < len; ++k) o[k] = static_cast<double>(x.i[k]);
     src = o;  // the block functions allow out == x
@@ -1048,10 +1048,10 @@ Value mapSameType(Value* a, int n, const char* what, FD fd, FI fi) {
   const ArrayObject& x = *g.array(0);
   requireNumeric(x, what);
   if (x.dtype == DType::Double) {
-    const double* p = x.d.data();
+    const double* p = x.d.cdata();
     return generateArray<double>(DType::Double, x.shape, [p, fd](int64_t k) { return fd(p[k]); }).value();
   }
-  const int64_t* p = x.i.data();
+  const int64_t* p = x.i.cdata();
   return generateArray<int64_t>(DType::Int, x.shape, [p, fi](int64_t k) { return fi(p[k]); }).value();
 }
 
@@ -1111,9 +1111,9 @@ Value binaryTyped(const Value& xv, const Value& yv, const char* what, F f) {
   const std::vector<int64_t> shape = ax && ay ? broadcastShapes(ax->shape, ay->shape) : ax ? ax->shape : ay->shape;
   auto out = newArray(arr::dtypeOf<T>(), shape);
   const int64_t len = out->size();
-  T* o = arr::buf<T>(*out).data();
-  const T* px = ax ? arr::buf<T>(*ax).data() : &X.scalar;
-  const T* py = ay ? arr::buf<T>(*ay).data() : &Y.scalar;
+  T* o = bufferOf<T>(*out).data();
+  const T* px = ax ? bufferOf<T>(*ax).cdata() : &X.scalar;
+  const T* py = ay ? bufferOf<T>(*ay).cdata() : &Y.scalar;
   const bool fx = ax && ax->shape == shape, fy = ay && ay->shape == shape;
   const bool onex = !ax || ax->size() == 1, oney = !ay || ay->size() == 1;
   if ((fx || onex) && (fy || oney)) {

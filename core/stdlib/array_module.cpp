@@ -297,8 +297,8 @@ void copyBlocks(ArrayObject& out, const ArrayObject& p, int64_t outer, int64_t b
   }
   arr::withDType(out.dtype, [&](auto tag) {
     using T = decltype(tag);
-    const T* s = arr::buf<T>(*src).data();
-    T* o = arr::buf<T>(out).data();
+    const T* s = bufferOf<T>(*src).cdata();
+    T* o = bufferOf<T>(out).data();
     for (int64_t r = 0; r < outer; ++r) {
       std::copy(s + r * block, s + (r + 1) * block, o + r * outRow + at);
     }

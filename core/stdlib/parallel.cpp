@@ -74,8 +74,8 @@ struct Items {
     const int64_t len = row->size();
     arr::withDType(arr->dtype, [&](auto tag) {
       using T = decltype(tag);
-      const T* s = arr::buf<T>(*arr).data() + k * len;
-      std::copy(s, s + len, arr::buf<T>(*row).data());
+      const T* s = bufferOf<T>(*arr).cdata() + k * len;
+      std::copy(s, s + len, bufferOf<T>(*row).data());
     });
     return row.value();
   }

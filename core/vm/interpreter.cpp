@@ -917,7 +917,7 @@ bool VM::execute(size_t entryDepth, int64_t* budget) {
     FAST_FIRST();                                                                        \
     int n = *ip++;                                                                       \
     Value* obj = sp - n - 1;                                                             \
-    ArrayObject* a = typedArray(*obj, DT);                                               \
+    const ArrayObject* a = typedArray(*obj, DT);                                         \
     if (TG_LIKELY(a && n == 1 && a->rank() == 1 && obj[1].isInt() &&                     \
                   static_cast<uint64_t>(obj[1].asInt()) < static_cast<uint64_t>(a->shape[0]))) { \
       auto v = a->buf[obj[1].asInt()];                                                   \

@@ -1,6 +1,7 @@
 // The native-object protocol and host-supplied registries, shown with two test-only library
 // types that exist nowhere else: `counterBag` (iterable, grows, so it is charged to the heap
-// account) and `box<2>` / `box<3>` (a parametrised family). Each is one registration below,
+// account), `box<2>` / `box<3>` (a parametrised family) and `samples` (hands out arrays
+// that view its own memory, as a mesh's positions will). Each is one registration below,
 // into a copy of the standard registry that the host passes to build and run.
 #include <gtest/gtest.h>
 
@@ -67,6 +68,45 @@ Value box2(NativeContext&, Value*, int) { return makeNative<Box<2>>().value(); }
 Value box3(NativeContext&, Value*, int) { return makeNative<Box<3>>().value(); }
 Value boxDim(NativeContext&, Value* a, int) { return Value::integer(a[0].as<NativeObject>()->type->param); }
 
+// ---------------------------------------------------------------- samples (array views)
+
+struct Samples : NativeObject, ViewedMemory {
+  static const NativeType kType;
+  Samples() : NativeObject(kType) {}
+  std::vector<double> values;
+  size_t byteSize() const override { return values.capacity() * sizeof(double); }
+};
+const NativeType Samples::kType{"samples"};
+
+Value samplesNew(NativeContext&, Value*, int) { return makeNative<Samples>().value(); }
+Value samplesFill(NativeContext&, Value* a, int n) {  // may reallocate the viewed memory
+  Args g(a, n, "samples.fill", true);
+  Samples* s = g.native<Samples>(0);
+  s->detachViews();
+  s->values.resize(static_cast<size_t>(g.integer(1)));
+  for (size_t k = 0; k < s->values.size(); ++k) s->values[k] = 0.5 * static_cast<double>(k);
+  return Value();
+}
+Value samplesSet(NativeContext&, Value* a, int n) {
+  Args g(a, n, "samples.set", true);
+  Samples* s = g.native<Samples>(0);
+  s->detachViews();
+  s->values.at(static_cast<size_t>(g.integer(1))) = g.number(2);
+  return Value();
+}
+Value samplesAt(NativeContext&, Value* a, int n) {
+  Args g(a, n, "samples.at", true);
+  return Value::number(g.native<Samples>(0)->values.at(static_cast<size_t>(g.integer(1))));
+}
+Value samplesView(NativeContext&, Value* a, int n) {
+  Args g(a, n, "samples.values", true);
+  Samples* s = g.native<Samples>(0);
+  return makeArrayView(s->values.data(), {static_cast<int64_t>(s->values.size())}, a[0], s).value();
+}
+Value isView(NativeContext&, Value* a, int) {
+  return Value::boolean(a[0].isKind(ObjKind::Array) && a[0].as<ArrayObject>()->d.isView());
+}
+
 Registry testRegistry() {
   Registry r = standardRegistry();
   r.type({"counterBag", {}, "int", "A bag of ints (test-only type)."})
@@ -78,6 +118,13 @@ Registry testRegistry() {
   r.type({"box", {2, 3}, "", "A box of dimension 2 or 3 (test-only type)."}).method<boxDim>("dim", "() -> int", "Its dimension.");
   r.add({"bags", "", "box2", "() -> box<2>", "A 2-D box.", box2});
   r.add({"bags", "", "box3", "() -> box<3>", "A 3-D box.", box3});
+  r.type({"samples", {}, "", "Doubles that arrays can view (test-only type)."})
+      .constructor("() -> samples", "No samples.", samplesNew)
+      .method<samplesFill>("fill", "(int) -> none", "n samples 0, 0.5, 1, ... (new memory).")
+      .method<samplesSet>("set", "(int, double) -> none", "Changes one sample.")
+      .method<samplesAt>("at", "(int) -> double", "One sample.")
+      .method<samplesView>("values", "() -> array<double,1>", "The samples as a view.");
+  r.add({"bags", "", "isView", "(any) -> bool", "Whether an array still views its owner.", isView});
   return r;
 }
 
@@ -198,6 +245,91 @@ TEST(NativeProtocol, HostCanHideModules) {
   Outcome s = run("counterBag b;\n", nullptr);
   EXPECT_FALSE(s.built);
   EXPECT_NE(s.diagnostics.find("unknown type 'counterBag'"), std::string::npos) << s.diagnostics;
+}
+
+TEST(ArrayViews, ReadsShareTheOwnersMemory) {
+  Outcome o = run(
+      "import \"bags\" as bags;\n"
+      "samples s;\n"
+      "s.fill(5);\n"
+      "array<double,1> v = s.values();\n"
+      "array<double,1> w = v + 1.0;\n"
+      "print(v.toCollection(), v.sum(), v.max(), v[4], v.size(), w.sum(), v.equals(s.values()), v.dot(v));\n"
+      "print(bags::isView(v), bags::isView(v.copy()));\n");
+  ASSERT_TRUE(o.built) << o.diagnostics;
+  EXPECT_EQ(o.code, 0) << o.err;
+  EXPECT_EQ(o.out, "[0, 0.5, 1, 1.5, 2] 5 2 2 5 10 true 7.5\ntrue false\n");
+}
+
+TEST(ArrayViews, WritingIntoAViewCopiesIt) {
+  Outcome o = run(
+      "import \"bags\" as bags;\n"
+      "samples s;\n"
+      "s.fill(3);\n"
+      "array<double,1> v = s.values();\n"
+      "v[1] = 9.0;\n"
+      "print(v.toCollection(), s.at(1), bags::isView(v));\n"
+      "array<double,1> u = s.values();\n"
+      "u.addInPlace(1.0);\n"
+      "array<double,1> t = s.values();\n"
+      "t.fill(2.0);\n"
+      "print(u.toCollection(), t.toCollection(), s.at(0), bags::isView(u), bags::isView(t));\n");
+  ASSERT_TRUE(o.built) << o.diagnostics;
+  EXPECT_EQ(o.code, 0) << o.err;
+  EXPECT_EQ(o.out, "[0, 9, 1] 0.5 false\n[1, 1.5, 2] [2, 2, 2] 0 false false\n");
+}
+
+TEST(ArrayViews, OwnerEditsDetachTheViewsFirst) {
+  Outcome o = run(
+      "import \"bags\" as bags;\n"
+      "samples s;\n"
+      "s.fill(3);\n"
+      "array<double,1> v = s.values();\n"
+      "array<double,1> w = s.values();\n"
+      "s.set(0, 5.0);\n"
+      "print(v.toCollection(), w.toCollection(), s.at(0), bags::isView(v), bags::isView(w));\n"
+      "array<double,1> x = s.values();\n"
+      "s.fill(100000);\n"  // reallocates: x must not point into the freed buffer
+      "print(x.toCollection(), s.values().size(), s.values()[99999]);\n");
+  ASSERT_TRUE(o.built) << o.diagnostics;
+  EXPECT_EQ(o.code, 0) << o.err;
+  EXPECT_EQ(o.out, "[0, 0.5, 1] [0, 0.5, 1] 5 false false\n[5, 0.5, 1] 100000 49999.5\n");
+}
+
+TEST(ArrayViews, AViewKeepsItsOwnerAlive) {
+  Outcome o = run(
+      "import \"bags\" as bags;\n"
+      "func make(int n) -> array<double,1> { samples s; s.fill(n); return s.values(); }\n"
+      "array<double,1> v = make(4);\n"
+      "collection c = [];\n"
+      "for k from 0 to 100 { c.append(make(3)); }\n"
+      "print(v.toCollection(), bags::isView(v), c[99].toCollection());\n");
+  ASSERT_TRUE(o.built) << o.diagnostics;
+  EXPECT_EQ(o.code, 0) << o.err;
+  EXPECT_EQ(o.out, "[0, 0.5, 1, 1.5] true [0, 0.5, 1]\n");
+}
+
+TEST(ArrayViews, ParallelWritesIntoOneViewCopyItOnce) {
+  for (int threads : {1, 4}) {
+    BuildOptions bo;
+    bo.registry = &registry();
+    BuildResult b = buildSource("t.tg",
+                                "samples s;\n"
+                                "s.fill(1000);\n"
+                                "array<double,1> v = s.values();\n"
+                                "parfor i from 0 to 1000 { v[i] = v[i] * 4.0; }\n"
+                                "print(v.sum(), s.values().sum());\n",
+                                bo);
+    ASSERT_TRUE(b.ok()) << b.formatDiagnostics(false);
+    RunOptions ro;
+    ro.registry = &registry();
+    ro.threads = threads;
+    std::string out, err;
+    ro.out = [&](std::string_view s) { out += s; };
+    ro.err = [&](std::string_view s) { err += s; };
+    EXPECT_EQ(runProgram(b.program, ro), 0) << err;
+    EXPECT_EQ(out, "999000 249750\n") << threads << " threads";
+  }
 }
 
 TEST(NativeProtocol, ReplTypesListsRegisteredTypes) {
