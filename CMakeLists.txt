@@ -80,6 +80,22 @@ function(tg_layer name)
 endfunction()
 file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/layers.txt" "")
 
+# OpenMesh Core (mesh connectivity and properties; no OpenMesh IO), compiled from the
+# Debian source package that scripts/deps.sh unpacks, for both targets (see that script).
+set(TG_OPENMESH_DIR "${CMAKE_CURRENT_SOURCE_DIR}/build/deps/openmesh" CACHE PATH "OpenMesh source tree")
+set(_om "${TG_OPENMESH_DIR}/src/OpenMesh/Core")
+if(NOT EXISTS "${_om}/Mesh/PolyConnectivity.cc")
+  message(FATAL_ERROR "OpenMesh source not found in ${TG_OPENMESH_DIR}: run bash scripts/setup.sh (or scripts/deps.sh)")
+endif()
+add_library(tg_openmesh STATIC
+  ${_om}/Mesh/ArrayKernel.cc ${_om}/Mesh/BaseKernel.cc ${_om}/Mesh/PolyConnectivity.cc
+  ${_om}/Mesh/TriConnectivity.cc ${_om}/Utils/BaseProperty.cc ${_om}/Utils/Endian.cc
+  ${_om}/Utils/PropertyCreator.cc ${_om}/Utils/RandomNumberGenerator.cc ${_om}/System/omstream.cc)
+target_include_directories(tg_openmesh SYSTEM PUBLIC "${TG_OPENMESH_DIR}/src")
+target_compile_definitions(tg_openmesh PUBLIC _USE_MATH_DEFINES)
+target_compile_options(tg_openmesh PRIVATE -w)
+set_target_properties(tg_openmesh PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 tg_layer(util)
 tg_layer(types DEPS util)                   # static types: checker, type descriptors, VM checks
 tg_layer(lang DEPS util types)              # lexer, parser, AST, checker
@@ -88,6 +104,7 @@ tg_layer(compiler DEPS lang bytecode)       # typed AST -> Program
 tg_layer(object DEPS util)                  # values, heap objects, errors, printing, equality
 tg_layer(runtime DEPS object)               # registry, native interface, array kernels, sin/cos
 tg_layer(geom DEPS util)                    # geometry kernels: plain C++, nothing of the VM
+target_link_libraries(tg_geom PUBLIC tg_openmesh)
 tg_layer(vm DEPS bytecode object runtime types)  # linking and running a Program
 tg_layer(stdlib DEPS runtime geom)          # library modules and types (bindings)
 tg_layer(api DEPS compiler vm stdlib)       # the embedding API: build, run, test, REPL

@@ -9,7 +9,7 @@ APT_PACKAGES=(
   libgtest-dev googletest
   clang libclang-rt-14-dev          # libFuzzer / ASan for tests/fuzz
   emscripten node-acorn             # WebAssembly build (Emscripten 3.1.6)
-  libeigen3-dev nlohmann-json3-dev
+  libeigen3-dev nlohmann-json3-dev libnanoflann-dev   # header-only (geometry kernels)
   lua5.4 python3 python3-numpy
 )
 
@@ -37,6 +37,9 @@ if ((${#missing[@]})); then
 else
   echo "setup: all ${#APT_PACKAGES[@]} apt packages already installed"
 fi
+
+# Library sources both builds compile (OpenMesh, from Debian's source package).
+bash scripts/deps.sh
 
 # npm: only when package.json declares dependencies.
 if [[ -f package.json ]] && command -v npm >/dev/null 2>&1; then
