@@ -94,6 +94,7 @@ add_library(tg_openmesh STATIC
 target_include_directories(tg_openmesh SYSTEM PUBLIC "${TG_OPENMESH_DIR}/src")
 target_compile_definitions(tg_openmesh PUBLIC _USE_MATH_DEFINES)
 target_compile_options(tg_openmesh PRIVATE -w)
+target_link_libraries(tg_openmesh PRIVATE tg_config)  # the same target flags (wasm: -fwasm-exceptions)
 set_target_properties(tg_openmesh PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 tg_layer(util)
