@@ -1,0 +1,274 @@
+// Differential and integral quantities of a SurfaceMesh: normals, areas, curvatures, the
+// cotangent Laplacian, dihedral angles, area, volume, bounds, centroid.
+#include <cmath>
+#include <limits>
+
+#include "geom/surface_mesh_impl.h"
+
+namespace tg::geom {
+
+namespace {
+
+void put3(std::vector<double>& out, size_t i, const P3& v) {
+  out[3 * i] = v[0];
+  out[3 * i + 1] = v[1];
+  out[3 * i + 2] = v[2];
+}
+
+double cot(const P3& a, const P3& b) {  // cotangent of the angle between a and b
+  const double s = OpenMesh::cross(a, b).norm();
+  return s > 1e-300 ? OpenMesh::dot(a, b) / s : 0.0;
+}
+
+// (cot alpha + cot beta) / 2 of the triangles on both sides of edge e (one side on the
+// boundary). Needs triangles.
+double cotanWeight(const OMesh& m, OMesh::EdgeHandle e) {
+  double w = 0;
+  for (int side = 0; side < 2; ++side) {
+    const auto h = m.halfedge_handle(e, side);
+    if (m.is_boundary(h)) continue;
+    const P3& a = m.point(m.from_vertex_handle(h));
+    const P3& b = m.point(m.to_vertex_handle(h));
+    const P3& c = m.point(m.to_vertex_handle(m.next_halfedge_handle(h)));
+    w += cot(a - c, b - c);
+  }
+  return 0.5 * w;
+}
+
+}  // namespace
+
+std::vector<double> SurfaceMesh::faceNormals() const {
+  const OMesh& om = m_->om;
+  std::vector<double> out(3 * om.n_faces(), 0.0);
+  for (auto f : om.faces()) put3(out, static_cast<size_t>(f.idx()), unit(newellNormal(om, f)));
+  return out;
+}
+
+std::vector<double> SurfaceMesh::faceAreas() const {
+  const OMesh& om = m_->om;
+  std::vector<double> out(om.n_faces(), 0.0);
+  for (auto f : om.faces()) out[static_cast<size_t>(f.idx())] = 0.5 * newellNormal(om, f).norm();
+  return out;
+}
+
+std::vector<double> SurfaceMesh::vertexNormals() const {
+  const OMesh& om = m_->om;
+  std::vector<P3> acc(om.n_vertices(), P3(0, 0, 0));
+  for (auto f : om.faces()) {
+    const P3 n = newellNormal(om, f);  // length = 2 * area: area weighting for free
+    for (auto v : om.fv_range(f)) acc[static_cast<size_t>(v.idx())] += n;
+  }
+  std::vector<double> out(3 * om.n_vertices(), 0.0);
+  for (size_t i = 0; i < acc.size(); ++i) put3(out, i, unit(acc[i]));
+  return out;
+}
+
+std::vector<double> SurfaceMesh::vertexAreas() const {
+  const OMesh& om = m_->om;
+  std::vector<double> out(om.n_vertices(), 0.0);
+  for (auto f : om.faces()) {
+    const double area = 0.5 * newellNormal(om, f).norm();
+    if (om.valence(f) != 3) {  // polygons: an equal share per corner
+      for (auto v : om.fv_range(f)) out[static_cast<size_t>(v.idx())] += area / static_cast<double>(om.valence(f));
+      continue;
+    }
+    // Triangles: the mixed Voronoi area of Meyer et al. 2003 (Voronoi cells where the
+    // triangle is not obtuse, else half / a quarter of it), so that curvature over area
+    // converges on irregular meshes too.
+    OMesh::VertexHandle v[3];
+    int k = 0;
+    for (auto x : om.fv_range(f)) v[k++] = x;
+    const P3 p[3] = {om.point(v[0]), om.point(v[1]), om.point(v[2])};
+    double share[3];
+    bool obtuse = false;
+    int obtuseAt = -1;
+    for (int i = 0; i < 3; ++i) {
+      const P3 a = p[(i + 1) % 3] - p[i], b = p[(i + 2) % 3] - p[i];
+      if (OpenMesh::dot(a, b) < 0) {
+        obtuse = true;
+        obtuseAt = i;
+      }
+    }
+    if (obtuse) {
+      for (int i = 0; i < 3; ++i) share[i] = i == obtuseAt ? area / 2 : area / 4;
+    } else {
+      for (int i = 0; i < 3; ++i) {
+        const P3& P = p[i];
+        const P3& Q = p[(i + 1) % 3];
+        const P3& R = p[(i + 2) % 3];
+        share[i] = ((R - P).sqrnorm() * cot(P - Q, R - Q) + (Q - P).sqrnorm() * cot(P - R, Q - R)) / 8.0;
+      }
+    }
+    for (int i = 0; i < 3; ++i) out[static_cast<size_t>(v[i].idx())] += share[i];
+  }
+  return out;
+}
+
+std::vector<double> SurfaceMesh::angleDefects() const {
+  const OMesh& om = m_->om;
+  std::vector<double> out(om.n_vertices(), 0.0);
+  for (auto v : om.vertices()) {
+    double sum = 0;
+    for (auto h : om.vih_range(v))
+      if (!om.is_boundary(h)) sum += cornerAngle(om, h);
+    out[static_cast<size_t>(v.idx())] = (om.is_boundary(v) ? M_PI : 2 * M_PI) - sum;
+  }
+  return out;
+}
+
+std::vector<double> SurfaceMesh::gaussianCurvature() const {
+  std::vector<double> k = angleDefects();
+  const std::vector<double> a = vertexAreas();
+  for (size_t i = 0; i < k.size(); ++i) k[i] = a[i] > 0 ? k[i] / a[i] : 0.0;
+  return k;
+}
+
+std::vector<double> SurfaceMesh::laplaceCotan() const {
+  m_->requireTriangles("laplaceCotan");
+  const OMesh& om = m_->om;
+  std::vector<double> out(3 * om.n_vertices(), 0.0);
+  for (auto v : om.vertices()) {
+    if (om.is_boundary(v)) continue;
+    const P3& p = om.point(v);
+    P3 sum(0, 0, 0), uniform(0, 0, 0);
+    double wsum = 0;
+    int n = 0;
+    for (auto h : om.voh_range(v)) {
+      const P3 d = om.point(om.to_vertex_handle(h)) - p;
+      const double w = std::max(cotanWeight(om, om.edge_handle(h)), 0.0);
+      sum += w * d;
+      wsum += w;
+      uniform += d;
+      ++n;
+    }
+    if (n == 0) continue;
+    put3(out, static_cast<size_t>(v.idx()), wsum > 1e-12 ? sum / wsum : uniform / static_cast<double>(n));
+  }
+  return out;
+}
+
+std::vector<double> SurfaceMesh::meanCurvature() const {
+  m_->requireTriangles("meanCurvature");
+  const OMesh& om = m_->om;
+  const std::vector<double> area = vertexAreas();
+  const std::vector<double> normal = vertexNormals();
+  std::vector<double> out(om.n_vertices(), 0.0);
+  for (auto v : om.vertices()) {
+    const auto i = static_cast<size_t>(v.idx());
+    if (om.is_boundary(v) || area[i] <= 0) continue;
+    const P3& p = om.point(v);
+    P3 lap(0, 0, 0);  // sum_j (cot a + cot b)/2 (p_j - p_i) = -2 A H n
+    for (auto h : om.voh_range(v))
+      lap += cotanWeight(om, om.edge_handle(h)) * (om.point(om.to_vertex_handle(h)) - p);
+    const P3 n(normal[3 * i], normal[3 * i + 1], normal[3 * i + 2]);
+    out[i] = -OpenMesh::dot(lap, n) / (2.0 * area[i]);
+  }
+  return out;
+}
+
+std::vector<double> SurfaceMesh::edgeDihedralsDeg() const {
+  std::vector<double> out(static_cast<size_t>(edgeCount()), 0.0);
+  for (auto e : m_->om.edges()) out[static_cast<size_t>(e.idx())] = edgeDihedralDeg(e.idx());
+  return out;
+}
+
+std::vector<double> SurfaceMesh::edgeLengths() const {
+  const OMesh& om = m_->om;
+  std::vector<double> out(om.n_edges(), 0.0);
+  for (auto e : om.edges()) out[static_cast<size_t>(e.idx())] = om.calc_edge_length(e);
+  return out;
+}
+
+double SurfaceMesh::averageEdgeLength() const {
+  const OMesh& om = m_->om;
+  double sum = 0;
+  int64_t n = 0;
+  for (auto e : om.edges()) {
+    sum += om.calc_edge_length(e);
+    ++n;
+  }
+  return n ? sum / static_cast<double>(n) : 0.0;
+}
+
+double SurfaceMesh::area() const {
+  double a = 0;
+  for (auto f : m_->om.faces()) a += 0.5 * newellNormal(m_->om, f).norm();
+  return a;
+}
+
+double SurfaceMesh::volume() const {
+  if (!isClosed()) {
+    fail(ErrorKind::Value, "volume needs a closed mesh, and this one has " +
+                               std::to_string(boundaryEdgeCount()) + " boundary edges");
+  }
+  const OMesh& om = m_->om;
+  // Divergence theorem over a fan of each face from its first vertex: sum of signed
+  // tetrahedra against the origin, shifted to the first vertex to keep round-off small.
+  P3 origin(0, 0, 0);
+  for (auto v : om.vertices()) {
+    origin = om.point(v);
+    break;
+  }
+  double six = 0;
+  for (auto f : om.faces()) {
+    auto it = om.cfv_begin(f);
+    const P3 a = om.point(*it) - origin;
+    ++it;
+    P3 b = om.point(*it) - origin;
+    for (++it; it.is_valid(); ++it) {
+      const P3 c = om.point(*it) - origin;
+      six += OpenMesh::dot(a, OpenMesh::cross(b, c));
+      b = c;
+    }
+  }
+  return six / 6.0;
+}
+
+std::array<Vec3, 2> SurfaceMesh::bounds() const {
+  const OMesh& om = m_->om;
+  const double inf = std::numeric_limits<double>::infinity();
+  Vec3 lo{inf, inf, inf}, hi{-inf, -inf, -inf};
+  bool any = false;
+  for (auto v : om.vertices()) {
+    const P3& p = om.point(v);
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], p[k]);
+      hi[k] = std::max(hi[k], p[k]);
+    }
+    any = true;
+  }
+  if (!any) fail(ErrorKind::Value, "bounds of an empty mesh");
+  return {lo, hi};
+}
+
+Vec3 SurfaceMesh::centroid() const {
+  const OMesh& om = m_->om;
+  P3 acc(0, 0, 0);
+  double total = 0;
+  for (auto f : om.faces()) {
+    // Fan triangles: each contributes its area at its centroid.
+    auto it = om.cfv_begin(f);
+    const P3 a = om.point(*it);
+    ++it;
+    P3 b = om.point(*it);
+    for (++it; it.is_valid(); ++it) {
+      const P3 c = om.point(*it);
+      const double w = 0.5 * OpenMesh::cross(b - a, c - a).norm();
+      acc += w * (a + b + c) / 3.0;
+      total += w;
+      b = c;
+    }
+  }
+  if (total <= 0) {  // no area: the mean of the vertices
+    int64_t n = 0;
+    for (auto v : om.vertices()) {
+      acc += om.point(v);
+      ++n;
+    }
+    if (n == 0) fail(ErrorKind::Value, "centroid of an empty mesh");
+    return toVec(acc / static_cast<double>(n));
+  }
+  return toVec(acc / total);
+}
+
+}  // namespace tg::geom
