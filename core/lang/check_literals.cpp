@@ -18,7 +18,7 @@ Type Checker::literalType(Expr& e, const Type* expected) {
   for (ExprPtr& a : e.args) checkExpr(*a, wantCollection ? nullptr : elemHint);
   if (e.kind == ExprKind::Matrix || !e.withShape.empty()) wantCollection = false;
   bool allScalar = !e.args.empty();
-  bool anyDouble = false, allBool = true, allInt = true, anyDyn = false, allRank1 = !e.args.empty();
+  bool allBool = true, allInt = true, anyDyn = false, allRank1 = !e.args.empty();
   ElemType rowElem = ElemType::Unknown;
   int64_t rowLen = -1;
   for (ExprPtr& a : e.args) {
@@ -26,7 +26,6 @@ Type Checker::literalType(Expr& e, const Type* expected) {
     if (isInvalid(t)) return T(TypeKind::Invalid);
     if (!t.isScalar()) allScalar = false;
     if (t.is(TypeKind::Any)) anyDyn = true;
-    if (t.is(TypeKind::Double)) anyDouble = true;
     if (!t.is(TypeKind::Bool)) allBool = false;
     if (!t.is(TypeKind::Int)) allInt = false;
     if (!(t.is(TypeKind::Array) && t.rank == 1 && t.elem != ElemType::Unknown)) allRank1 = false;
@@ -75,13 +74,6 @@ Type Checker::literalType(Expr& e, const Type* expected) {
         err(kType, a->range, "cannot mix bool and numbers in an array literal");
         return T(TypeKind::Invalid);
       }
-    }
-  }
-  if (wantArray && expected->elem != ElemType::Unknown && el != ElemType::Unknown && el != expected->elem) {
-    if (!(expected->elem == ElemType::Double && el == ElemType::Int)) {
-      // report through the assignment check
-    } else {
-      el = ElemType::Double;
     }
   }
   if (!anyDyn) {

@@ -174,17 +174,14 @@ Type Checker::resolveType(const TypeExpr& te, bool reportUnknown) {
     }
     if (!te.shapeDims.empty()) {
       t.rank = static_cast<int>(te.shapeDims.size());
-      bool allLiteral = true;
       for (const std::string& d : te.shapeDims) {
         if (!d.empty() && std::isdigit(static_cast<unsigned char>(d[0]))) {
           t.shape.push_back(std::stoll(d));
         } else {
-          allLiteral = false;
           t.shape.push_back(-1);
           if (reportUnknown && !lookupVar(d)) err(kName, te.range, "undefined name '" + d + "' in array shape");
         }
       }
-      (void)allLiteral;
     }
     return t;
   }
@@ -324,7 +321,6 @@ void Checker::declareFunction(FuncDecl& fd, const std::string& ns, int special) 
   fd.index = idx;
   overloads.push_back(idx);
   if (special >= 0) {
-    out_.specials[special].methods.push_back(idx);
     if (fd.isInit) {
       if (out_.specials[special].init >= 0)
         err(kName, fd.nameRange, "special '" + out_.specials[special].name + "' already has an init");
@@ -413,7 +409,6 @@ void Checker::collectGlobals(int f) {
     if (it != globalIndex_.end()) {  // REPL redeclaration: replaces the old global
       out_.globals[it->second].type = t;
       s->slot = it->second;
-      replGlobalRedecl_.insert(it->second);
       continue;
     }
     out_.globals.push_back(GlobalInfo{s->name, t, f});
@@ -806,7 +801,7 @@ void Checker::checkConstruction(Stmt& s, const Type& t) {
     for (ExprPtr& a : s.ctorArgs) args.push_back(a.get());
     std::string recv = receiverName(t);
     int n = resolveNative(nativeMethods_[recv + ".init"], args, s.range,
-                          "constructor of type '" + t.name + "'", nullptr, true);
+                          "constructor of type '" + t.name + "'");
     if (n >= 0) {
       s.calleeRes = Res::NativeCtor;
       s.calleeIndex = n;
@@ -937,13 +932,7 @@ void Checker::checkThrow(Stmt& s) {
   }
   if (s.name.size() < 5 || s.name.compare(s.name.size() - 5, 5, "Error") != 0)
     err(kName, s.range, "'" + s.name + "' is not an error category (categories end in 'Error', e.g. tgValueError)");
-  if (s.value) {
-    checkExpr(*s.value, nullptr);
-    Type st = T(TypeKind::String);
-    if (!s.value->type.is(TypeKind::String)) {
-      // any value is accepted and printed as the message
-    }
-  }
+  if (s.value) checkExpr(*s.value, nullptr);  // any value: it is printed as the message
 }
 
 void Checker::checkTry(Stmt& s) {
@@ -965,10 +954,7 @@ Type Checker::iterElemType(Expr& e) {
   switch (t.kind) {
     case TypeKind::Array:
       if (t.rank == 1 || t.rank < 0) return t.elem == ElemType::Unknown ? T(TypeKind::Any) : scalarOfElem(t.elem);
-      {
-        Type sub = Type::array(t.elem, t.rank - 1);
-        return sub;
-      }
+      return Type::array(t.elem, t.rank - 1);
     case TypeKind::String: return T(TypeKind::String);
     case TypeKind::Collection: case TypeKind::Table: case TypeKind::Any: return T(TypeKind::Any);
     case TypeKind::Native: {
@@ -1205,7 +1191,6 @@ Type Checker::binaryType(Expr& e) {
     if (other.is(TypeKind::Array)) rank = (arr.rank < 0 || other.rank < 0) ? -1 : std::max(arr.rank, other.rank);
     Type res;
     if (cmp || eq || logic) res = Type::array(ElemType::Bool, rank);
-    else if (op == Tok::Slash || op == Tok::StarStar) res = Type::array(promote(arr.elem, oe) == ElemType::Int && op == Tok::Slash ? ElemType::Int : promote(arr.elem, oe), rank);
     else res = Type::array(promote(arr.elem, oe), rank);
     if (!other.is(TypeKind::Array) && !arr.shape.empty()) res.shape = arr.shape;
     else if (other.is(TypeKind::Array) && arr.shape == other.shape) res.shape = arr.shape;
@@ -1345,8 +1330,8 @@ int Checker::argCost(const Type& param, const Type& arg) {
 }
 
 // Picks the best candidate for the (already checked) args; reports ambiguity/mismatch.
-int Checker::pickOverload(const std::vector<Candidate>& cands, std::vector<Expr*>& args, const SrcRange& at,
-                 const std::string& what, bool preferFirst, std::string* mismatch) {
+int Checker::pickOverload(const std::vector<Candidate>& cands, std::vector<Expr*>& args,
+                          const SrcRange& at, const std::string& what, bool preferFirst) {
   int best = -1;
   int bestCost = 1 << 30;
   bool tie = false;
@@ -1388,8 +1373,7 @@ int Checker::pickOverload(const std::vector<Candidate>& cands, std::vector<Expr*
         m += ")";
       }
     }
-    if (mismatch) *mismatch = m;
-    else err(kType, at, m);
+    err(kType, at, m);
     return -1;
   }
   if (tie && !preferFirst) {
@@ -1414,22 +1398,21 @@ int Checker::pickOverload(const std::vector<Candidate>& cands, std::vector<Expr*
 }
 
 void Checker::checkArgs(std::vector<Expr*>& args, const std::vector<Type>& params, bool variadic,
-               const std::string& what, const SrcRange& at) {
+                       const std::string& what, const SrcRange& at) {
   std::vector<Candidate> c{{0, &params, variadic}};
-  pickOverload(c, args, at, what, true, nullptr);
+  pickOverload(c, args, at, what, true);
 }
 
 // Resolve a call among native overloads; returns the native index or -1 (reported).
-int Checker::resolveNative(const std::vector<int>& overloads, std::vector<Expr*>& args, const SrcRange& at,
-                  const std::string& what, const Type* receiver, bool report) {
+int Checker::resolveNative(const std::vector<int>& overloads, std::vector<Expr*>& args,
+                           const SrcRange& at, const std::string& what) {
   if (overloads.empty()) {
-    if (report) err(kName, at, what + " is not available");
+    err(kName, at, what + " is not available");
     return -1;
   }
   std::vector<Candidate> cands;
   for (int i : overloads) cands.push_back({i, &lib_.functions[i].sig.params, lib_.functions[i].sig.variadic});
-  (void)receiver;
-  return pickOverload(cands, args, at, what, true, nullptr);
+  return pickOverload(cands, args, at, what, true);
 }
 
 Type Checker::nativeReturn(int n, const Type* receiver, const std::vector<Expr*>& args) {
@@ -1469,7 +1452,7 @@ bool Checker::anyInvalid(const std::vector<Expr*>& args) {
 Type Checker::callUser(Expr& e, const std::vector<int>& overloads, std::vector<Expr*>& args, const std::string& what) {
   std::vector<Candidate> cands;
   for (int i : overloads) cands.push_back({i, &out_.functions[i].params, false});
-  int f = pickOverload(cands, args, e.range, what, false, nullptr);
+  int f = pickOverload(cands, args, e.range, what, false);
   if (f < 0) return T(TypeKind::Invalid);
   e.res = Res::UserFunction;
   e.slot = f;
@@ -1495,7 +1478,7 @@ Type Checker::callType(Expr& e) {
     if (anyInvalid(args)) return T(TypeKind::Invalid);
     Type t = Type::named(TypeKind::Native, e.name);
     int n = resolveNative(nativeMethods_[receiverName(t) + ".init"], args, e.range,
-                          "constructor of type '" + e.name + "'", nullptr, true);
+                          "constructor of type '" + e.name + "'");
     if (n < 0) return T(TypeKind::Invalid);
     e.res = Res::NativeCtor;
     e.slot = n;
@@ -1504,7 +1487,7 @@ Type Checker::callType(Expr& e) {
   auto nf = nativeFns_.find("::" + e.name);
   if (nf != nativeFns_.end()) {
     if (anyInvalid(args)) return T(TypeKind::Invalid);
-    int n = resolveNative(nf->second, args, e.range, "function '" + e.name + "'", nullptr, true);
+    int n = resolveNative(nf->second, args, e.range, "function '" + e.name + "'");
     if (n < 0) return T(TypeKind::Invalid);
     e.res = Res::Native;
     e.slot = n;
@@ -1523,7 +1506,7 @@ Type Checker::constructorCall(Expr& e, int sp, std::vector<Expr*>& args) {
   const FunctionInfo& ctor = out_.functions[out_.specials[sp].constructor];
   if (anyInvalid(args)) return Type::named(TypeKind::Special, out_.specials[sp].name);
   std::vector<Candidate> c{{out_.specials[sp].constructor, &ctor.params, false}};
-  if (pickOverload(c, args, e.range, "constructor of '" + out_.specials[sp].name + "'", true, nullptr) >= 0) {
+  if (pickOverload(c, args, e.range, "constructor of '" + out_.specials[sp].name + "'", true) >= 0) {
     e.res = Res::Constructor;
     e.slot = out_.specials[sp].constructor;
   }
@@ -1552,7 +1535,7 @@ Type Checker::moduleCallType(Expr& e) {
     return T(TypeKind::Invalid);
   }
   if (anyInvalid(args)) return T(TypeKind::Invalid);
-  int n = resolveNative(nf->second, args, e.range, "function '" + display + "'", nullptr, true);
+  int n = resolveNative(nf->second, args, e.range, "function '" + display + "'");
   if (n < 0) return T(TypeKind::Invalid);
   e.res = Res::Native;
   e.slot = n;
@@ -1598,7 +1581,7 @@ Type Checker::methodCallType(Expr& e) {
       params.emplace_back(p.begin() + 1, p.end());
     }
     for (size_t i = 0; i < it->second.size(); ++i) cands.push_back({it->second[i], &params[i], false});
-    int f = pickOverload(cands, args, e.range, "method '" + rt.name + "." + e.name + "'", false, nullptr);
+    int f = pickOverload(cands, args, e.range, "method '" + rt.name + "." + e.name + "'", false);
     if (f < 0) return T(TypeKind::Invalid);
     e.res = Res::UserFunction;
     e.slot = f;
@@ -1614,7 +1597,7 @@ Type Checker::methodCallType(Expr& e) {
     err(kName, e.range, "method '" + recv + "." + e.name + "' is not available");
     return T(TypeKind::Invalid);
   }
-  int n = resolveNative(it->second, args, e.range, "method '" + recv + "." + e.name + "'", &rt, true);
+  int n = resolveNative(it->second, args, e.range, "method '" + recv + "." + e.name + "'");
   if (n < 0) return T(TypeKind::Invalid);
   e.res = Res::Native;
   e.slot = n;

@@ -85,7 +85,6 @@ struct SpecialInfo {
   std::string name;
   SrcRange range;            // the declaration (the synthesized constructor maps here)
   std::vector<FieldInfo> fields;
-  std::vector<int> methods;  // function indices
   int constructor = -1;      // function index of the synthesized constructor
   int init = -1;
 };

@@ -2,7 +2,6 @@
 // names, declarations, statements, expressions and calls; check_parfor.cpp lowers parfor
 // loops; check_literals.cpp types [..] literals.
 #pragma once
-#include <map>
 #include <set>
 #include <string>
 #include <unordered_map>
@@ -58,7 +57,6 @@ struct FuncCtx {
   int loopDepth = 0;
   bool isParfor = false;
   FuncCtx* parent = nullptr;  // parfor bodies see the enclosing function through captures
-  std::map<int, int> captures;  // outer slot -> inner slot (parfor)
   std::set<int> capturedInner;  // inner slots that are captures (not assignable)
   std::string module;  // namespace for unqualified calls inside module functions
 };
@@ -161,11 +159,11 @@ class Checker {
   // calls
   int argCost(const Type& param, const Type& arg);
   int pickOverload(const std::vector<Candidate>& cands, std::vector<Expr*>& args, const SrcRange& at,
-                   const std::string& what, bool preferFirst, std::string* mismatch);
+                   const std::string& what, bool preferFirst);
   void checkArgs(std::vector<Expr*>& args, const std::vector<Type>& params, bool variadic,
                  const std::string& what, const SrcRange& at);
   int resolveNative(const std::vector<int>& overloads, std::vector<Expr*>& args, const SrcRange& at,
-                    const std::string& what, const Type* receiver, bool report);
+                    const std::string& what);
   Type nativeReturn(int n, const Type* receiver, const std::vector<Expr*>& args);
   std::vector<Expr*> checkedArgs(Expr& e);
   bool anyInvalid(const std::vector<Expr*>& args);
@@ -193,7 +191,6 @@ class Checker {
   std::unordered_map<std::string, int> specialIndex_;
   std::unordered_map<std::string, int> globalIndex_;
   std::set<int> declaredGlobals_;
-  std::set<int> replGlobalRedecl_;
   std::set<std::string> scriptLocals_;  // main-file top-level variables kept as script locals
 };
 
