@@ -1,74 +1,93 @@
-// Typing of [..] literals: a collection, a 1-D array, a matrix (`[1, 2 @ 3, 4]` or stacked
-// rows) or a shaped array (`[..] with (2, 3)`), decided by the elements and what is expected.
+// Typing of literals. [..] is a collection, a 1-D array, a matrix (`[1, 2 @ 3, 4]` or
+// stacked rows) or a shaped array (`[..] with (2, 3)`), decided by its elements and by what
+// the code around it expects; {..} is a table.
 #include <string>
+#include <vector>
 
 #include "lang/checker_internal.h"
 
 namespace tg::check {
 
-Type Checker::literalType(Expr& e, const Type* expected) {
-  bool wantCollection = expected && (expected->is(TypeKind::Collection) || expected->is(TypeKind::Any));
-  bool wantArray = expected && expected->is(TypeKind::Array);
-  const Type* elemHint = nullptr;
-  Type hint;
-  if (wantArray && expected->elem != ElemType::Unknown) {
-    hint = scalarOfElem(expected->elem);
-    elemHint = &hint;
-  }
-  for (ExprPtr& a : e.args) checkExpr(*a, wantCollection ? nullptr : elemHint);
-  if (e.kind == ExprKind::Matrix || !e.withShape.empty()) wantCollection = false;
-  bool allScalar = !e.args.empty();
-  bool allBool = true, allInt = true, anyDyn = false, allRank1 = !e.args.empty();
+namespace {
+
+// What the checked elements of a literal are.
+struct Elements {
+  bool anyInvalid = false;
+  bool allScalar = true;
+  bool allBool = true;
+  bool allInt = true;
+  bool anyDyn = false;   // an `any` element: its dtype is known only at run time
+  bool allRows = true;   // all 1-D arrays of a known dtype: [rowA, rowB] stacks them
   ElemType rowElem = ElemType::Unknown;
-  int64_t rowLen = -1;
-  for (ExprPtr& a : e.args) {
+  int64_t rowLen = -1;   // the rows' common length; -1 unknown, -2 they differ
+};
+
+Elements summarize(const std::vector<ExprPtr>& args) {
+  Elements s;
+  s.allScalar = s.allRows = !args.empty();
+  for (const ExprPtr& a : args) {
     const Type& t = a->type;
-    if (isInvalid(t)) return T(TypeKind::Invalid);
-    if (!t.isScalar()) allScalar = false;
-    if (t.is(TypeKind::Any)) anyDyn = true;
-    if (!t.is(TypeKind::Bool)) allBool = false;
-    if (!t.is(TypeKind::Int)) allInt = false;
-    if (!(t.is(TypeKind::Array) && t.rank == 1 && t.elem != ElemType::Unknown)) allRank1 = false;
-    else {
-      rowElem = rowElem == ElemType::Unknown ? t.elem : promote(rowElem, t.elem);
+    if (isInvalid(t)) s.anyInvalid = true;
+    if (!t.isScalar()) s.allScalar = false;
+    if (t.is(TypeKind::Any)) s.anyDyn = true;
+    if (!t.is(TypeKind::Bool)) s.allBool = false;
+    if (!t.is(TypeKind::Int)) s.allInt = false;
+    if (!(t.is(TypeKind::Array) && t.rank == 1 && t.elem != ElemType::Unknown)) {
+      s.allRows = false;
+    } else {
+      s.rowElem = s.rowElem == ElemType::Unknown ? t.elem : promote(s.rowElem, t.elem);
       int64_t len = t.shape.size() == 1 ? t.shape[0] : -1;
-      if (rowLen == -1) rowLen = len;
-      else if (len != rowLen) rowLen = -2;
+      if (s.rowLen == -1) s.rowLen = len;
+      else if (len != s.rowLen) s.rowLen = -2;
     }
   }
+  return s;
+}
+
+}  // namespace
+
+Type Checker::literalType(Expr& e, const LiteralContext& want) {
+  // the dtype asked for is each element's hint (`double` turns 1 into 1.0)
+  const Type elemHint = scalarOfElem(want.arrayElem);
+  for (ExprPtr& a : e.args) checkExpr(*a, want.arrayElem != ElemType::Unknown ? &elemHint : nullptr);
+  const Elements elems = summarize(e.args);
+  if (elems.anyInvalid) return T(TypeKind::Invalid);
   if (e.args.empty()) {
-    if (wantArray) {
-      Type t = Type::array(expected->elem == ElemType::Unknown ? ElemType::Double : expected->elem, 1);
+    if (want.wantArray) {
+      Type t = Type::array(want.arrayElem == ElemType::Unknown ? ElemType::Double : want.arrayElem, 1);
       t.shape = {0};
       return t;
     }
     e.literalAsCollection = true;
     return T(TypeKind::Collection);
   }
-  if (wantCollection || (!wantArray && !allScalar && !(allRank1 && e.kind == ExprKind::Vector && e.withShape.empty() && !anyDyn && !wantCollection))) {
-    if (e.kind == ExprKind::Matrix || !e.withShape.empty()) {
+  // a matrix or a shape makes an array, whatever is expected
+  const bool shaped = e.kind == ExprKind::Matrix || !e.withShape.empty();
+  const bool rowStack = elems.allRows && !shaped;
+  if ((want.wantCollection && !shaped) || (!want.wantArray && !elems.allScalar && !rowStack)) {
+    if (shaped) {
       err(kType, e.range, "a matrix or shaped literal needs int, double or bool elements");
       return T(TypeKind::Invalid);
     }
     e.literalAsCollection = true;
     return T(TypeKind::Collection);
   }
-  if (allRank1 && e.kind == ExprKind::Vector && e.withShape.empty()) {
+  if (rowStack) {
     // [rowA, rowB]: rows of equal length stacked into a matrix
-    Type t = Type::array(rowElem, 2);
-    if (rowLen >= 0) t.shape = {static_cast<int64_t>(e.args.size()), rowLen};
+    Type t = Type::array(elems.rowElem, 2);
+    if (elems.rowLen >= 0) t.shape = {static_cast<int64_t>(e.args.size()), elems.rowLen};
     e.rowLengths = {-1};  // marks a row stack for the compiler
     return t;
   }
-  ElemType el;
-  if (anyDyn) {
-    el = wantArray && expected->elem != ElemType::Unknown ? expected->elem : ElemType::Unknown;
-  } else if (allBool) {
-    el = ElemType::Bool;
-  } else if (allInt && !(wantArray && expected->elem == ElemType::Double)) {
-    el = ElemType::Int;
+  ElemType dtype;
+  if (elems.anyDyn) {
+    dtype = want.arrayElem;  // Unknown unless asked for: the elements are checked at run time
+  } else if (elems.allBool) {
+    dtype = ElemType::Bool;
+  } else if (elems.allInt && want.arrayElem != ElemType::Double) {
+    dtype = ElemType::Int;
   } else {
-    el = ElemType::Double;
+    dtype = ElemType::Double;
     for (ExprPtr& a : e.args) {
       if (a->type.is(TypeKind::Bool)) {
         err(kType, a->range, "cannot mix bool and numbers in an array literal");
@@ -76,20 +95,21 @@ Type Checker::literalType(Expr& e, const Type* expected) {
       }
     }
   }
-  if (!anyDyn) {
-    for (ExprPtr& a : e.args)
-      if (el == ElemType::Double && a->type.is(TypeKind::Int)) a->conv = Conv::IntToDouble;
-  } else if (el != ElemType::Unknown) {
+  if (!elems.anyDyn) {
+    if (dtype == ElemType::Double)
+      for (ExprPtr& a : e.args)
+        if (a->type.is(TypeKind::Int)) a->conv = Conv::IntToDouble;
+  } else if (dtype != ElemType::Unknown) {
     for (ExprPtr& a : e.args) {
       Conv c;
       Type ct;
-      if (assignable(scalarOfElem(el), a->type, c, ct)) {
+      if (assignable(scalarOfElem(dtype), a->type, c, ct)) {
         a->conv = c;
         if (c == Conv::Check) a->convType = ct;
       }
     }
   }
-  Type t = Type::array(el, 1);
+  Type t = Type::array(dtype, 1);
   t.shape = {static_cast<int64_t>(e.args.size())};
   if (e.kind == ExprKind::Matrix) {
     t.rank = 2;
@@ -108,6 +128,15 @@ Type Checker::literalType(Expr& e, const Type* expected) {
     t.shape = e.withShape;
   }
   return t;
+}
+
+// {k: v, ..}: args alternate key, value
+Type Checker::tableLiteralType(Expr& e) {
+  for (size_t i = 0; i < e.args.size(); ++i) {
+    checkExpr(*e.args[i], nullptr);
+    if (i % 2 == 0) checkTableKey(*e.args[i]);
+  }
+  return T(TypeKind::Table);
 }
 
 }  // namespace tg::check

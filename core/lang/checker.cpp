@@ -1069,13 +1069,8 @@ Type Checker::exprType(Expr& e, const Type* expected) {
     case ExprKind::MethodCall: return methodCallType(e);
     case ExprKind::Field: return fieldType(e);
     case ExprKind::Index: return indexType(e);
-    case ExprKind::Vector: case ExprKind::Matrix: return literalType(e, expected);
-    case ExprKind::TableLit:
-      for (size_t i = 0; i < e.args.size(); ++i) {
-        checkExpr(*e.args[i], nullptr);
-        if (i % 2 == 0) checkTableKey(*e.args[i]);
-      }
-      return T(TypeKind::Table);
+    case ExprKind::Vector: case ExprKind::Matrix: return literalType(e, LiteralContext::expecting(expected));
+    case ExprKind::TableLit: return tableLiteralType(e);
   }
   return T(TypeKind::Invalid);
 }

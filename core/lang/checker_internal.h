@@ -1,6 +1,6 @@
 // Private to the checker: the Checker class and what its pieces share. checker.cpp holds
 // names, declarations, statements, expressions and calls; check_parfor.cpp lowers parfor
-// loops; check_literals.cpp types [..] literals.
+// loops; check_literals.cpp types [..] and {..} literals.
 #pragma once
 #include <set>
 #include <string>
@@ -59,6 +59,22 @@ struct FuncCtx {
   FuncCtx* parent = nullptr;  // parfor bodies see the enclosing function through captures
   std::set<int> capturedInner;  // inner slots that are captures (not assignable)
   std::string module;  // namespace for unqualified calls inside module functions
+};
+
+// What the code around a [..] literal expects of it. Nothing expected: the elements decide.
+struct LiteralContext {
+  bool wantArray = false;
+  bool wantCollection = false;  // a collection or `any`: elements are kept as they are
+  ElemType arrayElem = ElemType::Unknown;  // wantArray: the dtype asked for, if any
+
+  static LiteralContext expecting(const Type* expected) {
+    LiteralContext c;
+    if (!expected) return c;
+    c.wantCollection = expected->is(TypeKind::Collection) || expected->is(TypeKind::Any);
+    c.wantArray = expected->is(TypeKind::Array);
+    if (c.wantArray) c.arrayElem = expected->elem;
+    return c;
+  }
 };
 
 class Checker {
@@ -154,7 +170,8 @@ class Checker {
   Type indexType(Expr& e);
 
   // literals (check_literals.cpp)
-  Type literalType(Expr& e, const Type* expected);
+  Type literalType(Expr& e, const LiteralContext& want);
+  Type tableLiteralType(Expr& e);
 
   // calls
   int argCost(const Type& param, const Type& arg);
