@@ -47,7 +47,7 @@ Elements summarize(const std::vector<ExprPtr>& args) {
 }  // namespace
 
 Type Checker::literalType(Expr& e, const LiteralContext& want) {
-  // the dtype asked for is each element's hint (`double` turns 1 into 1.0)
+  // the dtype asked for is the hint of nested literals
   const Type elemHint = scalarOfElem(want.arrayElem);
   for (ExprPtr& a : e.args) checkExpr(*a, want.arrayElem != ElemType::Unknown ? &elemHint : nullptr);
   const Elements elems = summarize(e.args);
@@ -99,15 +99,8 @@ Type Checker::literalType(Expr& e, const LiteralContext& want) {
     if (dtype == ElemType::Double)
       for (ExprPtr& a : e.args)
         if (a->type.is(TypeKind::Int)) a->conv = Conv::IntToDouble;
-  } else if (dtype != ElemType::Unknown) {
-    for (ExprPtr& a : e.args) {
-      Conv c;
-      Type ct;
-      if (assignable(scalarOfElem(dtype), a->type, c, ct)) {
-        a->conv = c;
-        if (c == Conv::Check) a->convType = ct;
-      }
-    }
+  } else if (dtype != ElemType::Unknown) {  // `any` elements are checked against the dtype
+    for (ExprPtr& a : e.args) convert(*a, scalarOfElem(dtype));
   }
   Type t = Type::array(dtype, 1);
   t.shape = {static_cast<int64_t>(e.args.size())};

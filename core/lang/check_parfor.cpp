@@ -1,52 +1,72 @@
-// parfor lowering: the body of a `parfor` becomes a function of its own that the VM runs
-// over chunks of the range, with the outer locals it names passed in as captures.
+// parfor lowering: the body of a `parfor` becomes a function of its own (ParforBody) that
+// the VM runs over fixed, contiguous chunks of the range, with the outer locals it names
+// passed in as captures.
 #include <set>
+#include <string>
+#include <vector>
 
 #include "lang/checker_internal.h"
 
 namespace tg::check {
 
-// parfor: the body becomes its own function (loop variable + captured outer locals as
-// parameters) that the VM runs over fixed, contiguous chunks of the range.
 void Checker::checkParFor(Stmt& s) {
   // Every form is lowered to a range over a linear index k (slot 0 of the lifted body):
   // iteration forms read item k of views computed once outside, grid decodes k into its
-  // indices. The views/extents are passed to the body after the captured locals.
-  const size_t nOps = s.args.size();
-  std::vector<Type> elemTypes;
-  int hidden = 0;
-  switch (s.kind) {
-    case StmtKind::ForRange:
-      checkExpr(*s.from, nullptr);
-      checkExpr(*s.to, nullptr);
-      if (s.by) checkExpr(*s.by, nullptr);
-      for (Expr* e : {s.from.get(), s.to.get(), s.by.get()})
-        if (e) coerce(*e, T(TypeKind::Int), "a parfor bound");
-      break;
-    case StmtKind::ForIter: case StmtKind::ForEnumerate:
-      checkExpr(*s.value, nullptr);
-      elemTypes.push_back(iterElemType(*s.value));
-      s.tempBase = newTemps(2);  // view, count
-      hidden = 1;
-      break;
-    case StmtKind::ForZip:
-      for (ExprPtr& a : s.args) {
-        checkExpr(*a, nullptr);
-        elemTypes.push_back(iterElemType(*a));
-      }
-      s.tempBase = newTemps(static_cast<int>(nOps) + 2);  // views, count, scratch
-      hidden = static_cast<int>(nOps);
-      break;
-    case StmtKind::ForGrid:
-      for (ExprPtr& a : s.args) {
-        checkExpr(*a, nullptr);
-        requireInt(*a, "a grid extent");
-      }
-      s.tempBase = newTemps(static_cast<int>(nOps) + 1);  // extents, count
-      hidden = static_cast<int>(nOps);
-      break;
-    default: break;
+  // indices.
+  const std::vector<Type> items = checkLoopOperands(s);
+  if (s.kind == StmtKind::ForRange)
+    for (Expr* e : {s.from.get(), s.to.get(), s.by.get()})
+      if (e) coerce(*e, T(TypeKind::Int), "a parfor bound");
+  const int hidden = parforViews(s);
+  const int body = addParforBody(s);
+
+  FuncCtx c;
+  c.function = body;
+  c.ret = T(TypeKind::None);
+  c.parent = ctx_;
+  c.isParfor = true;
+  c.loopDepth = 1;  // `continue` ends the iteration
+  c.module = ctx_->module;
+  FuncCtx* outer = ctx_;
+  ctx_ = &c;
+  pushScope();
+  declareParforParams(s, *outer, hidden);
+  // the loop variables, set from k at the top of each iteration
+  if (s.kind == StmtKind::ForGrid) {
+    for (size_t i = 0; i < s.vars.size() && i < s.args.size(); ++i)
+      s.varSlots.push_back(declareLocal(s.vars[i], T(TypeKind::Int), s.varRanges[i]));
+    s.parforTmp = newSlot("");
+  } else {
+    declareItemVars(s, items);
   }
+  if (s.when) {
+    checkExpr(*s.when, nullptr);
+    requireBool(*s.when, "a when filter");
+  }
+  checkBlock(s.body);
+  popScope();
+  ctx_ = outer;
+}
+
+// Temporaries of the enclosing function for what the body reads item k from: the views
+// of the iterated values or the grid's extents. Returns how many the body is passed.
+int Checker::parforViews(Stmt& s) {
+  const int nOps = static_cast<int>(s.args.size());
+  switch (s.kind) {
+    case StmtKind::ForIter: case StmtKind::ForEnumerate:
+      s.tempBase = newTemps(2);  // view, count
+      return 1;
+    case StmtKind::ForZip:
+      s.tempBase = newTemps(nOps + 2);  // views, count, scratch
+      return nOps;
+    case StmtKind::ForGrid:
+      s.tempBase = newTemps(nOps + 1);  // extents, count
+      return nOps;
+    default: return 0;
+  }
+}
+
+int Checker::addParforBody(Stmt& s) {
   FunctionInfo fi;
   fi.kind = FunctionInfo::Kind::ParforBody;
   fi.name = out_.functions[ctx_->function].name + ".parfor@" + std::to_string(s.range.begin.line);
@@ -57,29 +77,23 @@ void Checker::checkParFor(Stmt& s) {
   for (StmtPtr& st : s.body) fi.body.push_back(st.get());
   int idx = addFunction(std::move(fi));
   s.parforFunction = idx;
+  return idx;
+}
 
-  // Captures: every outer local the body names.
+// The body's first slots, in the order PARFOR passes them: index, limit, step; then a
+// copy of every outer local the body names (its captures); then the hidden views/extents.
+void Checker::declareParforParams(Stmt& s, FuncCtx& outer, int hidden) {
   std::set<std::string> names;
   collectNames(s.body, names);
   if (s.when) collectNamesExpr(*s.when, names);
-  FuncCtx c;
-  c.function = idx;
-  c.ret = T(TypeKind::None);
-  c.parent = ctx_;
-  c.isParfor = true;
-  c.loopDepth = 1;  // `continue` ends the iteration
-  c.module = ctx_->module;
-  FuncCtx* outer = ctx_;
-  ctx_ = &c;
-  pushScope();
-  bool range = s.kind == StmtKind::ForRange;
-  int loopSlot = newSlot(range ? s.vars[0] : "");  // slots 0, 1, 2: index, limit, step
+  const bool range = s.kind == StmtKind::ForRange;
+  int loopSlot = newSlot(range ? s.vars[0] : "");
   newTemps(2);
   if (range) ctx_->scopes.back()[s.vars[0]] = Local{loopSlot, T(TypeKind::Int)};
   std::set<std::string> loopVars(s.vars.begin(), s.vars.end());
   for (const std::string& n : names) {
     if (loopVars.count(n)) continue;
-    Local* ol = lookupLocalIn(outer, n);
+    Local* ol = lookupLocalIn(&outer, n);
     if (!ol) continue;
     int inner = newSlot(n);
     ctx_->scopes.back()[n] = Local{inner, ol->type, ol->topLevel};
@@ -91,47 +105,23 @@ void Checker::checkParFor(Stmt& s) {
     s.captureSlots.push_back(s.tempBase + j);
   }
   s.parforHidden = hidden;
-  out_.functions[idx].captureCount = static_cast<int>(s.captureSlots.size());
-  out_.functions[idx].params = {T(TypeKind::Int), T(TypeKind::Int), T(TypeKind::Int)};
-  // the loop variables, set from k at the top of each iteration
-  switch (s.kind) {
-    case StmtKind::ForIter:
-      s.varSlots = {declareLocal(s.vars[0], elemTypes[0], s.varRanges[0])};
-      break;
-    case StmtKind::ForEnumerate:
-      s.varSlots = {declareLocal(s.vars[0], T(TypeKind::Int), s.varRanges[0]),
-                    declareLocal(s.vars.size() > 1 ? s.vars[1] : "_", elemTypes[0],
-                                 s.varRanges.size() > 1 ? s.varRanges[1] : s.range)};
-      break;
-    case StmtKind::ForZip:
-      for (size_t i = 0; i < s.vars.size() && i < elemTypes.size(); ++i)
-        s.varSlots.push_back(declareLocal(s.vars[i], elemTypes[i], s.varRanges[i]));
-      break;
-    case StmtKind::ForGrid:
-      for (size_t i = 0; i < s.vars.size() && i < nOps; ++i)
-        s.varSlots.push_back(declareLocal(s.vars[i], T(TypeKind::Int), s.varRanges[i]));
-      s.parforTmp = newSlot("");
-      break;
-    default: break;
-  }
-  if (s.when) {
-    checkExpr(*s.when, nullptr);
-    requireBool(*s.when, "a when filter");
-  }
-  pushScope();
-  for (StmtPtr& st : s.body) checkStmt(*st);
-  popScope();
-  popScope();
-  ctx_ = outer;
+  out_.functions[ctx_->function].captureCount = static_cast<int>(s.captureSlots.size());
+  out_.functions[ctx_->function].params = {T(TypeKind::Int), T(TypeKind::Int), T(TypeKind::Int)};
 }
 
-static void collectNamesStmt(const Stmt& s, std::set<std::string>& out);
-
-void collectNames(const Block& b, std::set<std::string>& out) {
-  for (const StmtPtr& s : b) collectNamesStmt(*s, out);
+// Iterations run at the same time, so the body may assign only its own locals and array
+// elements: an outer variable or a global assigned by every iteration would race.
+void Checker::reportParforAssign(const Expr& tgt, bool global) {
+  if (global)  // (a top-level variable kept as a script local is a global to the user)
+    err(kType, tgt.range, "a parfor body cannot assign the global '" + tgt.name + "'");
+  else
+    err(kType, tgt.range, "a parfor body cannot assign '" + tgt.name +
+                              "' of the enclosing function (iterations would race); write to an array element instead");
 }
 
-static void collectNamesStmt(const Stmt& s, std::set<std::string>& out) {
+namespace {
+
+void collectNamesStmt(const Stmt& s, std::set<std::string>& out) {
   for (const Expr* e : {s.init.get(), s.target.get(), s.value.get(), s.from.get(), s.to.get(),
                         s.by.get(), s.when.get()})
     if (e) collectNamesExpr(*e, out);
@@ -143,6 +133,12 @@ static void collectNamesStmt(const Stmt& s, std::set<std::string>& out) {
   collectNames(s.body, out);
   for (auto& c : s.catches) collectNames(c.body, out);
   for (const std::string& d : s.declType.shapeDims) out.insert(d);
+}
+
+}  // namespace
+
+void collectNames(const Block& b, std::set<std::string>& out) {
+  for (const StmtPtr& s : b) collectNamesStmt(*s, out);
 }
 
 void collectNamesExpr(const Expr& e, std::set<std::string>& out) {

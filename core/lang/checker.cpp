@@ -1,5 +1,6 @@
 // The checker's main line: names and namespaces, declarations, statements, expressions and
 // calls. parfor lowering and literal typing live in check_parfor.cpp and check_literals.cpp.
+#include <cctype>
 #include <map>
 #include <set>
 
@@ -47,6 +48,15 @@ std::string receiverName(const Type& t) {
     }
     default: return "";
   }
+}
+
+// `array<double,{3, N}>`: an extent written as a number (else it names an int variable)
+bool isLiteralExtent(const std::string& d) {
+  return !d.empty() && std::isdigit(static_cast<unsigned char>(d[0]));
+}
+
+bool isErrorCategory(const std::string& name) {
+  return name.size() >= 5 && name.compare(name.size() - 5, 5, "Error") == 0;
 }
 
 bool sameParams(const std::vector<Type>& a, const std::vector<Type>& b) {
@@ -175,7 +185,7 @@ Type Checker::resolveType(const TypeExpr& te, bool reportUnknown) {
     if (!te.shapeDims.empty()) {
       t.rank = static_cast<int>(te.shapeDims.size());
       for (const std::string& d : te.shapeDims) {
-        if (!d.empty() && std::isdigit(static_cast<unsigned char>(d[0]))) {
+        if (isLiteralExtent(d)) {
           t.shape.push_back(std::stoll(d));
         } else {
           t.shape.push_back(-1);
@@ -512,9 +522,7 @@ void Checker::checkFunctionBody(int idx) {
   size_t p = 0;
   if (fi.special >= 0) declareLocal("self", fi.params[p++], fd.range);
   for (Param& prm : fd.params) declareLocal(prm.name, fi.params[p++], prm.range);
-  pushScope();
-  for (StmtPtr& s : fd.body) checkStmt(*s);
-  popScope();
+  checkBlock(fd.body);
   popScope();
   ctx_ = nullptr;
 }
@@ -657,38 +665,33 @@ bool Checker::assignable(const Type& dst, const Type& src, Conv& conv, Type& con
   }
 }
 
-void Checker::coerce(Expr& e, const Type& dst, const std::string& what) {
+// Marks e for the conversion to dst that assignable() finds; false (e untouched) if none.
+bool Checker::convert(Expr& e, const Type& dst) {
   Conv c;
   Type ct;
-  if (!assignable(dst, e.type, c, ct)) {
-    std::string hint;
-    if (dst.is(TypeKind::Int) && e.type.is(TypeKind::Double)) hint = " (use .toInt())";
-    err(kType, e.range, "cannot use " + typeToString(e.type) + " as " + typeToString(dst) +
-                            " for " + what + hint);
-    return;
-  }
+  if (!assignable(dst, e.type, c, ct)) return false;
   e.conv = c;
   if (c == Conv::Check) e.convType = ct;
+  return true;
 }
 
-void Checker::requireBool(Expr& e, const char* what) {
-  if (e.type.is(TypeKind::Bool) || isInvalid(e.type)) return;
-  if (e.type.is(TypeKind::Any)) {
-    e.conv = Conv::Check;
-    e.convType = T(TypeKind::Bool);
-    return;
-  }
-  err(kType, e.range, std::string(what) + " must be bool, got " + typeToString(e.type));
+void Checker::coerce(Expr& e, const Type& dst, const std::string& what) {
+  if (convert(e, dst)) return;
+  std::string hint;
+  if (dst.is(TypeKind::Int) && e.type.is(TypeKind::Double)) hint = " (use .toInt())";
+  err(kType, e.range, "cannot use " + typeToString(e.type) + " as " + typeToString(dst) +
+                          " for " + what + hint);
 }
 
-void Checker::requireInt(Expr& e, const char* what) {
-  if (e.type.is(TypeKind::Int) || isInvalid(e.type)) return;
+// A condition, index or extent: exactly k (int, bool), or `any` checked at run time.
+void Checker::requireKind(Expr& e, TypeKind k, const char* what) {
+  if (e.type.is(k) || isInvalid(e.type)) return;
   if (e.type.is(TypeKind::Any)) {
     e.conv = Conv::Check;
-    e.convType = T(TypeKind::Int);
+    e.convType = T(k);
     return;
   }
-  err(kType, e.range, std::string(what) + " must be int, got " + typeToString(e.type));
+  err(kType, e.range, std::string(what) + " must be " + typeToString(T(k)) + ", got " + typeToString(e.type));
 }
 
 // ---------- statements ----------
@@ -755,7 +758,7 @@ void Checker::checkVarDecl(Stmt& s) {
     for (int64_t d : t.shape) named = named || d < 0;
     if (t.is(TypeKind::Array) && named && s.declType.shapeDims.size() == t.shape.size()) {
       for (const std::string& d : s.declType.shapeDims) {
-        const bool lit = !d.empty() && std::isdigit(static_cast<unsigned char>(d[0]));
+        const bool lit = isLiteralExtent(d);
         auto e = std::make_unique<Expr>(lit ? ExprKind::IntLit : ExprKind::Name, s.declType.range);
         if (lit) e->ival = std::stoll(d);
         else e->name = d;
@@ -869,29 +872,19 @@ Type Checker::checkNameTarget(Expr& tgt) {
     tgt.res = Res::Local;
     tgt.slot = l->slot;
     tgt.type = l->type;
-    // (a top-level variable kept as a script local reads as the global it is to the user)
-    if (ctx_->capturedInner.count(l->slot) && l->topLevel)
-      err(kType, tgt.range, "a parfor body cannot assign the global '" + tgt.name + "'");
-    else if (ctx_->capturedInner.count(l->slot))
-      err(kType, tgt.range, "a parfor body cannot assign '" + tgt.name +
-                                "' of the enclosing function (iterations would race); write to an array element instead");
+    if (ctx_->capturedInner.count(l->slot)) reportParforAssign(tgt, l->topLevel);
     return l->type;
   }
   if (ctx_->parent) {
     if (Local* ol = lookupLocalIn(ctx_->parent, tgt.name)) {
-      if (ol->topLevel) {
-        err(kType, tgt.range, "a parfor body cannot assign the global '" + tgt.name + "'");
-        return T(TypeKind::Invalid);
-      }
-      err(kType, tgt.range, "a parfor body cannot assign '" + tgt.name +
-                                "' of the enclosing function (iterations would race); write to an array element instead");
+      reportParforAssign(tgt, ol->topLevel);
       return T(TypeKind::Invalid);
     }
   }
   int g = lookupGlobal(tgt.name);
   if (g >= 0) {
     if (ctx_->parent) {
-      err(kType, tgt.range, "a parfor body cannot assign the global '" + tgt.name + "'");
+      reportParforAssign(tgt, true);
       return T(TypeKind::Invalid);
     }
     tgt.res = Res::Global;
@@ -930,7 +923,7 @@ void Checker::checkThrow(Stmt& s) {
                                      typeToString(s.value->type));
     return;
   }
-  if (s.name.size() < 5 || s.name.compare(s.name.size() - 5, 5, "Error") != 0)
+  if (!isErrorCategory(s.name))
     err(kName, s.range, "'" + s.name + "' is not an error category (categories end in 'Error', e.g. tgValueError)");
   if (s.value) checkExpr(*s.value, nullptr);  // any value: it is printed as the message
 }
@@ -938,7 +931,7 @@ void Checker::checkThrow(Stmt& s) {
 void Checker::checkTry(Stmt& s) {
   checkBlock(s.body);
   for (CatchClause& c : s.catches) {
-    if (!c.category.empty() && (c.category.size() < 5 || c.category.compare(c.category.size() - 5, 5, "Error") != 0))
+    if (!c.category.empty() && !isErrorCategory(c.category))
       err(kName, c.range, "'" + c.category + "' is not an error category");
     pushScope();
     if (!c.bindName.empty()) c.bindSlot = declareLocal(c.bindName, T(TypeKind::Error), c.range);
@@ -970,13 +963,61 @@ Type Checker::iterElemType(Expr& e) {
   }
 }
 
-void Checker::checkFor(Stmt& s) {
-  pushScope();
+// The header's operands, checked in order; returns the item types of the iteration forms
+// (one per iterated value), none for ranges and grids.
+std::vector<Type> Checker::checkLoopOperands(Stmt& s) {
+  std::vector<Type> items;
   switch (s.kind) {
-    case StmtKind::ForRange: {
+    case StmtKind::ForRange:
       checkExpr(*s.from, nullptr);
       checkExpr(*s.to, nullptr);
       if (s.by) checkExpr(*s.by, nullptr);
+      break;
+    case StmtKind::ForIter: case StmtKind::ForEnumerate:
+      checkExpr(*s.value, nullptr);
+      items.push_back(iterElemType(*s.value));
+      break;
+    case StmtKind::ForZip:
+      for (ExprPtr& a : s.args) {
+        checkExpr(*a, nullptr);
+        items.push_back(iterElemType(*a));
+      }
+      break;
+    case StmtKind::ForGrid:
+      for (ExprPtr& a : s.args) {
+        checkExpr(*a, nullptr);
+        requireInt(*a, "a grid extent");
+      }
+      break;
+    default: break;
+  }
+  return items;
+}
+
+// The variables of `for x : e`, `for (i, x) : enumerate(e)` and `for (x, y) : zip(..)`.
+void Checker::declareItemVars(Stmt& s, const std::vector<Type>& items) {
+  switch (s.kind) {
+    case StmtKind::ForIter:
+      s.varSlots = {declareLocal(s.vars[0], items[0], s.varRanges[0])};
+      break;
+    case StmtKind::ForEnumerate:
+      s.varSlots = {declareLocal(s.vars[0], T(TypeKind::Int), s.varRanges[0]),
+                    declareLocal(s.vars.size() > 1 ? s.vars[1] : "_", items[0],
+                                 s.varRanges.size() > 1 ? s.varRanges[1] : s.range)};
+      break;
+    case StmtKind::ForZip:
+      for (size_t i = 0; i < s.vars.size() && i < items.size(); ++i)
+        s.varSlots.push_back(declareLocal(s.vars[i], items[i], s.varRanges[i]));
+      break;
+    default: break;
+  }
+}
+
+void Checker::checkFor(Stmt& s) {
+  pushScope();
+  const std::vector<Type> items = checkLoopOperands(s);
+  switch (s.kind) {
+    case StmtKind::ForRange: {
       bool dbl = s.from->type.is(TypeKind::Double) || s.to->type.is(TypeKind::Double) ||
                  (s.by && s.by->type.is(TypeKind::Double));
       Type vt = T(dbl ? TypeKind::Double : TypeKind::Int);
@@ -988,40 +1029,16 @@ void Checker::checkFor(Stmt& s) {
       bindLoopVar(s, 0, vt);
       break;
     }
-    case StmtKind::ForIter: {
-      checkExpr(*s.value, nullptr);
-      Type et = iterElemType(*s.value);
+    case StmtKind::ForIter: case StmtKind::ForEnumerate:
       s.tempBase = newTemps(2);
-      s.varType = et;
-      s.varSlots = {declareLocal(s.vars[0], et, s.varRanges[0])};
+      s.varType = items[0];
+      declareItemVars(s, items);
       break;
-    }
-    case StmtKind::ForEnumerate: {
-      checkExpr(*s.value, nullptr);
-      Type et = iterElemType(*s.value);
-      s.tempBase = newTemps(2);
-      s.varType = et;
-      s.varSlots = {declareLocal(s.vars[0], T(TypeKind::Int), s.varRanges[0]),
-                    declareLocal(s.vars.size() > 1 ? s.vars[1] : "_", et,
-                                 s.varRanges.size() > 1 ? s.varRanges[1] : s.range)};
-      break;
-    }
-    case StmtKind::ForZip: {
-      std::vector<Type> ets;
-      for (ExprPtr& a : s.args) {
-        checkExpr(*a, nullptr);
-        ets.push_back(iterElemType(*a));
-      }
+    case StmtKind::ForZip:
       s.tempBase = newTemps(2 + static_cast<int>(s.args.size()));
-      for (size_t i = 0; i < s.vars.size() && i < ets.size(); ++i)
-        s.varSlots.push_back(declareLocal(s.vars[i], ets[i], s.varRanges[i]));
+      declareItemVars(s, items);
       break;
-    }
     case StmtKind::ForGrid: {
-      for (ExprPtr& a : s.args) {
-        checkExpr(*a, nullptr);
-        requireInt(*a, "a grid extent");
-      }
       // per dimension: var, limit, step; then each extent, kept for the inner loops'
       // FOR_PREP, which turns the limit slot into the loop's last value
       s.tempBase = newTemps(4 * static_cast<int>(s.args.size()));
@@ -1029,8 +1046,7 @@ void Checker::checkFor(Stmt& s) {
         int slot = s.tempBase + 3 * static_cast<int>(i);
         s.varSlots.push_back(slot);
         if (ctx_->scopes.back().count(s.vars[i])) err(kName, s.varRanges[i], "'" + s.vars[i] + "' is already declared in this scope");
-        ctx_->scopes.back()[s.vars[i]] = Local{slot, T(TypeKind::Int)};
-        out_.functions[ctx_->function].localNames[slot] = s.vars[i];
+        bindLoopVar(s, static_cast<int>(i), T(TypeKind::Int));
       }
       break;
     }
@@ -1046,6 +1062,7 @@ void Checker::checkFor(Stmt& s) {
   popScope();
 }
 
+// A loop variable kept in one of the loop's own slots (s.varSlots[i]).
 void Checker::bindLoopVar(Stmt& s, int i, const Type& t) {
   int slot = s.varSlots[i];
   ctx_->scopes.back()[s.vars[i]] = Local{slot, t};
@@ -1152,7 +1169,10 @@ Type Checker::binaryType(Expr& e) {
   const Type& b = r.type;
   if (isInvalid(a) || isInvalid(b)) return T(TypeKind::Invalid);
   Tok op = e.op;
-  const char* opText = tokName(op);
+  auto operandError = [&](const char* what) {
+    err(kType, e.range, std::string("operator ") + tokName(op) + what + typeToString(a) + " and " + typeToString(b));
+    return T(TypeKind::Invalid);
+  };
   bool arith = op == Tok::Plus || op == Tok::Minus || op == Tok::Star || op == Tok::Slash ||
                op == Tok::Percent || op == Tok::StarStar;
   bool cmp = op == Tok::Lt || op == Tok::Le || op == Tok::Gt || op == Tok::Ge;
@@ -1177,10 +1197,7 @@ Type Checker::binaryType(Expr& e) {
   if (a.is(TypeKind::Array) || b.is(TypeKind::Array)) {
     const Type& arr = a.is(TypeKind::Array) ? a : b;
     const Type& other = a.is(TypeKind::Array) ? b : a;
-    if (!other.is(TypeKind::Array) && !other.isScalar()) {
-      err(kType, e.range, std::string("operator ") + opText + " between " + typeToString(a) + " and " + typeToString(b));
-      return T(TypeKind::Invalid);
-    }
+    if (!other.is(TypeKind::Array) && !other.isScalar()) return operandError(" between ");
     ElemType oe = other.is(TypeKind::Array) ? other.elem : elemOfScalar(other);
     int rank = arr.rank;
     if (other.is(TypeKind::Array)) rank = (arr.rank < 0 || other.rank < 0) ? -1 : std::max(arr.rank, other.rank);
@@ -1198,31 +1215,20 @@ Type Checker::binaryType(Expr& e) {
       if (b.is(TypeKind::Int)) r.conv = Conv::IntToDouble;
       return T(TypeKind::Double);
     }
-    err(kType, e.range, std::string("operator ") + opText + " needs numbers, got " + typeToString(a) + " and " + typeToString(b));
-    return T(TypeKind::Invalid);
+    return operandError(" needs numbers, got ");
+  }
+  if ((cmp || eq) && a.isNumeric() && b.isNumeric()) {
+    if (a.is(TypeKind::Int) && b.is(TypeKind::Double)) l.conv = Conv::IntToDouble;
+    if (b.is(TypeKind::Int) && a.is(TypeKind::Double)) r.conv = Conv::IntToDouble;
+    return T(TypeKind::Bool);
   }
   if (cmp) {
-    if (a.isNumeric() && b.isNumeric()) {
-      if (a.is(TypeKind::Int) && b.is(TypeKind::Double)) l.conv = Conv::IntToDouble;
-      if (b.is(TypeKind::Int) && a.is(TypeKind::Double)) r.conv = Conv::IntToDouble;
-      return T(TypeKind::Bool);
-    }
     if (a.is(TypeKind::String) && b.is(TypeKind::String)) return T(TypeKind::Bool);
-    err(kType, e.range, std::string("operator ") + opText + " cannot compare " + typeToString(a) + " and " + typeToString(b));
-    return T(TypeKind::Invalid);
+    return operandError(" cannot compare ");
   }
   if (eq) {
-    if (a.isNumeric() && b.isNumeric()) {
-      if (a.is(TypeKind::Int) && b.is(TypeKind::Double)) l.conv = Conv::IntToDouble;
-      if (b.is(TypeKind::Int) && a.is(TypeKind::Double)) r.conv = Conv::IntToDouble;
-      return T(TypeKind::Bool);
-    }
     bool comparable = a.kind == b.kind || a.is(TypeKind::None) || b.is(TypeKind::None);
-    if (!comparable) {
-      err(kType, e.range, std::string("operator ") + opText + " cannot compare " + typeToString(a) + " and " + typeToString(b));
-      return T(TypeKind::Invalid);
-    }
-    return T(TypeKind::Bool);
+    return comparable ? T(TypeKind::Bool) : operandError(" cannot compare ");
   }
   if (logic) {
     requireBool(l, "an operand of && / ||");
@@ -1381,13 +1387,7 @@ int Checker::pickOverload(const std::vector<Candidate>& cands, std::vector<Expr*
   size_t fixed = c.variadic ? ps.size() - 1 : ps.size();
   for (size_t i = 0; i < args.size(); ++i) {
     const Type& p = i < fixed ? ps[i] : ps.back();
-    if (p.is(TypeKind::Any) || p.is(TypeKind::Number)) continue;
-    Conv cv;
-    Type ct;
-    if (assignable(p, args[i]->type, cv, ct)) {
-      args[i]->conv = cv;
-      if (cv == Conv::Check) args[i]->convType = ct;
-    }
+    if (!p.is(TypeKind::Any) && !p.is(TypeKind::Number)) convert(*args[i], p);
   }
   return c.index;
 }

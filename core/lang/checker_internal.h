@@ -135,9 +135,11 @@ class Checker {
 
   // assignability
   bool assignable(const Type& dst, const Type& src, Conv& conv, Type& convType);
+  bool convert(Expr& e, const Type& dst);
   void coerce(Expr& e, const Type& dst, const std::string& what);
-  void requireBool(Expr& e, const char* what);
-  void requireInt(Expr& e, const char* what);
+  void requireKind(Expr& e, TypeKind k, const char* what);
+  void requireBool(Expr& e, const char* what) { requireKind(e, TypeKind::Bool, what); }
+  void requireInt(Expr& e, const char* what) { requireKind(e, TypeKind::Int, what); }
 
   // statements
   void checkBlock(Block& b);
@@ -150,11 +152,17 @@ class Checker {
   void checkThrow(Stmt& s);
   void checkTry(Stmt& s);
   Type iterElemType(Expr& e);
+  std::vector<Type> checkLoopOperands(Stmt& s);
+  void declareItemVars(Stmt& s, const std::vector<Type>& items);
   void checkFor(Stmt& s);
   void bindLoopVar(Stmt& s, int i, const Type& t);
 
   // parfor (check_parfor.cpp)
   void checkParFor(Stmt& s);
+  int parforViews(Stmt& s);
+  int addParforBody(Stmt& s);
+  void declareParforParams(Stmt& s, FuncCtx& outer, int hidden);
+  void reportParforAssign(const Expr& tgt, bool global);
 
   // expressions; `expected` is a hint for literals (collection vs array), conversions are
   // the caller's
