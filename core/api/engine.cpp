@@ -428,6 +428,7 @@ std::unique_ptr<VM> makeVM(const Program& program, const RunOptions& opts,
   VMOptions vo;
   vo.threads = opts.threads;
   vo.out = orStdout(opts.out);
+  vo.err = err;
   vo.scriptPath = opts.args.empty() ? "" : opts.args[0];
   vo.interrupt = opts.interrupt;
   ok = true;

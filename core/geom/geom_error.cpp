@@ -5,9 +5,10 @@ namespace tg::geom {
 void fail(ErrorKind kind, const std::string& message) { throw GeomError(kind, message); }
 
 void failIndex(const char* element, long long index, long long count, const char* owner) {
-  throw GeomError(ErrorKind::Bounds, std::string(element) + " " + std::to_string(index) +
-                                         " out of range (the " + owner + " has " +
-                                         std::to_string(count) + " " + element + "s)");
+  const std::string e = element;
+  const std::string plural = e == "vertex" ? "vertices" : e + "s";
+  throw GeomError(ErrorKind::Bounds, e + " " + std::to_string(index) + " out of range (the " + owner + " has " +
+                                         std::to_string(count) + " " + (count == 1 ? e : plural) + ")");
 }
 
 }  // namespace tg::geom

@@ -124,7 +124,9 @@ bool SurfaceMesh::isFlipOk(int64_t e) const {
   const auto vc = om.to_vertex_handle(om.next_halfedge_handle(a0));
   const auto vd = om.to_vertex_handle(om.next_halfedge_handle(b0));
   if (vc == vd || om.find_halfedge(vc, vd).is_valid()) return false;
-  if (om.valence(va) <= 3 || om.valence(vb) <= 3) return false;  // would leave valence 2
+  // An interior vertex must keep 3 edges, a boundary vertex 2.
+  for (auto v : {va, vb})
+    if (om.valence(v) <= (om.is_boundary(v) ? 2u : 3u)) return false;
   // No fold-over: both new triangles face the way the old pair did.
   const P3 &pa = om.point(va), &pb = om.point(vb), &pc = om.point(vc), &pd = om.point(vd);
   const P3 before = triNormal(pa, pb, pc) + triNormal(pb, pa, pd);
@@ -133,8 +135,27 @@ bool SurfaceMesh::isFlipOk(int64_t e) const {
   return OpenMesh::dot(n1, before) > eps && OpenMesh::dot(n2, before) > eps;
 }
 
-bool SurfaceMesh::edgeFlip(int64_t e) {
-  if (!isFlipOk(e)) return false;
+bool SurfaceMesh::flipImprovesValence(int64_t e) const {
+  const OMesh& om = m_->om;
+  const auto eh = m_->edge(e, "flipImprovesValence");
+  if (om.is_boundary(eh) || om.status(eh).deleted()) return false;
+  const auto a0 = om.halfedge_handle(eh, 0), b0 = om.halfedge_handle(eh, 1);
+  const OMesh::VertexHandle v[4] = {om.from_vertex_handle(a0), om.to_vertex_handle(a0),
+                                    om.to_vertex_handle(om.next_halfedge_handle(a0)),
+                                    om.to_vertex_handle(om.next_halfedge_handle(b0))};
+  const int change[4] = {-1, -1, +1, +1};  // the edge's ends lose it, the opposite corners gain it
+  long before = 0, after = 0;
+  for (int k = 0; k < 4; ++k) {
+    const long target = om.is_boundary(v[k]) ? 4 : 6;
+    const long val = static_cast<long>(om.valence(v[k]));
+    before += (val - target) * (val - target);
+    after += (val + change[k] - target) * (val + change[k] - target);
+  }
+  return after < before;
+}
+
+bool SurfaceMesh::edgeFlip(int64_t e, bool force) {
+  if (!isFlipOk(e) || (!force && !flipImprovesValence(e))) return false;
   // Re-links the edge's own halfedges (ids of the edge and both faces stay): faces
   // (va, vb, vc) and (vb, va, vd) become (vc, va, vd) and (vd, vb, vc).
   OMesh& om = m_->om;

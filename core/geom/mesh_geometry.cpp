@@ -237,7 +237,7 @@ std::array<Vec3, 2> SurfaceMesh::bounds() const {
     }
     any = true;
   }
-  if (!any) fail(ErrorKind::Value, "bounds of an empty mesh");
+  if (!any) fail(ErrorKind::Value, "bounds: the mesh is empty");
   return {lo, hi};
 }
 
@@ -265,7 +265,7 @@ Vec3 SurfaceMesh::centroid() const {
       acc += om.point(v);
       ++n;
     }
-    if (n == 0) fail(ErrorKind::Value, "centroid of an empty mesh");
+    if (n == 0) fail(ErrorKind::Value, "centroid: the mesh is empty");
     return toVec(acc / static_cast<double>(n));
   }
   return toVec(acc / total);

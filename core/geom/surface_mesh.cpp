@@ -10,21 +10,21 @@ namespace tg::geom {
 
 // ---------------------------------------------------------------- Impl helpers
 
-OMesh::VertexHandle SurfaceMesh::Impl::vertex(int64_t v, const char* what) const {
+OMesh::VertexHandle SurfaceMesh::Impl::vertex(int64_t v, const char* /*what*/) const {
   const auto n = static_cast<int64_t>(om.n_vertices());
-  if (v < 0 || v >= n) failIndex("vertex", v, n, what);
+  if (v < 0 || v >= n) failIndex("vertex", v, n, "mesh");
   return OMesh::VertexHandle(static_cast<int>(v));
 }
 
-OMesh::EdgeHandle SurfaceMesh::Impl::edge(int64_t e, const char* what) const {
+OMesh::EdgeHandle SurfaceMesh::Impl::edge(int64_t e, const char* /*what*/) const {
   const auto n = static_cast<int64_t>(om.n_edges());
-  if (e < 0 || e >= n) failIndex("edge", e, n, what);
+  if (e < 0 || e >= n) failIndex("edge", e, n, "mesh");
   return OMesh::EdgeHandle(static_cast<int>(e));
 }
 
-OMesh::FaceHandle SurfaceMesh::Impl::face(int64_t f, const char* what) const {
+OMesh::FaceHandle SurfaceMesh::Impl::face(int64_t f, const char* /*what*/) const {
   const auto n = static_cast<int64_t>(om.n_faces());
-  if (f < 0 || f >= n) failIndex("face", f, n, what);
+  if (f < 0 || f >= n) failIndex("face", f, n, "mesh");
   return OMesh::FaceHandle(static_cast<int>(f));
 }
 

@@ -123,7 +123,13 @@ class SurfaceMesh {
   // boundary.
   bool edgeCollapse(int64_t e);
   bool isFlipOk(int64_t e) const;  // interior, two triangles, no duplicate edge, no fold-over
-  bool edgeFlip(int64_t e);
+  // Whether flipping e brings the valences of its four vertices closer to 6 (4 on the
+  // boundary): sum of squared deviations strictly decreases (Botsch & Kobbelt 2004).
+  bool flipImprovesValence(int64_t e) const;
+  // Turns e to the other diagonal of its two triangles, keeping the ids of the edge and
+  // both faces. Flips only when isFlipOk and, unless `force`, flipImprovesValence: the
+  // step of isotropic remeshing; false otherwise, mesh unchanged.
+  bool edgeFlip(int64_t e, bool force = false);
   void compact();  // drops deleted elements, renumbers densely (properties follow)
   void triangulate();
   void loopSubdivide(int iterations);  // triangles only

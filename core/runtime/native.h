@@ -40,6 +40,8 @@ class NativeContext {
     return true;
   }
   virtual void write(std::string_view text) = 0;  // the program's stdout
+  // A warning for stderr (a mesh loaded with repairs): after the stdout written so far.
+  virtual void warn(std::string_view text) { (void)text; }
   virtual std::string scriptPath() const = 0;     // "" in the REPL
   virtual int threadCount() const = 0;            // 1 in wasm
   // Run body(ctx, begin, end) over [0, n) split into threadCount() fixed, contiguous

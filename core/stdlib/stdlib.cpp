@@ -21,6 +21,8 @@ void registerStandardLibrary(Registry& r) {
   registerArrayMethods(r);
   registerLinalgModule(r);
   registerParallelModule(r);
+
+  registerSurfaceMesh(r);
 }
 
 const Registry& standardRegistry() {

@@ -30,4 +30,7 @@ void registerArrayMethods(Registry& r);  // array.*
 void registerLinalgModule(Registry& r);
 void registerParallelModule(Registry& r);  // "parallel"
 
+// ---- geometry types (bindings of geom/)
+void registerSurfaceMesh(Registry& r);  // surfaceMesh.*, "geometry/surface_mesh"
+
 }  // namespace tg

@@ -229,6 +229,16 @@ void VM::write(std::string_view text) {
   if (outBuf_.size() > (1 << 14) && !worker_) flushOutput();
 }
 
+void VM::warn(std::string_view text) {
+  if (worker_) {  // a parfor worker's warning goes out with its main VM's stream
+    std::cerr << text;
+    return;
+  }
+  flushOutput();
+  if (opts_.err) opts_.err(text);
+  else std::cerr << text;
+}
+
 void VM::flushOutput() {
   if (outBuf_.empty() || worker_) return;
   if (opts_.out) opts_.out(outBuf_);

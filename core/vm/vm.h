@@ -69,6 +69,7 @@ struct VMOptions {
   int maxFrames = 10000;           // deeper recursion raises "stack overflow"
   size_t stackSlots = 1 << 20;     // Values in the stack (locals + operands)
   std::function<void(std::string_view)> out;  // program stdout (default: std::cout)
+  std::function<void(std::string_view)> err;  // natives' warnings (default: std::cerr)
   std::string scriptPath;
   std::atomic<bool>* interrupt = nullptr;     // host-owned stop flag, polled at back-edges
   // When > 0: back-edges and calls (the unit of resume()'s budget) after which the run
@@ -109,6 +110,7 @@ class VM final : public NativeContext {
   Value callFunction(const FunctionRef& f, std::string_view name, const Value* args, int nargs) override;
   bool hasFunction(std::string_view name, int nargs) const override;
   void write(std::string_view text) override;
+  void warn(std::string_view text) override;
   std::string scriptPath() const override { return opts_.scriptPath; }
   int threadCount() const override { return opts_.threads; }
   void parallelFor(int64_t n,

@@ -116,7 +116,7 @@ TEST(SurfaceMesh, SplitCollapseFlipKeepTheMeshValid) {
   EXPECT_TRUE(s.isTriangleMesh());
   // Flip keeps ids: same counts, still closed and chi = 2.
   int flips = 0;
-  for (int64_t e = 0; e < s.edgeCount(); ++e) flips += s.edgeFlip(e) ? 1 : 0;
+  for (int64_t e = 0; e < s.edgeCount(); ++e) flips += s.edgeFlip(e, true) ? 1 : 0;
   EXPECT_GT(flips, 0);
   EXPECT_EQ(s.edgeCount(), E + 3);
   EXPECT_EQ(s.eulerCharacteristic(), 2);

@@ -1,0 +1,87 @@
+// Helpers shared by the geometry bindings (surfaceMesh, pointCloud, curveNetwork, plot):
+// turning geom::GeomError into the tgLang error of its kind, and moving kernel results
+// into arrays without copying.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "geom/geom_error.h"
+#include "stdlib/native_util.h"
+
+namespace tg::geomb {
+
+inline const char* categoryOf(geom::ErrorKind k) {
+  switch (k) {
+    case geom::ErrorKind::Bounds: return errc::Bounds;
+    case geom::ErrorKind::IO: return errc::IO;
+    case geom::ErrorKind::Memory: return errc::Runtime;
+    case geom::ErrorKind::Value: break;
+  }
+  return errc::Value;
+}
+
+// Runs f, re-raising a GeomError as "what: message" in its category; a message that
+// already names the call ("box: ...", "laplaceCotan needs ...") is not named twice.
+template <class F>
+auto guarded(const char* what, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const geom::GeomError& e) {
+    const std::string msg = e.what(), full = what;
+    const std::string method = full.substr(full.rfind('.') + 1);  // "laplaceCotan needs ..."
+    if (msg.compare(0, full.size() + 2, full + ": ") == 0) throwError(categoryOf(e.kind), msg);
+    if (msg.compare(0, method.size() + 1, method + " ") == 0 || msg.compare(0, method.size() + 1, method + ":") == 0)
+      throwError(categoryOf(e.kind), full + msg.substr(method.size()));
+    throwError(categoryOf(e.kind), full + ": " + msg);
+  }
+}
+
+// The vector becomes the array's buffer (moved, not copied).
+inline Value doubleArray(std::vector<double>&& v, std::vector<int64_t> dims) {
+  auto a = makeArray(DType::Double, {0});
+  a->shape = std::move(dims);
+  a->d = std::move(v);
+  return a.value();
+}
+inline Value intArray(std::vector<int64_t>&& v, std::vector<int64_t> dims) {
+  auto a = makeArray(DType::Int, {0});
+  a->shape = std::move(dims);
+  a->i = std::move(v);
+  return a.value();
+}
+inline Value intArray(std::vector<int64_t>&& v) {
+  const auto n = static_cast<int64_t>(v.size());
+  return intArray(std::move(v), {n});
+}
+
+// A point argument: a numeric array of exactly 3 elements.
+inline std::array<double, 3> vec3Arg(const native::Args& g, int k, const char* what) {
+  ArrayObject* a = g.array(k);
+  if (a->size() != 3 || a->dtype == DType::Bool) {
+    throwError(errc::Value, std::string(what) + ": expected an array of 3 numbers, got " +
+                                std::string(dtypeName(a->dtype)) + " array of shape " + shapeString(a->shape));
+  }
+  return {a->getDouble(0), a->getDouble(1), a->getDouble(2)};
+}
+
+// The elements of a numeric array as doubles, checking its shape is [n, width] (width 1:
+// [n] or [n, 1]).
+inline std::vector<double> rowsArg(const native::Args& g, int k, int64_t n, int width, const char* what) {
+  ArrayObject* a = g.array(k);
+  const bool ok = a->dtype != DType::Bool &&
+                  ((width == 1 && a->rank() == 1 && a->shape[0] == n) ||
+                   (a->rank() == 2 && a->shape[0] == n && a->shape[1] == width));
+  if (!ok) {
+    throwError(errc::Value, std::string(what) + ": expected an array of shape [" + std::to_string(n) +
+                                (width == 1 ? "" : "," + std::to_string(width)) + "], got " +
+                                shapeString(a->shape));
+  }
+  std::vector<double> out(static_cast<size_t>(a->size()));
+  for (int64_t i = 0; i < a->size(); ++i) out[static_cast<size_t>(i)] = a->getDouble(i);
+  return out;
+}
+
+}  // namespace tg::geomb
