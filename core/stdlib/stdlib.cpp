@@ -23,6 +23,8 @@ void registerStandardLibrary(Registry& r) {
   registerParallelModule(r);
 
   registerSurfaceMesh(r);
+  registerPointCloud(r);
+  registerCurveNetwork(r);
 }
 
 const Registry& standardRegistry() {

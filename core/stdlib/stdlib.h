@@ -32,5 +32,7 @@ void registerParallelModule(Registry& r);  // "parallel"
 
 // ---- geometry types (bindings of geom/)
 void registerSurfaceMesh(Registry& r);  // surfaceMesh.*, "geometry/surface_mesh"
+void registerPointCloud(Registry& r);   // pointCloud.*, "geometry/pointcloud"
+void registerCurveNetwork(Registry& r);  // curveNetwork.*, "geometry/curve"
 
 }  // namespace tg

@@ -274,7 +274,7 @@ Value loadMesh(NativeContext& ctx, const std::string& path, const char* what) {
     geom::PolygonSoup soup = geom::readMesh(path, &report);
     report.file = path;
     SurfaceMesh m = SurfaceMesh::fromSoup(soup, &report);
-    if (!report.clean()) {
+    if (report.facesDropped || report.nonFiniteVertices) {  // welding STL corners is normal: no warning
       std::string msg = "warning: " + path + ":";
       for (const auto& s : report.notes) msg += " " + s + ";";
       msg.back() = '\n';
