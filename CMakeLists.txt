@@ -98,6 +98,7 @@ target_link_libraries(tg_openmesh PRIVATE tg_config)  # the same target flags (w
 set_target_properties(tg_openmesh PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 tg_layer(util)
+tg_layer(vis DEPS util)                     # .tgvis scene files: plain C++, nothing of the VM
 tg_layer(types DEPS util)                   # static types: checker, type descriptors, VM checks
 tg_layer(lang DEPS util types)              # lexer, parser, AST, checker
 tg_layer(bytecode DEPS util)                # opcode table, Program, .tgb (CBOR), verifier, disasm
@@ -107,7 +108,7 @@ tg_layer(runtime DEPS object)               # registry, native interface, array 
 tg_layer(geom DEPS util)                    # geometry kernels: plain C++, nothing of the VM
 target_link_libraries(tg_geom PUBLIC tg_openmesh)
 tg_layer(vm DEPS bytecode object runtime types)  # linking and running a Program
-tg_layer(stdlib DEPS runtime geom)          # library modules and types (bindings)
+tg_layer(stdlib DEPS runtime geom vis)      # library modules and types (bindings)
 tg_layer(api DEPS compiler vm stdlib)       # the embedding API: build, run, test, REPL
 # Everything (for tests, fuzzers and tools, which may see every layer).
 add_library(tgcore INTERFACE)
