@@ -65,6 +65,12 @@ struct Checker {
   }
 };
 
+// A name as the file will hold it: invalid UTF-8 replaced by U+FFFD (as encodeTgvis dumps
+// the manifest), so names that differ only in invalid bytes count as the same name.
+std::string fileName(const std::string& name) {
+  return nlohmann::json(name).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
 double norm(const Vec3& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 Vec3 cross(const Vec3& a, const Vec3& b) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
@@ -204,7 +210,7 @@ void checkStructure(const Structure& s) {
   std::set<std::string> names;
   for (const Quantity& q : s.quantities) {
     checkQuantity(s, c, q);
-    if (!names.insert(q.name).second) c.fail("two quantities are named '" + q.name + "'");
+    if (!names.insert(fileName(q.name)).second) c.fail("two quantities are named '" + q.name + "'");
   }
 }
 
@@ -350,7 +356,7 @@ void validateScene(const Scene& scene) {
   std::set<std::string> names;
   for (const Structure& s : scene.structures) {
     checkStructure(s);
-    if (!names.insert(s.name).second) invalid("two structures are named '" + s.name + "'");
+    if (!names.insert(fileName(s.name)).second) invalid("two structures are named '" + s.name + "'");
   }
 }
 
