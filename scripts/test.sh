@@ -97,6 +97,14 @@ seed_corpus() {
             >/dev/null 2>&1 || true
         done < <(find tests/conformance -name '*.tg' -print0)
       fi ;;
+    fuzz_tgvis)
+      # The .tgvis files the C++ writer makes for the JS reader's tests.
+      if [[ -x build/native/tests/tgvis_fixtures ]]; then
+        local tmp
+        tmp=$(mktemp -d)
+        build/native/tests/tgvis_fixtures "$tmp" >/dev/null && cp "$tmp"/*.tgvis "$dir"/
+        rm -rf "$tmp"
+      fi ;;
   esac
   return 0
 }
