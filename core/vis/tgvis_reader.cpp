@@ -120,10 +120,14 @@ class Reader {
     if (!(d > 0)) bad(where + " must be > 0");
     return d;
   }
+  // JSON has one number type: 16, 16.0 and 1.6e1 are the same integer (as JavaScript reads them).
   static uint64_t integer(const Json& v, const std::string& where) {
-    if (!v.is_number_unsigned() || v.get<uint64_t>() > kTgvisMaxSafeInteger)
-      bad(where + " must be an integer in [0, 2^53 - 1]");
-    return v.get<uint64_t>();
+    if (v.is_number_unsigned() && v.get<uint64_t>() <= kTgvisMaxSafeInteger) return v.get<uint64_t>();
+    if (v.is_number_float()) {
+      double d = v.get<double>();
+      if (d >= 0 && d <= double(kTgvisMaxSafeInteger) && d == std::floor(d)) return uint64_t(d);
+    }
+    bad(where + " must be an integer in [0, 2^53 - 1]");
   }
   template <size_t N>
   static std::array<double, N> numbers(const Json& v, const std::string& where) {

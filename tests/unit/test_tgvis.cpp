@@ -506,6 +506,8 @@ TEST(TgvisReader, RejectsBadManifests) {
   expectMalformed(assemble(q), "manifest: missing \"buffers\"");
   q.json = "{\"buffers\": [], \"structures\": {}}";
   expectMalformed(assemble(q), "structures must be an array");
+  // 16.0 is the integer 16, as in JavaScript.
+  EXPECT_NO_THROW(decodeTgvis(withManifest(good, [](Json& m) { m["buffers"][1]["offset"] = m["buffers"][1]["offset"].get<double>(); })));
   // A string holding brackets does not count as nesting.
   q.json = "{\"title\": \"" + std::string(100, '[') + "\", \"buffers\": [], \"structures\": []}";
   EXPECT_EQ(decodeTgvis(assemble(q)).title, std::string(100, '['));
