@@ -6,6 +6,13 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#if !defined(__EMSCRIPTEN__) && __has_include(<sys/mman.h>)
+#include <sys/mman.h>
+#define TG_MESHIO_MMAP 1
+#else
+#define TG_MESHIO_MMAP 0
+#endif
+
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -62,34 +69,60 @@ struct Fd {
   }
 };
 
-// The whole file in one buffer: one read for a regular file (its size from fstat), chunks
-// for anything else (a pipe).
-std::string readWholeFile(const std::string& path) {
+// A file's bytes: mapped (large regular files, natively) or read into one buffer.
+class FileBytes {
+ public:
+  explicit FileBytes(const std::string& path);
+  ~FileBytes() {
+#if TG_MESHIO_MMAP
+    if (map_) ::munmap(map_, size_);
+#endif
+  }
+  FileBytes(const FileBytes&) = delete;
+  FileBytes& operator=(const FileBytes&) = delete;
+  std::string_view view() const { return {data_, size_}; }
+
+ private:
+  const char* data_ = "";
+  size_t size_ = 0;
+  std::unique_ptr<char[]> buffer_;
+  void* map_ = nullptr;
+};
+
+FileBytes::FileBytes(const std::string& path) {
   Fd f{::open(path.c_str(), O_RDONLY | O_CLOEXEC)};
   if (f.fd < 0) failErrno("open", path, errno);
   struct stat st;
   if (::fstat(f.fd, &st) != 0) failErrno("read", path, errno);
   if (S_ISDIR(st.st_mode)) failErrno("read", path, EISDIR);
-  std::string data;
-  size_t have = 0;
-  if (S_ISREG(st.st_mode) && st.st_size > 0) data.resize(static_cast<size_t>(st.st_size));
-  for (;;) {
-    if (have == data.size()) {
-      if (S_ISREG(st.st_mode) && have == static_cast<size_t>(st.st_size)) {
-        // the expected size is in: one more read only to see the end (or a grown file)
-        char probe;
-        const ssize_t n = ::read(f.fd, &probe, 1);
-        if (n == 0) break;
-        if (n < 0) {
-          if (errno == EINTR) continue;
-          failErrno("read", path, errno);
-        }
-        data.push_back(probe);
-        ++have;
-      }
-      data.resize(have + (have < 65536 ? 65536 : have));
+  const bool regular = S_ISREG(st.st_mode);
+#if TG_MESHIO_MMAP
+  // Mapping a large file saves copying it and faulting in a buffer as large (a 50 MB STL
+  // loads in about two thirds of the time). MAP_POPULATE maps it in one go.
+  if (regular && st.st_size >= (off_t(1) << 20)) {
+    void* m = ::mmap(nullptr, static_cast<size_t>(st.st_size), PROT_READ, MAP_PRIVATE | MAP_POPULATE,
+                     f.fd, 0);
+    if (m != MAP_FAILED) {
+      map_ = m;
+      data_ = static_cast<const char*>(m);
+      size_ = static_cast<size_t>(st.st_size);
+      return;
     }
-    const ssize_t n = ::read(f.fd, &data[have], data.size() - have);
+  }
+#endif
+  // One read for a regular file (its size from fstat), growing chunks for anything else.
+  size_t capacity = regular && st.st_size > 0 ? static_cast<size_t>(st.st_size) + 1 : 65536;
+  buffer_.reset(new char[capacity]);  // uninitialised: read() fills it
+  size_t have = 0;
+  for (;;) {
+    if (have == capacity) {
+      const size_t bigger = capacity * 2;
+      std::unique_ptr<char[]> b(new char[bigger]);
+      std::memcpy(b.get(), buffer_.get(), have);
+      buffer_ = std::move(b);
+      capacity = bigger;
+    }
+    const ssize_t n = ::read(f.fd, buffer_.get() + have, capacity - have);
     if (n == 0) break;
     if (n < 0) {
       if (errno == EINTR) continue;
@@ -97,8 +130,8 @@ std::string readWholeFile(const std::string& path) {
     }
     have += static_cast<size_t>(n);
   }
-  data.resize(have);
-  return data;
+  data_ = buffer_.get();
+  size_ = have;
 }
 
 void writeWholeFile(const std::string& path, std::string_view bytes) {
@@ -150,8 +183,8 @@ std::string writeAs(Format f, const PolygonSoup& soup, const MeshWriteOptions& o
 
 PolygonSoup readMesh(const std::string& path, LoadReport* report) {
   const Format f = formatOfPath(path, "read");
-  const std::string bytes = readWholeFile(path);
-  return readAs(f, bytes, path, report);
+  const FileBytes bytes(path);
+  return readAs(f, bytes.view(), path, report);
 }
 
 PolygonSoup readMeshBytes(std::string_view bytes, const std::string& format,

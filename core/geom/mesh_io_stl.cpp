@@ -8,80 +8,18 @@
 #include <cmath>
 #include <limits>
 
+#include "geom/corner_welder.h"
 #include "geom/geom_error.h"
 #include "geom/mesh_io_detail.h"
 
 namespace tg::geom::meshio {
 
-// ---------------------------------------------------------------- welding
-
-namespace {
-
-inline uint64_t keyBits(double v) {
-  if (v == 0) v = 0.0;  // -0 and +0 weld
-  uint64_t b;
-  std::memcpy(&b, &v, sizeof b);
-  return b;
-}
-
-inline uint64_t hashKey(uint64_t x, uint64_t y, uint64_t z) {
-  uint64_t h = x * 0x9E3779B97F4A7C15ull;
-  h = (h ^ (h >> 29) ^ y) * 0xBF58476D1CE4E5B9ull;
-  h = (h ^ (h >> 32) ^ z) * 0x94D049BB133111EBull;
-  return h ^ (h >> 31);
-}
-
-size_t powerOfTwoAtLeast(size_t n) {
-  size_t c = 16;
-  while (c < n) c <<= 1;
-  return c;
-}
-
-}  // namespace
-
-Welder::Welder(std::vector<double>& positions, size_t expectedCorners) : pos_(positions) {
-  // a closed triangle mesh has about corners / 6 vertices: that at a load of 1/3
-  slots_.assign(powerOfTwoAtLeast(expectedCorners / 2), 0);
-  mask_ = slots_.size() - 1;
-}
-
-int64_t Welder::add(double x, double y, double z) {
-  ++corners_;
-  const uint64_t kx = keyBits(x), ky = keyBits(y), kz = keyBits(z);
-  size_t i = slotOf(hashKey(kx, ky, kz));
-  for (;;) {
-    const uint32_t s = slots_[i];
-    if (s == 0) break;
-    const double* q = pos_.data() + 3 * static_cast<size_t>(s - 1);
-    if (keyBits(q[0]) == kx && keyBits(q[1]) == ky && keyBits(q[2]) == kz) return s - 1;
-    i = (i + 1) & mask_;
-  }
-  const size_t id = pos_.size() / 3;
-  if (id >= std::numeric_limits<uint32_t>::max() - 1)
-    fail(ErrorKind::Memory, "STL: more than 2^32 distinct vertices");
-  pos_.insert(pos_.end(), {x, y, z});
-  slots_[i] = static_cast<uint32_t>(id + 1);
-  if (2 * (id + 1) > slots_.size()) grow();
-  return static_cast<int64_t>(id);
-}
-
-void Welder::grow() {
-  slots_.assign(slots_.size() * 2, 0);
-  mask_ = slots_.size() - 1;
-  const size_t n = pos_.size() / 3;
-  for (size_t v = 0; v < n; ++v) {
-    const double* q = pos_.data() + 3 * v;
-    size_t i = slotOf(hashKey(keyBits(q[0]), keyBits(q[1]), keyBits(q[2])));
-    while (slots_[i] != 0) i = (i + 1) & mask_;
-    slots_[i] = static_cast<uint32_t>(v + 1);
-  }
-}
-
 // ---------------------------------------------------------------- reading
 
 namespace {
 
-void noteWelding(LoadReport& report, const Welder& w, const PolygonSoup& soup) {
+template <class T>
+void noteWelding(LoadReport& report, const CornerWelder<T>& w, const PolygonSoup& soup) {
   report.verticesMerged += w.corners() - soup.vertexCount();
   if (w.corners() > soup.vertexCount()) {
     report.notes.push_back(std::to_string(w.corners()) + " triangle corners welded into " +
@@ -106,19 +44,22 @@ PolygonSoup readBinary(std::string_view bytes, const std::string& name, LoadRepo
                  std::to_string(have) + " of them (" + std::to_string(size) + " bytes)");
   report.format = "stl-binary";
   PolygonSoup soup;
-  soup.positions.reserve(3 * (n / 2 + 16));
-  soup.faceIndices.resize(3 * n);
-  soup.faceStart.resize(n + 1);
-  Welder weld(soup.positions, 3 * n);
+  soup.positions.reserve(3 * (n / 2 + n / 16 + 64));  // closed: n / 2 + 2 - 2 genus vertices
+  soup.faceIndices.reserve(3 * n);  // reserved, not resized: no pass zeroing them first
+  soup.faceStart.reserve(n + 1);
+  CornerWelder<float> weld(soup.positions, 3 * n);
   const unsigned char* p = data + 84;
-  int64_t* idx = soup.faceIndices.data();
-  int64_t* start = soup.faceStart.data();
+  constexpr uint64_t kAhead = 4;  // triangles between a slot's prefetch and its probe
   for (uint64_t t = 0; t < n; ++t, p += 50) {
+    if (t + kAhead < n) {
+      const unsigned char* a = p + 50 * kAhead + 12;
+      for (int c = 0; c < 3; ++c, a += 12) weld.prefetch(loadLE<float>(a), loadLE<float>(a + 4), loadLE<float>(a + 8));
+    }
     for (int c = 0; c < 3; ++c) {
       const unsigned char* q = p + 12 + 12 * c;
-      idx[3 * t + c] = weld.add(loadLE<float>(q), loadLE<float>(q + 4), loadLE<float>(q + 8));
+      soup.faceIndices.push_back(weld.add(loadLE<float>(q), loadLE<float>(q + 4), loadLE<float>(q + 8)));
     }
-    start[t + 1] = static_cast<int64_t>(3 * (t + 1));
+    soup.faceStart.push_back(static_cast<int64_t>(3 * (t + 1)));
   }
   noteWelding(report, weld, soup);
   const uint64_t extra = size - 84 - 50 * n;
@@ -132,7 +73,7 @@ bool keyword(std::string_view token, const char* word) { return equalsIgnoreCase
 PolygonSoup readAscii(std::string_view bytes, const std::string& name, LoadReport& report) {
   report.format = "stl-ascii";
   PolygonSoup soup;
-  Welder weld(soup.positions, bytes.size() / 64);
+  CornerWelder<double> weld(soup.positions, bytes.size() / 64);
   TextCursor c(bytes, name);
   std::vector<int64_t> face;  // one facet's corners (reused)
   std::string_view t = c.anyToken();
