@@ -92,7 +92,10 @@ class TextCursor {
   // The next token on this line as a double / an integer; `what` names it in the error.
   double number(const char* what);
   int64_t integer(const char* what);
-  [[noreturn]] void fail(const std::string& message) const { failLine(name_, line_, message); }
+  // At the end of a text ending in a line break, the error is on the last line.
+  [[noreturn]] void fail(const std::string& message) const {
+    failLine(name_, p_ == end_ && p_ != begin_ && p_[-1] == '\n' ? line_ - 1 : line_, message);
+  }
 
  private:
   const char* begin_;
@@ -101,25 +104,6 @@ class TextCursor {
   const std::string& name_;
   char comment_;
   int64_t line_ = 1;
-};
-
-// ---------------------------------------------------------------- welding (STL)
-// Gives each distinct corner position one vertex id, in order of first occurrence, appending
-// the position to `positions`. Equal means equal bits, except that -0 and +0 are one value.
-// Open addressing on the coordinates' bits: no allocation per corner.
-class Welder {
- public:
-  Welder(std::vector<double>& positions, size_t expectedCorners);
-  int64_t add(double x, double y, double z);
-  int64_t corners() const { return corners_; }
-
- private:
-  void grow();
-  size_t slotOf(uint64_t hash) const { return static_cast<size_t>(hash) & mask_; }
-  std::vector<double>& pos_;
-  std::vector<uint32_t> slots_;  // vertex id + 1, 0 = empty
-  size_t mask_ = 0;
-  int64_t corners_ = 0;
 };
 
 // ---------------------------------------------------------------- soups

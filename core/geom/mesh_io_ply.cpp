@@ -97,7 +97,8 @@ double loadValue(const unsigned char* p, PlyType t, bool big) {
 // A number from the file for a message: integers without ".000000".
 std::string numberText(double v) {
   std::string s;
-  appendDouble(s, v);
+  if (v == std::floor(v) && std::fabs(v) < 9e18) appendInt(s, static_cast<int64_t>(v));
+  else appendDouble(s, v);
   return s;
 }
 
