@@ -86,7 +86,9 @@ class FileBytes {
   const char* data_ = "";
   size_t size_ = 0;
   std::unique_ptr<char[]> buffer_;
+#if TG_MESHIO_MMAP
   void* map_ = nullptr;
+#endif
 };
 
 FileBytes::FileBytes(const std::string& path) {

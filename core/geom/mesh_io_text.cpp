@@ -11,10 +11,13 @@
 
 // libstdc++ defines __cpp_lib_to_chars once floating-point from_chars and to_chars are both
 // there; Emscripten 3.1.6's libc++ has neither (it takes the strtod / "%.17g" path).
+// (-DTG_MESHIO_FP_CHARCONV=0 tries the fallback natively.)
+#ifndef TG_MESHIO_FP_CHARCONV
 #if defined(__cpp_lib_to_chars) && __cpp_lib_to_chars >= 201611L
 #define TG_MESHIO_FP_CHARCONV 1
 #else
 #define TG_MESHIO_FP_CHARCONV 0
+#endif
 #endif
 
 namespace tg::geom::meshio {
