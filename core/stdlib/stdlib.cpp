@@ -25,6 +25,7 @@ void registerStandardLibrary(Registry& r) {
   registerSurfaceMesh(r);
   registerPointCloud(r);
   registerCurveNetwork(r);
+  registerPlot(r);
 }
 
 const Registry& standardRegistry() {

@@ -34,5 +34,6 @@ void registerParallelModule(Registry& r);  // "parallel"
 void registerSurfaceMesh(Registry& r);  // surfaceMesh.*, "geometry/surface_mesh"
 void registerPointCloud(Registry& r);   // pointCloud.*, "geometry/pointcloud"
 void registerCurveNetwork(Registry& r);  // curveNetwork.*, "geometry/curve"
+void registerPlot(Registry& r);          // plot.* (.tgvis scenes)
 
 }  // namespace tg
