@@ -15,6 +15,11 @@ Contract for a test file foo.tg (directives are whole lines, anywhere in the fil
     // expect-exit: N            expected exit code (default 0)
     // expect-stderr: some text  stderr must contain this substring (repeatable)
     // env: NAME=value            set in the program's environment (repeatable)
+    // input: SRC [DEST]          copy SRC (relative to the repository) into the working
+                                 directory as DEST (default: its basename) before the run
+    // tgvis: FILE N              after the run, FILE (in the working directory) must parse
+                                 with the Studio's JS reader (web/tgvis.js) and hold N
+                                 structures (checked when node is installed)
 
 The driver cds to the file's directory and runs `<exe> <mode> foo.tg [args]`.
 Expected stdout is foo.out next to foo.tg (missing file = empty stdout); stdout is
@@ -35,6 +40,8 @@ Exit status: 0 pass, 1 fail, 77 skipped (ctest SKIP_RETURN_CODE).
 import argparse
 import concurrent.futures
 import difflib
+import json
+import shutil
 import os
 import tempfile
 import re
@@ -45,7 +52,8 @@ import sys
 import time
 
 SKIP = 77
-DIRECTIVE_RE = re.compile(r"^\s*(?://\s*)?(mode|args|expect-exit|expect-stderr|expect-stdout-re|env)\s*:(.*)$")
+DIRECTIVE_RE = re.compile(r"^\s*(?://\s*)?(mode|args|expect-exit|expect-stderr|expect-stdout-re|env|input|tgvis)\s*:(.*)$")
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 MODES = ("run", "test", "check", "module")
 
 
@@ -56,6 +64,8 @@ class Spec:
         self.exit = 0
         self.stderr = []
         self.env = {}
+        self.inputs = []  # (source relative to the repository, destination in the cwd)
+        self.tgvis = []   # (file in the cwd, expected structure count)
 
 
 def parse_directives(text, spec, require_comment=True):
@@ -82,6 +92,16 @@ def parse_directives(text, spec, require_comment=True):
             if not sep or not name.strip():
                 raise ValueError("env directive needs NAME=value, got %r" % value)
             spec.env[name.strip()] = val.strip()
+        elif key == "input":
+            parts = shlex.split(value)
+            if not 1 <= len(parts) <= 2:
+                raise ValueError("input directive needs SRC [DEST], got %r" % value)
+            spec.inputs.append((parts[0], parts[1] if len(parts) == 2 else os.path.basename(parts[0])))
+        elif key == "tgvis":
+            parts = value.split()
+            if len(parts) != 2:
+                raise ValueError("tgvis directive needs FILE COUNT, got %r" % value)
+            spec.tgvis.append((parts[0], int(parts[1])))
         elif key == "expect-stdout-re":
             # for output with run-dependent parts (timings): stdout must match fully
             spec.stdout_re = value
@@ -169,6 +189,10 @@ def run_one(exe, path, opts, log):
     expected_file = opts.expected or os.path.join(directory, stem + ".out")
     expected = norm(read_text(expected_file)) if os.path.exists(expected_file) else ""
 
+    for src, dest in spec.inputs:
+        dest = os.path.join(cwd, dest)
+        os.makedirs(os.path.dirname(dest), exist_ok=True)
+        shutil.copyfile(os.path.join(REPO, src), dest)
     cmd = exe + [spec.mode, target] + spec.args
     if opts.via_tgb and spec.mode in ("run", "test"):
         if spec.exit == 2:
@@ -210,6 +234,9 @@ def run_one(exe, path, opts, log):
         if not diff:
             diff = "(difference in trailing newline only)\n"
 
+    if code == spec.exit:
+        problems.extend(check_tgvis(spec.tgvis, cwd, opts.timeout))
+
     if not problems:
         log.write("PASS %s (%.2fs)\n" % (shown(path), secs))
         return "pass"
@@ -220,6 +247,37 @@ def run_one(exe, path, opts, log):
         log.write(diff)
     log.write("  stderr:\n" + show_stderr(err))
     return "fail"
+
+
+TGVIS_CHECK = """
+import { parseTgvis } from %s;
+import { readFileSync } from "node:fs";
+const [file, want] = process.argv.slice(-2);
+const bytes = readFileSync(file);
+const scene = parseTgvis(bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength));
+const n = scene.structures.length;
+if (String(n) !== want) { console.error(file + ": " + n + " structures, expected " + want); process.exit(1); }
+"""
+
+
+def check_tgvis(files, cwd, timeout):
+    """Problems with the .tgvis files a run should have written (parsed by web/tgvis.js)."""
+    if not files:
+        return []
+    node = shutil.which("node")
+    if not node:
+        return []
+    script = TGVIS_CHECK % json.dumps("file://" + os.path.join(REPO, "web", "tgvis.js"))
+    problems = []
+    for name, count in files:
+        f = os.path.join(cwd, name)
+        if not os.path.exists(f):
+            problems.append("%s was not written" % name)
+            continue
+        code, out, err, _ = run_cmd([node, "--input-type=module", "-e", script, f, str(count)], cwd, timeout)
+        if code != 0:
+            problems.append("%s does not parse as expected with web/tgvis.js: %s" % (name, err.strip()[-500:]))
+    return problems
 
 
 def read_check_rules(path):

@@ -55,7 +55,9 @@ std::vector<double> SurfaceMesh::vertexNormals() const {
   const OMesh& om = m_->om;
   std::vector<P3> acc(om.n_vertices(), P3(0, 0, 0));
   for (auto f : om.faces()) {
-    const P3 n = newellNormal(om, f);  // length = 2 * area: area weighting for free
+    // Unit face normals, unweighted (OpenMesh's calc_vertex_normal, which the thesis's
+    // feature filters were tuned on: hole detection's loop score depends on it).
+    const P3 n = unit(newellNormal(om, f));
     for (auto v : om.fv_range(f)) acc[static_cast<size_t>(v.idx())] += n;
   }
   std::vector<double> out(3 * om.n_vertices(), 0.0);

@@ -79,7 +79,7 @@ class SurfaceMesh {
   // ---- geometry, one value per element (flat, row-major)
   std::vector<double> faceNormals() const;    // F x 3, unit (Newell's method: any polygon)
   std::vector<double> faceAreas() const;      // F
-  std::vector<double> vertexNormals() const;  // V x 3, unit; area-weighted face normals
+  std::vector<double> vertexNormals() const;  // V x 3, unit; the mean of the incident unit face normals
   // Mixed Voronoi vertex areas (Meyer et al. 2003) on triangles, 1/k of a k-gon on
   // polygons; they sum to the mesh's area.
   std::vector<double> vertexAreas() const;

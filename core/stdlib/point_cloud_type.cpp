@@ -257,6 +257,82 @@ CN_METHOD(cToString, "toString", return makeString(c.obj->describe()))
 
 Value cnNew(NativeContext&, Value*, int) { return curveNetworkValue(geom::CurveNetwork()); }
 
+// A polyline given as a collection of points ([x, y] or [x, y, z] arrays or collections):
+// the flat 3-D positions (z = 0 for 2-D) and the dimension the points had.
+std::vector<double> polylineArg(const Args& g, int k, int* dim, const char* what) {
+  const CollectionObject* c = g.collection(k);
+  std::vector<double> out;
+  out.reserve(3 * c->items.size());
+  *dim = 0;
+  for (size_t i = 0; i < c->items.size(); ++i) {
+    const Value& p = c->items[i];
+    double x[3] = {0, 0, 0};
+    int d = -1;
+    if (p.isKind(ObjKind::Array) && p.as<ArrayObject>()->dtype != DType::Bool && p.as<ArrayObject>()->rank() == 1) {
+      const ArrayObject* a = p.as<ArrayObject>();
+      d = static_cast<int>(a->size());
+      if (d == 2 || d == 3)
+        for (int j = 0; j < d; ++j) x[j] = a->getDouble(j);
+    } else if (p.isKind(ObjKind::Collection)) {
+      const auto& items = p.as<CollectionObject>()->items;
+      d = static_cast<int>(items.size());
+      for (int j = 0; j < d && j < 3; ++j) {
+        if (!items[static_cast<size_t>(j)].isNumber()) d = -1;
+        else x[j] = items[static_cast<size_t>(j)].toDouble();
+      }
+    }
+    if ((d != 2 && d != 3) || (*dim && d != *dim)) {
+      throwError(errc::Value, std::string(what) + ": point " + std::to_string(i) + " is not a " +
+                                  (*dim ? std::to_string(*dim) + "-D" : std::string("2-D or 3-D")) + " point like the others");
+    }
+    *dim = d;
+    out.insert(out.end(), x, x + 3);
+  }
+  return out;
+}
+
+Value polylineValue(const std::vector<double>& flat, int dim) {
+  auto c = makeCollection();
+  c->items.reserve(flat.size() / 3);
+  for (size_t i = 0; i + 2 < flat.size(); i += 3) {
+    std::vector<double> p(flat.begin() + static_cast<std::ptrdiff_t>(i), flat.begin() + static_cast<std::ptrdiff_t>(i) + dim);
+    c->items.push_back(doubleArray(std::move(p), {dim}));
+  }
+  return c.value();
+}
+
+Value fTaubinPolyline(NativeContext&, Value* a, int n) {
+  Args g(a, n, "taubinSmooth");
+  return guarded("taubinSmooth", [&] {
+    int dim = 0;
+    std::vector<double> pts = polylineArg(g, 0, &dim, "taubinSmooth");
+    if (pts.size() < 6) return polylineValue(pts, dim ? dim : 2);
+    geom::CurveNetwork net = geom::buildPolyline(pts, false);
+    const double lambda = g.count() > 2 ? g.number(2) : 0.5, mu = g.count() > 3 ? g.number(3) : -0.53;
+    geom::taubinSmooth(net, g.integer(1), lambda, mu);
+    return polylineValue(net.positions(), dim);
+  });
+}
+
+Value fResamplePolyline(NativeContext&, Value* a, int n) {
+  Args g(a, n, "resampleUniformCurve");
+  return guarded("resampleUniformCurve", [&] {
+    int dim = 0;
+    std::vector<double> pts = polylineArg(g, 0, &dim, "resampleUniformCurve");
+    const bool closed = g.count() > 2 && g.boolean(2);
+    return polylineValue(geom::resampleUniformCurve(pts, g.integer(1), closed), dim ? dim : 2);
+  });
+}
+
+Value fPolylineFromPoints(NativeContext&, Value* a, int n) {
+  Args g(a, n, "buildPolyline");
+  return guarded("buildPolyline", [&] {
+    int dim = 0;
+    std::vector<double> pts = polylineArg(g, 0, &dim, "buildPolyline");
+    return curveNetworkValue(geom::buildPolyline(pts, g.count() > 1 && g.boolean(1)));
+  });
+}
+
 Value fTaubin(NativeContext&, Value* a, int n) {
   Args g(a, n, "taubinSmooth");
   return guarded("taubinSmooth", [&] {
@@ -329,6 +405,12 @@ void registerCurveNetwork(Registry& r) {
   native::addFunctions(r, M, {
       {"taubinSmooth", "(curveNetwork, int) -> none", fTaubin, "taubinSmooth(net, iterations): lambda 0.5, mu -0.53; nodes of degree != 2 stay fixed."},
       {"taubinSmooth", "(curveNetwork, int, double, double) -> none", fTaubin, "taubinSmooth(net, iterations, lambda, mu)."},
+      {"taubinSmooth", "(collection, int) -> collection", fTaubinPolyline, "taubinSmooth(points, iterations): a smoothed copy of an open polyline of [x, y] or [x, y, z] points (ends fixed; lambda 0.5, mu -0.53)."},
+      {"taubinSmooth", "(collection, int, double, double) -> collection", fTaubinPolyline, "taubinSmooth(points, iterations, lambda, mu)."},
+      {"resampleUniformCurve", "(collection, int) -> collection", fResamplePolyline, "resampleUniformCurve(points, count): count points evenly spaced by arc length along an open polyline of [x, y] or [x, y, z] points."},
+      {"resampleUniformCurve", "(collection, int, bool) -> collection", fResamplePolyline, "resampleUniformCurve(points, count, closed)."},
+      {"buildPolyline", "(collection) -> curveNetwork", fPolylineFromPoints, "buildPolyline(points): an open polyline through [x, y] (z = 0) or [x, y, z] points."},
+      {"buildPolyline", "(collection, bool) -> curveNetwork", fPolylineFromPoints, "buildPolyline(points, closed)."},
       {"resampleUniformCurve", "(array, int) -> array<double,2>", fResample, "resampleUniformCurve(points [N,3], count): count points evenly spaced by arc length along the open polyline."},
       {"resampleUniformCurve", "(array, int, bool) -> array<double,2>", fResample, "resampleUniformCurve(points, count, closed)."},
       {"buildPolyline", "(array) -> curveNetwork", fPolyline, "buildPolyline(points [N,3]): an open polyline."},

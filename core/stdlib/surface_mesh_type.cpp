@@ -425,7 +425,7 @@ void registerSurfaceMesh(Registry& r) {
       .method<mFaceVertices>("faceVertices", "(int) -> array<int,1>", "Corners of face f, counter-clockwise.")
       .method<mEdgeFaces>("edgeFaces", "(int) -> array<int,1>", "The two faces at edge e (-1 on the boundary side).")
       .method<mFaceNeighbors>("faceNeighbors", "(int) -> array<int,1>", "The face across each edge of f (-1 at the boundary).")
-      .method<mVertexNormals>("vertexNormals", "() -> array<double,2>", "Unit vertex normals [V,3] (area-weighted face normals).")
+      .method<mVertexNormals>("vertexNormals", "() -> array<double,2>", "Unit vertex normals [V,3]: the normalised sum of the incident faces' unit normals (as OpenMesh computes them).")
       .method<mVertexAreas>("vertexAreas", "() -> array<double,1>", "Mixed Voronoi vertex areas [V] (1/k of each k-gon on polygons).")
       .method<mGaussianCurvature>("gaussianCurvature", "() -> array<double,1>", "Angle defect over vertex area [V]; K * A sums to 2 pi chi.")
       .method<mAngleDefects>("angleDefects", "() -> array<double,1>", "2 pi (pi at the boundary) minus the corner angles at each vertex [V].")
