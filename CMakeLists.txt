@@ -148,7 +148,7 @@ if(EMSCRIPTEN)
   target_link_options(tg_config INTERFACE -mbulk-memory)
   # SIMD128 only where the code is written for it (sin/cos: two lanes); elsewhere clang's
   # auto-vectorised loops ran slower under V8 than the scalar ones.
-  set_source_files_properties("${CMAKE_CURRENT_SOURCE_DIR}/core/runtime/trig.cpp"
+  set_source_files_properties("${CMAKE_CURRENT_SOURCE_DIR}/core/util/trig.cpp"
     PROPERTIES COMPILE_OPTIONS -msimd128)
 else()
   find_package(Eigen3 3.3 NO_MODULE QUIET)

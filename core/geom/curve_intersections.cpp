@@ -12,6 +12,12 @@
 namespace tg::geom {
 
 namespace {
+// sqrt of basic operations: correctly rounded on every target (std::hypot need not be).
+inline double dist(double dx, double dy) { return std::sqrt(dx * dx + dy * dy); }
+}  // namespace
+
+
+namespace {
 
 struct Box2 {
   double x0, y0, x1, y1;
@@ -144,7 +150,7 @@ class Planarizer {
  private:
   double x(int64_t n) const { return P_[3 * n]; }
   double y(int64_t n) const { return P_[3 * n + 1]; }
-  double dist2d(const Point3& p, int64_t n) const { return std::hypot(p[0] - x(n), p[1] - y(n)); }
+  double dist2d(const Point3& p, int64_t n) const { return dist(p[0] - x(n), p[1] - y(n)); }
 
   // Position along edge e of the point (px, py): monotone in its coordinate along the
   // edge's dominant axis, so exactly ordered for points on the edge's line.
@@ -169,7 +175,7 @@ class Planarizer {
     const double t = ((px - ax) * dx + (py - ay) * dy) / len2;
     if (!(t > 0 && t < 1)) return false;
     if (std::abs((px - ax) * dy - (py - ay) * dx) / std::sqrt(len2) > tol_) return false;
-    return std::hypot(px - ax, py - ay) > tol_ && std::hypot(px - bx, py - by) > tol_;
+    return dist(px - ax, py - ay) > tol_ && dist(px - bx, py - by) > tol_;
   }
 
   void testPair(int64_t e, int64_t f) {
@@ -242,7 +248,7 @@ class Planarizer {
             if (it == cells.end()) continue;
             for (int64_t j : it->second) {
               const Point3& q = crossings_[j].p;
-              if (std::hypot(p[0] - q[0], p[1] - q[1]) <= tol_) groups.unite(static_cast<int64_t>(i), j);
+              if (dist(p[0] - q[0], p[1] - q[1]) <= tol_) groups.unite(static_cast<int64_t>(i), j);
             }
           }
         cells[key(cx, cy)].push_back(static_cast<int64_t>(i));

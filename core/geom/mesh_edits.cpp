@@ -2,6 +2,7 @@
 // compaction, triangulation, rigid and affine transforms, merging.
 #include <cmath>
 
+#include "util/trig.h"
 #include "geom/surface_mesh_impl.h"
 
 namespace tg::geom {
@@ -202,7 +203,7 @@ void SurfaceMesh::scale(const Vec3& s, const Vec3& center) {
 void SurfaceMesh::rotate(const Vec3& axis, double angleDeg, const Vec3& center) {
   const P3 u = unit(toP3(axis));
   if (u.norm() == 0) fail(ErrorKind::Value, "rotate: the axis must not be zero");
-  const double a = angleDeg * M_PI / 180.0, c = std::cos(a), s = std::sin(a);
+  const double a = angleDeg * M_PI / 180.0, c = trig::cos(a), s = trig::sin(a);
   const P3 o = toP3(center);
   for (auto v : m_->om.vertices()) {  // Rodrigues' formula
     P3& p = m_->om.point(v);

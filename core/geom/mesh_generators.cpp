@@ -4,6 +4,7 @@
 #include <map>
 #include <utility>
 
+#include "util/trig.h"
 #include "geom/surface_mesh_impl.h"
 
 namespace tg::geom {
@@ -85,7 +86,7 @@ SurfaceMesh makeUVSphere(double radius, int slices, int stacks) {
     const double th = M_PI * i / stacks;
     for (int j = 0; j < slices; ++j) {
       const double ph = 2 * M_PI * j / slices;
-      s.addVertex(radius * std::sin(th) * std::cos(ph), radius * std::sin(th) * std::sin(ph), radius * std::cos(th));
+      s.addVertex(radius * trig::sin(th) * trig::cos(ph), radius * trig::sin(th) * trig::sin(ph), radius * trig::cos(th));
     }
   }
   const int64_t south = s.vertexCount();
@@ -111,7 +112,7 @@ SurfaceMesh makeCylinder(double radius, double height, int segments, bool capped
   for (int k = 0; k < 2; ++k)
     for (int j = 0; j < segments; ++j) {
       const double a = 2 * M_PI * j / segments;
-      s.addVertex(radius * std::cos(a), radius * std::sin(a), (k ? 0.5 : -0.5) * height);
+      s.addVertex(radius * trig::cos(a), radius * trig::sin(a), (k ? 0.5 : -0.5) * height);
     }
   for (int j = 0; j < segments; ++j) {
     const int64_t j1 = (j + 1) % segments;
@@ -139,7 +140,7 @@ SurfaceMesh makeTorus(double R, double r, int nu, int nv) {
   for (int i = 0; i < nu; ++i)
     for (int j = 0; j < nv; ++j) {
       const double u = 2 * M_PI * i / nu, v = 2 * M_PI * j / nv;
-      s.addVertex((R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u), r * std::sin(v));
+      s.addVertex((R + r * trig::cos(v)) * trig::cos(u), (R + r * trig::cos(v)) * trig::sin(u), r * trig::sin(v));
     }
   auto id = [&](int i, int j) { return int64_t{(i % nu)} * nv + (j % nv); };
   for (int i = 0; i < nu; ++i)

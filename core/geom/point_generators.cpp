@@ -1,3 +1,4 @@
+#include "util/trig.h"
 #include "geom/point_generators.h"
 
 #include <algorithm>
@@ -21,8 +22,8 @@ PointCloud generateSphere(int64_t n, double radius, const Point3& center, uint64
     const double z = 1.0 - (2.0 * static_cast<double>(i) + 1.0) / static_cast<double>(n);
     const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
     const double phi = static_cast<double>(i) * golden + offset;
-    positions[3 * i] = center[0] + radius * r * std::cos(phi);
-    positions[3 * i + 1] = center[1] + radius * r * std::sin(phi);
+    positions[3 * i] = center[0] + radius * r * trig::cos(phi);
+    positions[3 * i + 1] = center[1] + radius * r * trig::sin(phi);
     positions[3 * i + 2] = center[2] + radius * z;
   }
   return PointCloud(std::move(positions));

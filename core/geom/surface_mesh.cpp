@@ -1,5 +1,6 @@
 // SurfaceMesh: construction, ids, positions, adjacency and named properties. The kernels
 // are in mesh_geometry.cpp, mesh_topology.cpp, mesh_edits.cpp and mesh_generators.cpp.
+#include "util/trig.h"
 #include "geom/surface_mesh.h"
 
 #include <cmath>
@@ -204,7 +205,7 @@ double SurfaceMesh::edgeDihedralDeg(int64_t e) const {
   if (!f0.is_valid() || !f1.is_valid()) return 0.0;
   const P3 n0 = newellNormal(om, f0), n1 = newellNormal(om, f1);
   const double c = OpenMesh::cross(n0, n1).norm(), d = OpenMesh::dot(n0, n1);
-  return std::atan2(c, d) * (180.0 / M_PI);
+  return trig::atan2(c, d) * (180.0 / M_PI);
 }
 
 bool SurfaceMesh::isBoundaryEdge(int64_t e) const { return m_->om.is_boundary(m_->edge(e, "isBoundaryEdge")); }

@@ -7,6 +7,7 @@
 #include <map>
 #include <string>
 
+#include "util/trig.h"
 #include "geom/geom_error.h"
 #include "geom/surface_mesh.h"
 
@@ -74,7 +75,7 @@ inline double cornerAngle(const OMesh& m, OMesh::HalfedgeHandle hIn) {
   const P3& c = m.point(m.to_vertex_handle(hIn));
   const P3 a = m.point(m.from_vertex_handle(hIn)) - c;
   const P3 b = m.point(m.to_vertex_handle(hOut)) - c;
-  return std::atan2(OpenMesh::cross(a, b).norm(), OpenMesh::dot(a, b));
+  return trig::atan2(OpenMesh::cross(a, b).norm(), OpenMesh::dot(a, b));
 }
 
 }  // namespace tg::geom

@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "object/format.h"
-#include "runtime/trig.h"
+#include "util/trig.h"
 #include "util/arith.h"
 #include "stdlib/array_internal.h"
 #include "stdlib/native_util.h"
@@ -997,7 +997,7 @@ Value mapToDouble(NativeContext& ctx, Value* a, int n, const char* what, F f) {
 }
 
 // The same for a function that maps whole blocks, out[0..m) = f(x[0..m)) (the vectorised
-// kernels of runtime/trig.h); int arrays are converted into the result first.
+// kernels of util/trig.h); int arrays are converted into the result first.
 Value mapToDoubleBlocks(NativeContext& ctx, Value* a, int n, const char* what,
                         void (*block)(const double*, double*, size_t)) {
   Args g(a, n, what);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "geom/geom_error.h"
+#include "object/heap_account.h"
 #include "stdlib/native_util.h"
 
 namespace tg::geomb {
@@ -38,6 +39,19 @@ auto guarded(const char* what, F&& f) -> decltype(f()) {
     throwError(categoryOf(e.kind), full + ": " + msg);
   }
 }
+
+// Checks a kernel's estimated allocation against the host's limits before it runs (the
+// kernels allocate with std::vector, which knows nothing of the heap account): over the
+// single-buffer limit or the heap limit is a catchable "out of memory".
+inline void reserveBudget(double bytes) {
+  const double capped = bytes < 0 ? 0 : bytes > 1e18 ? 1e18 : bytes;
+  heap::checkAllocation(static_cast<size_t>(capped));
+  if (heap::limit() != 0 && heap::bytesInUse() + static_cast<size_t>(capped) > heap::limit()) {
+    throwError(errc::Runtime, "out of memory: about " + std::to_string(static_cast<long long>(capped / 1e6)) +
+                                  " MB more would pass the heap limit");
+  }
+}
+constexpr double kBytesPerMeshFace = 160;  // OpenMesh: a face, 1.5 edges, 3 halfedges, 0.5 vertex
 
 // The vector becomes the array's buffer (moved, not copied).
 inline Value doubleArray(std::vector<double>&& v, std::vector<int64_t> dims) {

@@ -6,7 +6,7 @@
 
 #include "object/format.h"
 #include "util/arith.h"
-#include "runtime/trig.h"
+#include "util/trig.h"
 #include "stdlib/native_util.h"
 #include "stdlib/stdlib.h"
 
@@ -84,7 +84,7 @@ TG_MATH1(trunc, std::trunc(x))
     const double x = g.number(0), y = g.number(1);                \
     return Value::number(EXPR);                                   \
   }
-TG_MATH2(atan2, std::atan2(x, y))
+TG_MATH2(atan2, trig::atan2(x, y))
 TG_MATH2(pow, std::pow(x, y))
 TG_MATH2(hypot, std::hypot(x, y))
 TG_MATH2(fmod, std::fmod(x, y))

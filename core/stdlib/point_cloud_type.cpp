@@ -139,6 +139,7 @@ PC_METHOD(pKnnDistances, "knnDistances",
           const auto k = static_cast<int64_t>(r.distances.size());
           return doubleArray(std::move(r.distances), {k}))
 PC_METHOD(pKnnAll, "knnAll",
+          geomb::reserveBudget(static_cast<double>(c.obj->cloud.size()) * static_cast<double>(c.g.integer(1)) * 16.0);
           auto t = c.obj->cloud.knnAll(c.g.integer(1), false, 1);
           return intArray(std::move(t.indices), {t.rows, t.k}))
 PC_METHOD(pRadius, "radiusSearch",
@@ -171,6 +172,7 @@ Value pcGenerateSphere(NativeContext&, Value* a, int n) {
   Args g(a, n, "generateSphere");
   return guarded("generateSphere", [&] {
     const geom::Point3 center = g.count() > 2 ? geomb::vec3Arg(g, 2, "generateSphere") : geom::Point3{0, 0, 0};
+    geomb::reserveBudget(static_cast<double>(g.integer(0)) * 48.0);
     return pointCloudValue(geom::generateSphere(g.integer(0), g.number(1), center));
   });
 }
@@ -190,6 +192,7 @@ Value pcSampleSurface(NativeContext&, Value* a, int n) {
     std::vector<int64_t> F;
     meshTriangles(g.native<MeshObject>(0)->mesh, &V, &F, "sampleSurface");
     const uint64_t seed = g.count() > 2 ? static_cast<uint64_t>(g.integer(2)) : 0;
+    geomb::reserveBudget(static_cast<double>(g.integer(1)) * 64.0);
     return pointCloudValue(geom::PointCloud(geom::sampleSurface(V, F, g.integer(1), seed).positions));
   });
 }
@@ -200,7 +203,9 @@ Value pcPoissonDisk(NativeContext&, Value* a, int n) {
     std::vector<int64_t> F;
     meshTriangles(g.native<MeshObject>(0)->mesh, &V, &F, "poissonDiskSample");
     const uint64_t seed = g.count() > 2 ? static_cast<uint64_t>(g.integer(2)) : 0;
-    return pointCloudValue(geom::PointCloud(geom::poissonDiskSample(V, F, g.number(1), seed).positions));
+    const double r = g.number(1);
+    if (r > 0) geomb::reserveBudget(30.0 * g.native<MeshObject>(0)->mesh.area() / (r * r) * 64.0);
+    return pointCloudValue(geom::PointCloud(geom::poissonDiskSample(V, F, r, seed).positions));
   });
 }
 
@@ -320,6 +325,7 @@ Value fResamplePolyline(NativeContext&, Value* a, int n) {
     int dim = 0;
     std::vector<double> pts = polylineArg(g, 0, &dim, "resampleUniformCurve");
     const bool closed = g.count() > 2 && g.boolean(2);
+    geomb::reserveBudget(static_cast<double>(g.integer(1)) * 96.0);
     return polylineValue(geom::resampleUniformCurve(pts, g.integer(1), closed), dim ? dim : 2);
   });
 }
@@ -348,6 +354,7 @@ Value fResample(NativeContext&, Value* a, int n) {
   return guarded("resampleUniformCurve", [&] {
     std::vector<double> pts = pointsArg(g, 0, "resampleUniformCurve");
     const int64_t count = g.integer(1);
+    geomb::reserveBudget(static_cast<double>(count) * 24.0);
     const bool closed = g.count() > 2 && g.boolean(2);
     std::vector<double> out = geom::resampleUniformCurve(pts, count, closed);
     const auto rows = static_cast<int64_t>(out.size() / 3);

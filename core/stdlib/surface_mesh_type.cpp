@@ -5,6 +5,9 @@
 // object/array_buffer.h); every other array is a fresh result.
 #include "stdlib/surface_mesh_type.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "geom/mesh_io.h"
 #include "stdlib/geom_util.h"
 #include "stdlib/stdlib.h"
@@ -184,6 +187,7 @@ MESH_METHOD(mLoopSubdivide, "subdivideLoop",
             // Each step multiplies the faces by 4: refuse up front what the heap limit would refuse after.
             const double faces = static_cast<double>(c.mesh().faceCount()) * std::pow(4.0, static_cast<double>(it));
             if (faces > 1e8) throwError(errc::Runtime, "out of memory: subdivideLoop(" + std::to_string(it) + ") would make " + std::to_string(static_cast<int64_t>(faces)) + " faces");
+            geomb::reserveBudget(faces * geomb::kBytesPerMeshFace);
             c.edit().loopSubdivide(static_cast<int>(it)); return none())
 MESH_METHOD(mTranslate, "translate", const auto t = geomb::vec3Arg(c.g, 1, "surfaceMesh.translate"); c.edit().translate(t); return none())
 MESH_METHOD(mScale, "scale",
@@ -336,7 +340,8 @@ Value fFromArrays(NativeContext&, Value* a, int n) {
 }
 
 template <class Make>
-Value generated(const char* what, Make&& make) {
+Value generated(const char* what, double faces, Make&& make) {
+  geomb::reserveBudget(faces * geomb::kBytesPerMeshFace);
   return guarded(what, [&] { return meshValue(make()); });
 }
 
@@ -348,29 +353,30 @@ int intIn(const Args& g, int k, const char* what) {
 
 Value fBox(NativeContext&, Value* a, int n) {
   Args g(a, n, "box");
-  return generated("box", [&] { return geom::makeBox({g.number(0), g.number(1), g.number(2)}); });
+  return generated("box", 12, [&] { return geom::makeBox({g.number(0), g.number(1), g.number(2)}); });
 }
 Value fIcosphere(NativeContext&, Value* a, int n) {
   Args g(a, n, "icosphere");
-  return generated("icosphere", [&] { return geom::makeIcosphere(g.number(0), intIn(g, 1, "icosphere")); });
+  const int64_t s = g.integer(1);
+  return generated("icosphere", 20.0 * std::pow(4.0, static_cast<double>(std::min<int64_t>(s, 20))), [&] { return geom::makeIcosphere(g.number(0), intIn(g, 1, "icosphere")); });
 }
 Value fUVSphere(NativeContext&, Value* a, int n) {
   Args g(a, n, "uvSphere");
-  return generated("uvSphere", [&] { return geom::makeUVSphere(g.number(0), intIn(g, 1, "uvSphere"), intIn(g, 2, "uvSphere")); });
+  return generated("uvSphere", 2.0 * static_cast<double>(g.integer(1)) * static_cast<double>(g.integer(2)), [&] { return geom::makeUVSphere(g.number(0), intIn(g, 1, "uvSphere"), intIn(g, 2, "uvSphere")); });
 }
 Value fCylinder(NativeContext&, Value* a, int n) {
   Args g(a, n, "cylinder");
-  return generated("cylinder", [&] { return geom::makeCylinder(g.number(0), g.number(1), intIn(g, 2, "cylinder"), true); });
+  return generated("cylinder", 2.0 * static_cast<double>(g.integer(2)), [&] { return geom::makeCylinder(g.number(0), g.number(1), intIn(g, 2, "cylinder"), true); });
 }
 Value fTorus(NativeContext&, Value* a, int n) {
   Args g(a, n, "torus");
-  return generated("torus", [&] {
+  return generated("torus", static_cast<double>(g.integer(2)) * static_cast<double>(g.integer(3)), [&] {
     return geom::makeTorus(g.number(0), g.number(1), intIn(g, 2, "torus"), intIn(g, 3, "torus"));
   });
 }
 Value fPlaneGrid(NativeContext&, Value* a, int n) {
   Args g(a, n, "planeGrid");
-  return generated("planeGrid", [&] {
+  return generated("planeGrid", static_cast<double>(g.integer(2)) * static_cast<double>(g.integer(3)), [&] {
     return geom::makePlaneGrid(g.number(0), g.number(1), intIn(g, 2, "planeGrid"), intIn(g, 3, "planeGrid"));
   });
 }

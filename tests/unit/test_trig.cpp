@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "runtime/trig.h"
+#include "util/trig.h"
 
 namespace {
 
@@ -143,6 +143,38 @@ TEST(Trig, SpecialValues) {
   EXPECT_EQ(tg::trig::sin(1e22), std::sin(1e22));  // fallback range
   EXPECT_EQ(tg::trig::sin(1.0), 0.8414709848078965);
   EXPECT_EQ(tg::trig::cos(1.0), 0.5403023058681398);
+}
+
+}  // namespace
+
+namespace {
+
+double ulpDiff(double a, double b) {
+  if (a == b) return 0;
+  return std::fabs(a - b) / std::fabs(std::nextafter(b, INFINITY) - b);
+}
+
+TEST(TrigAtan2, WithinAFewUlpOfLibmAndItsSpecialCases) {
+  uint64_t s = 12345;
+  auto next = [&] {
+    s = s * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(s >> 11) * 0x1.0p-53;
+  };
+  double worst = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const double y = (next() - 0.5) * std::pow(10.0, 8 * (next() - 0.5));
+    const double x = (next() - 0.5) * std::pow(10.0, 8 * (next() - 0.5));
+    worst = std::max(worst, ulpDiff(tg::trig::atan2(y, x), std::atan2(y, x)));
+  }
+  EXPECT_LE(worst, 4.0);
+  const double inf = INFINITY;
+  for (double y : {0.0, -0.0, 1.0, -1.0, inf, -inf})
+    for (double x : {0.0, -0.0, 1.0, -1.0, inf, -inf}) {
+      const double a = tg::trig::atan2(y, x), b = std::atan2(y, x);
+      EXPECT_LE(ulpDiff(a, b), 1.0) << y << " " << x;
+      EXPECT_EQ(std::signbit(a), std::signbit(b)) << y << " " << x;
+    }
+  EXPECT_TRUE(std::isnan(tg::trig::atan2(NAN, 1.0)));
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-#include "runtime/trig.h"
+#include "util/trig.h"
 
 #include <algorithm>
 #include <cmath>
@@ -319,5 +319,37 @@ void sin(const double* x, double* out, size_t n, BlockPlan plan) { map(x, out, n
 void cos(const double* x, double* out, size_t n, BlockPlan plan) { map(x, out, n, 1, libmCos, plan); }
 void sin(const double* x, double* out, size_t n) { sin(x, out, n, kTargetPlan); }
 void cos(const double* x, double* out, size_t n) { cos(x, out, n, kTargetPlan); }
+
+namespace {
+
+// atan(t) for 0 <= t <= 1.
+double atanUnit(double t) {
+  constexpr double kPi4 = 0.78539816339744830962;
+  double base = 0.0;
+  if (t > 0.41421356237309503) {  // tan(pi/8): atan t = pi/4 + atan((t - 1) / (t + 1))
+    base = kPi4;
+    t = (t - 1.0) / (t + 1.0);
+  }
+  const double u = t / (1.0 + std::sqrt(1.0 + t * t));  // |u| <= 0.199
+  const double u2 = u * u;
+  double s = 0.0;
+  for (int k = 16; k >= 0; --k) s = s * u2 + ((k & 1) ? -1.0 : 1.0) / static_cast<double>(2 * k + 1);
+  return base + 2.0 * u * s;
+}
+
+}  // namespace
+
+double atan2(double y, double x) {
+  constexpr double kPi = 3.14159265358979323846, kPi2 = 1.57079632679489661923;
+  if (std::isnan(x) || std::isnan(y)) return x + y;
+  const double ax = std::fabs(x), ay = std::fabs(y);
+  double r;
+  if (ax == 0.0 && ay == 0.0) r = 0.0;
+  else if (std::isinf(ax) && std::isinf(ay)) r = kPi2 / 2.0;
+  else if (ay <= ax) r = atanUnit(ay / ax);
+  else r = kPi2 - atanUnit(ax / ay);
+  if (std::signbit(x)) r = kPi - r;
+  return std::copysign(r, y);
+}
 
 }  // namespace tg::trig

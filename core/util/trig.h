@@ -16,6 +16,11 @@ namespace tg::trig {
 
 double sin(double x);
 double cos(double x);
+// atan2 from IEEE basic operations and sqrt only (correctly rounded everywhere), so it too
+// gives the same bits natively and in wasm: octant reduction, a shift by pi/4, one
+// argument halving (atan t = 2 atan(t / (1 + sqrt(1 + t^2)))) and an odd series to u^33;
+// within a few ulp of the true value. C's rules for zeros, infinities and NaN.
+double atan2(double y, double x);
 // out[k] = sin(x[k]) / cos(x[k]), bit-identical to the scalar forms. x and out must not
 // overlap unless they are equal.
 void sin(const double* x, double* out, size_t n);
