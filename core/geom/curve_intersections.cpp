@@ -333,7 +333,7 @@ class Planarizer {
 
 int64_t splitIntersections(CurveNetwork& network, double tolerance, IntersectionStats* stats) {
   if (!(tolerance >= 0) || !std::isfinite(tolerance))
-    fail(ErrorKind::Value, "intersection tolerance must be finite and >= 0 (got " + std::to_string(tolerance) + ")");
+    fail(ErrorKind::Value, "intersection tolerance must be finite and >= 0 (got " + formatNumber(tolerance) + ")");
   IntersectionStats local;
   const int64_t inserted = Planarizer(network, tolerance).run(local);
   if (stats) *stats = local;

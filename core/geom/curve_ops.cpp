@@ -53,8 +53,8 @@ double polylineLength(const std::vector<double>& points, bool closed) {
 void taubinSmooth(CurveNetwork& network, int64_t iterations, double lambda, double mu) {
   if (iterations < 0) fail(ErrorKind::Value, "iterations must be >= 0 (got " + std::to_string(iterations) + ")");
   if (!(lambda > 0) || !std::isfinite(lambda) || !(mu < -lambda) || !std::isfinite(mu))
-    fail(ErrorKind::Value, "Taubin smoothing needs lambda > 0 and mu < -lambda (got lambda = " + std::to_string(lambda) +
-                               ", mu = " + std::to_string(mu) + ")");
+    fail(ErrorKind::Value, "Taubin smoothing needs lambda > 0 and mu < -lambda (got lambda = " + formatNumber(lambda) +
+                               ", mu = " + formatNumber(mu) + ")");
   for (int64_t it = 0; it < iterations; ++it) {
     umbrellaStep(network, lambda);
     umbrellaStep(network, mu);
@@ -93,7 +93,7 @@ std::vector<double> resampleUniformCurve(const std::vector<double>& points, int6
 
 std::vector<double> resampleUniformCurveSpacing(const std::vector<double>& points, double spacing, bool closed) {
   if (!(spacing > 0) || !std::isfinite(spacing))
-    fail(ErrorKind::Value, "resampling spacing must be finite and > 0 (got " + std::to_string(spacing) + ")");
+    fail(ErrorKind::Value, "resampling spacing must be finite and > 0 (got " + formatNumber(spacing) + ")");
   const double L = polylineLength(points, closed);
   if (!(L > 0)) fail(ErrorKind::Value, "cannot resample a curve of length 0");
   const double segments = std::round(L / spacing);

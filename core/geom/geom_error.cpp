@@ -1,6 +1,18 @@
 #include "geom/geom_error.h"
 
+#include <cstdio>
+#include <cstdlib>
+
 namespace tg::geom {
+
+std::string formatNumber(double x) {
+  char buf[32];
+  for (int precision = 1; precision <= 17; ++precision) {
+    std::snprintf(buf, sizeof buf, "%.*g", precision, x);
+    if (std::strtod(buf, nullptr) == x) break;
+  }
+  return buf;
+}
 
 void fail(ErrorKind kind, const std::string& message) { throw GeomError(kind, message); }
 

@@ -15,6 +15,8 @@ struct GeomError : std::runtime_error {
 };
 
 [[noreturn]] void fail(ErrorKind kind, const std::string& message);
+// A double for a message: the shortest form that reads back the same ("0.1", "1e-09").
+std::string formatNumber(double x);
 // "vertex 7 out of range (the mesh has 5 vertices)"
 [[noreturn]] void failIndex(const char* element, long long index, long long count, const char* owner);
 

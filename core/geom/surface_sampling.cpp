@@ -132,12 +132,12 @@ SurfaceSamples sampleSurface(const std::vector<double>& positions, const std::ve
 SurfaceSamples poissonDiskSample(const std::vector<double>& positions, const std::vector<int64_t>& triangles,
                                  double radius, uint64_t seed) {
   if (!(radius > 0) || !std::isfinite(radius))
-    fail(ErrorKind::Value, "Poisson-disk radius must be finite and > 0 (got " + std::to_string(radius) + ")");
+    fail(ErrorKind::Value, "Poisson-disk radius must be finite and > 0 (got " + formatNumber(radius) + ")");
   const AreaSampler sampler(positions, triangles);
   const double packing = std::ceil(sampler.totalArea() / (std::sqrt(3.0) / 2 * radius * radius));
   const double budget = 30 * packing;
   if (!(budget <= 67108864.0))
-    fail(ErrorKind::Value, "Poisson-disk radius " + std::to_string(radius) +
+    fail(ErrorKind::Value, "Poisson-disk radius " + formatNumber(radius) +
                                " is too small for the surface area (more than 2^26 candidates)");
   Rng rng(seed);
   DiskGrid grid(radius);

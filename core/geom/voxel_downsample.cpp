@@ -22,7 +22,7 @@ std::vector<VoxelKey> voxelKeys(const PointCloud& cloud, double size) {
     for (int d = 0; d < 3; ++d) {
       const double k = std::floor((p[3 * i + d] - origin[d]) / size);
       if (!(k < limit))
-        fail(ErrorKind::Value, "voxel size " + std::to_string(size) + " is too small for the cloud's extent");
+        fail(ErrorKind::Value, "voxel size " + formatNumber(size) + " is too small for the cloud's extent");
       keys[i][d] = static_cast<int64_t>(k);
     }
   return keys;
@@ -50,7 +50,7 @@ void appendMean(const double* values, int width, const std::vector<int64_t>& ord
 
 PointCloud voxelDownsample(const PointCloud& cloud, double size) {
   if (!(size > 0) || !std::isfinite(size))
-    fail(ErrorKind::Value, "voxel size must be finite and > 0 (got " + std::to_string(size) + ")");
+    fail(ErrorKind::Value, "voxel size must be finite and > 0 (got " + formatNumber(size) + ")");
   if (cloud.empty()) return PointCloud();
   const std::vector<VoxelKey> keys = voxelKeys(cloud, size);
   const std::vector<int64_t> order = sortedByKey(keys);
