@@ -2,6 +2,8 @@
 // with its tgLang signature and doc string. The compiler (through api/), the REPL's
 // :modules/:types and the editor's completion all read this one table.
 #pragma once
+#include <atomic>
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -42,28 +44,45 @@ struct NativeConstant {
 
 class Registry {
  public:
-  void add(NativeFunction f) { functions_.push_back(std::move(f)); }
-  void addConstant(NativeConstant c) { constants_.push_back(std::move(c)); }
+  Registry() = default;
+  // Copies (and moves) see the whole contents: a registry filled on first use (lazy())
+  // is filled before it is copied.
+  Registry(const Registry& o);
+  Registry(Registry&& o) noexcept;
+  Registry& operator=(const Registry& o);
+  Registry& operator=(Registry&& o) noexcept;
+  ~Registry() = default;
+
+  // A registry that `fill` fills the first time anything reads or changes it (once, even
+  // when threads race for it), allocated for the life of the process: the standard one, so
+  // that a script using no library function never builds its thousand-odd strings.
+  using Fill = void (*)(Registry&);
+  static const Registry& lazy(Fill fill);
+
+  void add(NativeFunction f) { changing(); functions_.push_back(std::move(f)); }
+  void addConstant(NativeConstant c) { changing(); constants_.push_back(std::move(c)); }
   // A module with no functions yet still imports (e.g. `import parallel;`).
   void addModule(std::string name, std::string doc);
-  void addType(NativeTypeDecl t) { types_.push_back(std::move(t)); }
+  void addType(NativeTypeDecl t) { changing(); types_.push_back(std::move(t)); }
   // Hides a module from programs (its functions and constants go; methods stay): an
   // embedder's sandbox, e.g. a teaching lab without "utils/os".
   void removeModule(std::string_view name);
+  // Room for n functions in all (registration then moves no entry).
+  void reserveFunctions(size_t n) { changing(); functions_.reserve(n); }
 
   // Declares a library type and, through the returned builder, its constructors and
   // methods: one registration per type (see docs/architecture.md, "How to add a type").
   class TypeBuilder;
   TypeBuilder type(NativeTypeDecl t);
 
-  const std::vector<NativeFunction>& functions() const { return functions_; }
-  const std::vector<NativeConstant>& constants() const { return constants_; }
+  const std::vector<NativeFunction>& functions() const { ready(); return functions_; }
+  const std::vector<NativeConstant>& constants() const { ready(); return constants_; }
   struct ModuleInfo {
     std::string name;
     std::string doc;
   };
-  const std::vector<ModuleInfo>& modules() const { return modules_; }
-  const std::vector<NativeTypeDecl>& types() const { return types_; }
+  const std::vector<ModuleInfo>& modules() const { ready(); return modules_; }
+  const std::vector<NativeTypeDecl>& types() const { ready(); return types_; }
   const NativeTypeDecl* findType(std::string_view family) const;
   bool hasModule(std::string_view name) const;
 
@@ -71,11 +90,31 @@ class Registry {
   static std::string keyOf(const NativeFunction& f);
   int indexOfKey(std::string_view key) const;  // -1 if absent
 
+  // Differs between any two registries alive at once, and changes whenever the contents
+  // change: a cache of something derived from a registry (api/'s library interface) keys
+  // on it, so it never answers for a registry that was changed, or destroyed and another
+  // made at the same address.
+  // (Filling a lazy registry is no change: its stamp stays, and asking for it fills nothing.)
+  uint64_t stamp() const { return stamp_; }
+
  private:
+  explicit Registry(Fill fill);
+  // Before every read: runs a pending fill (filled registries pay one load and a branch).
+  void ready() const {
+    if (state_.load(std::memory_order_acquire) != kReady) fill();
+  }
+  void fill() const;
+  void changing();  // before every change: fills first, so the order stays the fill's, then re-stamps
+
+  enum : int { kReady = 0, kPending = 1, kFilling = 2 };
   std::vector<NativeFunction> functions_;
   std::vector<NativeConstant> constants_;
   std::vector<ModuleInfo> modules_;
   std::vector<NativeTypeDecl> types_;
+  uint64_t stamp_ = nextStamp();
+  Fill fill_ = nullptr;
+  mutable std::atomic<int> state_{kReady};
+  static uint64_t nextStamp();
 };
 
 namespace detail {

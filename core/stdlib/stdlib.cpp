@@ -5,6 +5,7 @@
 namespace tg {
 
 void registerStandardLibrary(Registry& r) {
+  r.reserveFunctions(r.functions().size() + 320);  // about 290 today: no entry is moved while registering
   registerMathModule(r);
   registerMathConstants(r);
   registerTestingModule(r);
@@ -24,13 +25,9 @@ void registerStandardLibrary(Registry& r) {
 }
 
 const Registry& standardRegistry() {
-  // Never destroyed: freeing its thousand-odd strings at exit was pure start-up-and-exit
-  // cost for every `tglang run` (the OS reclaims the memory anyway).
-  static const Registry& reg = *[] {
-    auto* r = new Registry;
-    registerStandardLibrary(*r);
-    return r;
-  }();
+  // Filled on first use: `print(1)` asks the registry nothing, and building its thousand-odd
+  // strings was most of such a script's start-up. Never destroyed (Registry::lazy).
+  static const Registry& reg = Registry::lazy(registerStandardLibrary);
   return reg;
 }
 
