@@ -19,9 +19,11 @@ namespace tg {
 
 struct LinkedProgram;
 
-// The library as the front end sees it (from a runtime registry). libraryInterfaceOf builds
-// it once per registry and keeps it for the life of the process.
-LibraryInterface makeLibraryInterface(const Registry& r);
+// The library as the front end sees it, answered from a runtime registry on demand
+// (api/library.cpp); the registry must outlive it and not change while it is in use.
+// libraryInterfaceOf makes one per registry (a new one once the registry has changed) and
+// keeps it for the life of the process.
+std::unique_ptr<LibraryInterface> makeLibraryInterface(const Registry& r);
 const LibraryInterface& libraryInterfaceOf(const Registry& r);
 
 // The registry a host runs with: the one it passed, else the standard library.

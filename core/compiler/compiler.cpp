@@ -136,7 +136,7 @@ class Compiler {
   }
   int str(const std::string& s) { return intern(p_.strings, stringIndex_, s); }
   int typeDesc(const Type& t) { return intern(p_.types, typeIndex_, typeToString(t)); }
-  int native(int sigIndex) { return intern(p_.natives, nativeIndex_, lib_.functions[sigIndex].key); }
+  int native(int sigIndex) { return intern(p_.natives, nativeIndex_, lib_.function(sigIndex).key); }
   static int intern(std::vector<std::string>& v, std::unordered_map<std::string, int>& idx,
                     const std::string& s) {
     auto it = idx.find(s);
@@ -966,7 +966,7 @@ class Compiler {
   }
 
   void pushLibraryConstant(int i) {
-    const NativeConstSig& c = lib_.constants[i];
+    const NativeConstSig& c = lib_.constant(i);
     switch (c.type.kind) {
       case TypeKind::Int: em_->emit(Op::PUSH_CONST, {constInt(c.ival)}); break;
       case TypeKind::Double: em_->emit(Op::PUSH_CONST, {constDouble(c.dval)}); break;

@@ -89,17 +89,6 @@ class Checker {
   Checker(CheckInput& in, DiagnosticSink& d) : in_(in), diags_(d), lib_(*in.library) {}
 
   CheckedProgram run() {
-    for (const std::string& m : lib_.modules) nativeModules_.insert(m);
-    for (size_t i = 0; i < lib_.functions.size(); ++i) {
-      const NativeSig& n = lib_.functions[i];
-      if (!n.module.empty()) nativeModules_.insert(n.module);
-      if (n.receiver.empty()) nativeFns_[n.module + "::" + n.name].push_back(static_cast<int>(i));
-      else nativeMethods_[n.receiver + "." + n.name].push_back(static_cast<int>(i));
-    }
-    for (size_t i = 0; i < lib_.constants.size(); ++i) {
-      nativeModules_.insert(lib_.constants[i].module);
-      nativeConsts_[lib_.constants[i].module + "::" + lib_.constants[i].name] = static_cast<int>(i);
-    }
     if (in_.previousGlobals) {
       for (const GlobalInfo& g : *in_.previousGlobals) {
         out_.globals.push_back(g);
@@ -175,10 +164,11 @@ class Checker {
       for (auto* other : in_.files)
         for (auto& m : other->modules)
           if (m == imp.path) userModule = true;
-      if (!nativeModules_.count(imp.path) && !userModule) {
+      const bool native = lib_.hasModule(imp.path);
+      if (!native && !userModule) {
         err(kImport, imp.range, "module '" + imp.path + "' is not available");
         badModules_.insert(imp.path);
-      } else if (nativeModules_.count(imp.path)) {
+      } else if (native) {
         out_.imports.push_back({imp.path, imp.alias});
       }
       fileAliases_[f][imp.alias] = imp.path;
@@ -314,7 +304,7 @@ class Checker {
     for (auto& fd : ast.functions) {
       std::string ns = fd->qualifier.empty() ? fileNs(f) : resolveNamespace(fd->qualifier);
       if (!fd->qualifier.empty() && fd->qualifier.find('/') == std::string::npos &&
-          !nativeModules_.count(fd->qualifier))
+          !lib_.hasModule(fd->qualifier))
         ns = fd->qualifier;
       declareFunction(*fd, ns, -1);
     }
@@ -854,7 +844,7 @@ class Checker {
       std::vector<Expr*> args;
       for (ExprPtr& a : s.ctorArgs) args.push_back(a.get());
       std::string recv = receiverName(t);
-      int n = resolveNative(nativeMethods_[recv + ".init"], args, s.range,
+      int n = resolveNative(lib_.methodOverloads(recv, "init"), args, s.range,
                             "constructor of type '" + t.name + "'", nullptr, true);
       if (n >= 0) {
         s.calleeRes = Res::NativeCtor;
@@ -1326,11 +1316,11 @@ class Checker {
       e.slot = g->second;
       return out_.globals[g->second].type;
     }
-    auto c = nativeConsts_.find(ns + "::" + e.name);
-    if (c != nativeConsts_.end()) {
+    const int c = lib_.constantIndex(ns, e.name);
+    if (c >= 0) {
       e.res = Res::Constant;
-      e.slot = c->second;  // index into LibraryInterface::constants
-      return lib_.constants[c->second].type;
+      e.slot = c;  // LibraryInterface::constant(c)
+      return lib_.constant(c).type;
     }
     if (badModules_.count(ns)) {
       err(kName, e.range, "'" + e.module + "::" + e.name + "' is not available (module '" + ns + "' is not available)");
@@ -1568,13 +1558,17 @@ class Checker {
       return -1;
     }
     std::vector<Candidate> cands;
-    for (int i : overloads) cands.push_back({i, &lib_.functions[i].sig.params, lib_.functions[i].sig.variadic});
+    for (int i : overloads) {
+      const Signature& sig = lib_.function(i).sig;
+      cands.push_back({i, &sig.params, sig.variadic});
+    }
     (void)receiver;
     return pickOverload(cands, args, at, what, true, nullptr);
   }
 
   Type nativeReturn(int n, const Type* receiver, const std::vector<Expr*>& args) {
-    const Type& r = lib_.functions[n].sig.ret;
+    const NativeSig& native = lib_.function(n);
+    const Type& r = native.sig.ret;
     if (r.is(TypeKind::Elem)) {
       if (receiver && receiver->is(TypeKind::Array) && receiver->elem != ElemType::Unknown)
         return scalarOfElem(receiver->elem);
@@ -1583,7 +1577,7 @@ class Checker {
     if (r.is(TypeKind::Self)) return receiver ? *receiver : T(TypeKind::Any);
     // math::sin(array<double,1>) keeps the argument's rank
     if (r.is(TypeKind::Array) && r.rank < 0 && !args.empty() && args[0]->type.is(TypeKind::Array) &&
-        lib_.functions[n].receiver.empty()) {
+        native.receiver.empty()) {
       Type t = r;
       t.rank = args[0]->type.rank;
       if (t.elem == ElemType::Unknown) t.elem = args[0]->type.elem;
@@ -1635,17 +1629,17 @@ class Checker {
     if (lib_.findType(e.name)) {  // ifile("data.txt"), plot("title"): library constructors
       if (anyInvalid(args)) return T(TypeKind::Invalid);
       Type t = Type::named(TypeKind::Native, e.name);
-      int n = resolveNative(nativeMethods_[receiverName(t) + ".init"], args, e.range,
+      int n = resolveNative(lib_.methodOverloads(receiverName(t), "init"), args, e.range,
                             "constructor of type '" + e.name + "'", nullptr, true);
       if (n < 0) return T(TypeKind::Invalid);
       e.res = Res::NativeCtor;
       e.slot = n;
       return t;
     }
-    auto nf = nativeFns_.find("::" + e.name);
-    if (nf != nativeFns_.end()) {
+    const std::vector<int> nf = lib_.functionOverloads("", e.name);
+    if (!nf.empty()) {
       if (anyInvalid(args)) return T(TypeKind::Invalid);
-      int n = resolveNative(nf->second, args, e.range, "function '" + e.name + "'", nullptr, true);
+      int n = resolveNative(nf, args, e.range, "function '" + e.name + "'", nullptr, true);
       if (n < 0) return T(TypeKind::Invalid);
       e.res = Res::Native;
       e.slot = n;
@@ -1682,18 +1676,18 @@ class Checker {
     }
     int sp = findSpecial(ns + "::" + e.name);
     if (sp >= 0) return constructorCall(e, sp, args);
-    auto nf = nativeFns_.find(ns + "::" + e.name);
-    if (nf == nativeFns_.end()) {
+    const std::vector<int> nf = lib_.functionOverloads(ns, e.name);
+    if (nf.empty()) {
       if (badModules_.count(ns))
         err(kName, e.range, "function '" + display + "' is not available (module '" + ns + "' is not available)");
-      else if (!nativeModules_.count(ns) && !userModuleExists(ns))
+      else if (!lib_.hasModule(ns) && !userModuleExists(ns))
         err(kName, e.range, "unknown module '" + e.module + "' in '" + display + "' (missing import?)");
       else
         err(kName, e.range, "function '" + display + "' is not available in module '" + ns + "'");
       return T(TypeKind::Invalid);
     }
     if (anyInvalid(args)) return T(TypeKind::Invalid);
-    int n = resolveNative(nf->second, args, e.range, "function '" + display + "'", nullptr, true);
+    int n = resolveNative(nf, args, e.range, "function '" + display + "'", nullptr, true);
     if (n < 0) return T(TypeKind::Invalid);
     e.res = Res::Native;
     e.slot = n;
@@ -1750,12 +1744,12 @@ class Checker {
       err(kType, e.range, "values of type " + typeToString(rt) + " have no methods");
       return T(TypeKind::Invalid);
     }
-    auto it = nativeMethods_.find(recv + "." + e.name);
-    if (it == nativeMethods_.end()) {
+    const std::vector<int> overloads = lib_.methodOverloads(recv, e.name);
+    if (overloads.empty()) {
       err(kName, e.range, "method '" + recv + "." + e.name + "' is not available");
       return T(TypeKind::Invalid);
     }
-    int n = resolveNative(it->second, args, e.range, "method '" + recv + "." + e.name + "'", &rt, true);
+    int n = resolveNative(overloads, args, e.range, "method '" + recv + "." + e.name + "'", &rt, true);
     if (n < 0) return T(TypeKind::Invalid);
     e.res = Res::Native;
     e.slot = n;
@@ -1786,7 +1780,7 @@ class Checker {
       return T(TypeKind::Invalid);
     }
     std::string recv = receiverName(rt);
-    if (!recv.empty() && nativeMethods_.count(recv + "." + e.name))
+    if (!recv.empty() && !lib_.methodOverloads(recv, e.name).empty())
       err(kType, e.range, "'" + e.name + "' is a method of " + recv + "; call it with (...)");
     else
       err(kType, e.range, "values of type " + typeToString(rt) + " have no field '" + e.name + "'");
@@ -1947,11 +1941,7 @@ class Checker {
   CheckedProgram out_;
   int curFile_ = 0;
   std::vector<std::unordered_map<std::string, std::string>> fileAliases_;
-  std::set<std::string> nativeModules_;
   std::set<std::string> badModules_;
-  std::unordered_map<std::string, std::vector<int>> nativeFns_;      // "module::name"
-  std::unordered_map<std::string, std::vector<int>> nativeMethods_;  // "recv.name"
-  std::unordered_map<std::string, int> nativeConsts_;
   std::unordered_map<std::string, std::vector<int>> userFns_;        // "ns::name"
   std::unordered_map<std::string, std::vector<int>> methodTable_;    // "Special.name"
   std::unordered_map<std::string, int> specialIndex_;

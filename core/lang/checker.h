@@ -11,8 +11,8 @@
 
 namespace tg {
 
-// What the library offers, as the front end sees it (built from the runtime registry by
-// api/, so the front end never depends on the VM).
+// What the library offers, as the front end sees it (api/ answers from the runtime
+// registry, so the front end never depends on the VM).
 struct NativeSig {
   std::string module;    // "" for globals and methods
   std::string receiver;  // "" for functions
@@ -40,16 +40,25 @@ struct NativeTypeSig {
   std::string doc;
 };
 
-struct LibraryInterface {
-  std::vector<NativeSig> functions;
-  std::vector<NativeConstSig> constants;
-  std::vector<std::string> modules;
-  std::vector<NativeTypeSig> types;
-  const NativeTypeSig* findType(const std::string& family) const {
-    for (const NativeTypeSig& t : types)
-      if (t.family == family) return &t;
-    return nullptr;
-  }
+// The library's questions and answers. api/'s implementation answers each from the registry
+// when it is first asked (a script that uses no library function asks nothing, and building
+// every entry up front was most of a short script's start-up). The references it returns
+// stay valid for the interface's life; it may be asked from several threads at once.
+class LibraryInterface {
+ public:
+  virtual ~LibraryInterface() = default;
+  // A module `import` accepts: one declared as such, or one with functions or constants.
+  virtual bool hasModule(const std::string& name) const = 0;
+  virtual const NativeTypeSig* findType(const std::string& family) const = 0;
+  // The overloads of the function `module::name` ("" module: a global function) and of the
+  // method `receiver.name` ("init": the receiver type's constructors), as function indices
+  // in registration order; empty if there are none.
+  virtual std::vector<int> functionOverloads(const std::string& module, const std::string& name) const = 0;
+  virtual std::vector<int> methodOverloads(const std::string& receiver, const std::string& name) const = 0;
+  virtual int constantIndex(const std::string& module, const std::string& name) const = 0;  // -1 if none
+  // By index from the lists above (a function whose signature does not parse is in none).
+  virtual const NativeSig& function(int index) const = 0;
+  virtual const NativeConstSig& constant(int index) const = 0;
 };
 
 struct FunctionInfo {
