@@ -147,7 +147,7 @@ VM::VM(std::shared_ptr<const LinkedProgram> prog, VMOptions opts,
   // configureProcessHeap, and must clear reused memory; the wasm heap has no lazily
   // zeroed pages at all), which was most of a short script's run time and RSS.
   static_assert(static_cast<int>(ValueType::None) == 0, "a zeroed Value must be none");
-  if (opts_.stackSlots < kStackChunk) opts_.stackSlots = kStackChunk;
+  if (opts_.stackSlots < kStackMinSlots) opts_.stackSlots = kStackMinSlots;
   stack_ = static_cast<Value*>(std::malloc(opts_.stackSlots * sizeof(Value)));
   if (!stack_) throw std::bad_alloc();
   stackLimit_ = stack_ + opts_.stackSlots;

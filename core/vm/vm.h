@@ -144,7 +144,8 @@ class VM final : public NativeContext {
   // execute() to run in full, false when it stopped at an opcode that is not its own.
   bool runFastPath(FastRegs& regs, size_t entryDepth);
   static constexpr int64_t kCallSlice = int64_t{1} << 20;  // budget per execute() entry in call() under wasm
-  static constexpr size_t kStackChunk = size_t{1} << 12;     // slots zeroed up front (64 KiB)
+  static constexpr size_t kStackMinSlots = size_t{1} << 12;  // the smallest stack (64 KiB)
+  static constexpr size_t kStackChunk = size_t{1} << 8;       // slots zeroed up front (4 KiB: one page)
   bool handleError(ThrownError& e, size_t entryDepth, Value*& sp);
   void captureTrace(ErrorObject& e);
   Value invokeFromNative(int function, const Value* args, int nargs, bool convert = false);
