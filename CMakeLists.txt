@@ -178,10 +178,32 @@ if(TG_CLI_SOURCES)
       "${CMAKE_CURRENT_SOURCE_DIR}/cmake/node_stack_prejs.js")
   else()
     target_link_libraries(tglang PRIVATE Threads::Threads)
-    # libstdc++ linked in: resolving its few thousand symbols at every start cost a third
-    # of `tglang run` on a one-line script (1.7M of 4.9M instructions, callgrind)
+    # A static executable: no dynamic loader, no libc/libm to map and relocate, no symbol
+    # lookups, no relocated pages to copy. `tglang run` of `print(1);` took 0.7-1.3 ms less
+    # than linked against the shared libc (bench/RESULTS.md, 2026-12-18; its floor on this
+    # machine, an empty static C program, is about 2 ms). Not position-independent (a
+    # static-pie relocates itself: 15 more page faults, 0.4 ms), so the executable's own
+    # code and data are not randomised (the heap, stack and mappings still are).
+    # TG_STATIC_CLI=OFF, or a toolchain without static libraries: only libstdc++ and
+    # libgcc linked in (resolving libstdc++'s few thousand symbols at every start cost a
+    # third of a one-line script's instructions).
+    option(TG_STATIC_CLI "Link the tglang executable statically (faster start-up)" ON)
     if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-      target_link_options(tglang PRIVATE -static-libstdc++ -static-libgcc)
+      if(TG_STATIC_CLI)
+        include(CheckCXXSourceCompiles)
+        set(CMAKE_REQUIRED_LINK_OPTIONS -static)
+        set(CMAKE_REQUIRED_LIBRARIES Threads::Threads)
+        check_cxx_source_compiles(
+          "#include <cmath>\n#include <thread>\nint main(int c, char**) { double r = 0; std::thread t([&] { r = std::sin(c); }); t.join(); return r > 2; }"
+          TG_CAN_LINK_STATIC)
+        unset(CMAKE_REQUIRED_LINK_OPTIONS)
+        unset(CMAKE_REQUIRED_LIBRARIES)
+      endif()
+      if(TG_STATIC_CLI AND TG_CAN_LINK_STATIC)
+        target_link_options(tglang PRIVATE -static)
+      else()
+        target_link_options(tglang PRIVATE -static-libstdc++ -static-libgcc)
+      endif()
     endif()
   endif()
 else()
