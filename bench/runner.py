@@ -13,8 +13,9 @@ at least once), then times --timed-runs more runs and prints
 
 so interpreter start-up, compilation and set-up are excluded. The runner checks that
 all implementations (and all repetitions) print the same checksum, takes the median of
-each process's timed runs as its sample and the median of the samples, and prints a
-table. `--write` also stores it in bench/RESULTS.md. `--baseline PATH` also runs every
+each process's timed runs as the process's time, runs --procs processes of every native
+implementation per repetition (interleaved) and takes the fastest of them as the
+repetition's sample, then the median of the samples, and prints a table. `--write` also stores it in bench/RESULTS.md. `--baseline PATH` also runs every
 .tg workload with a second native tglang (an older build, say), each repetition next to
 the main binary's, and adds "baseline ms" and "tgVM/baseline" columns (ratios above
 1.03 marked '!').
@@ -377,7 +378,13 @@ def main():
                          "the interpreter loop (default 1500)")
     ap.add_argument("--timed-runs", type=int, default=5,
                     help="timed kernel runs per process after the warm-up; the process's "
-                         "sample is their median (default 5)")
+                         "time is their median (default 5)")
+    ap.add_argument("--procs", type=int, default=3,
+                    help="processes per repetition of each kernel row's native programs "
+                         "(tgVM, baseline, Lua, Python; interleaved), the fastest process's "
+                         "time being the repetition's sample: a process lands on a fast or a "
+                         "slow phase of the machine as a whole, and a short kernel's timed "
+                         "runs all fall in one (default 3; the wasm runs: 1)")
     ap.add_argument("--quick", action="store_true", help="1 repetition, sizes / 10")
     ap.add_argument("--write", action="store_true", help="write bench/RESULTS.md")
     ap.add_argument("--no-wasm", action="store_true", help="skip the wasm build")
@@ -409,6 +416,8 @@ def main():
         args.baseline = os.path.abspath(args.baseline)
         args.baseline_label = args.baseline_label or args.baseline
     reps = 1 if args.quick else max(1, args.reps)
+    procs = 1 if args.quick else max(1, args.procs)
+    args.procs = procs
     wasm_reps = max(1, min(reps, args.wasm_reps))
 
     selected = WORKLOADS
@@ -432,7 +441,7 @@ def main():
     info = machine_info()
     info["rev"] = git_rev()  # when the binaries were copied (others may commit meanwhile)
     print(f"# tgLang benchmarks: {reps} rep(s) ({wasm_reps} for wasm) of "
-          f"{impls.timed_runs} timed run(s) each"
+          f"{procs} process(es) (fastest kept; 1 for wasm) of {impls.timed_runs} timed run(s) each"
           f"{' (quick sizes)' if args.quick else ''}, "
           f"{info['nproc']} cores, {info['cpu']}, load {info['load']}", flush=True)
     if impls.baseline:
@@ -474,46 +483,57 @@ def main():
                     if key[0] == "tg" and ("base", key[1]) in cmds:
                         j = order.index(("base", key[1]))
                         order[i], order[j] = order[j], order[i]
-            for key in order:
-                cmd = cmds[key]
-                if key[0].startswith("wasm") and rep >= wasm_reps:
-                    continue
-                if key[0] == "base" and base_bad:
-                    continue
-                try:
-                    label = key[0] if key[1] is None else f"{key[0]}@{key[1]}t"
-                    if w.kind == "process":
-                        out = run_process(cmd, impls.env, n, args.timeout, label, w.name,
-                                          args.procrun)
-                    else:
-                        out = run_program(cmd, impls.env, args.timeout, label)
-                except BenchError as e:
-                    msg = f"{w.name} [{key[0]}]: {e}"
-                    print(f"bench: FAILED {msg}", file=sys.stderr, flush=True)
-                    failures.append(msg)
-                    if key[0] == "base":
-                        base_bad = True
+            # kernel rows: `procs` rounds of every native program, interleaved; each
+            # program's fastest process of the repetition is its sample (whole-process
+            # rows run their own n processes and take the median: one round)
+            rounds = 1 if w.kind == "process" else procs
+            best = {}
+            for rnd in range(rounds):
+                for key in order:
+                    cmd = cmds[key]
+                    if key[0].startswith("wasm") and (rep >= wasm_reps or rnd > 0):
                         continue
-                    bad = True
-                    break
-                if out.get("clock") == "cpu":
-                    cpu_clock_lua = True
-                if ref is None:
-                    ref = (out["result"], key)
-                elif not same_checksum(out["result"], ref[0]):
-                    msg = (f"{w.name}: CHECKSUM MISMATCH: {key[0]} printed result="
-                           f"{out['result']} but {ref[1][0]} printed result={ref[0]}")
-                    print(f"bench: {msg}", file=sys.stderr, flush=True)
-                    failures.append(msg)
-                    if key[0] == "base":
-                        # (the reference is always tgVM's: it runs first in repetition 0)
-                        base_bad = True
+                    if key[0] == "base" and base_bad:
                         continue
-                    bad = True
+                    try:
+                        label = key[0] if key[1] is None else f"{key[0]}@{key[1]}t"
+                        if w.kind == "process":
+                            out = run_process(cmd, impls.env, n, args.timeout, label, w.name,
+                                              args.procrun)
+                        else:
+                            out = run_program(cmd, impls.env, args.timeout, label)
+                    except BenchError as e:
+                        msg = f"{w.name} [{key[0]}]: {e}"
+                        print(f"bench: FAILED {msg}", file=sys.stderr, flush=True)
+                        failures.append(msg)
+                        if key[0] == "base":
+                            base_bad = True
+                            continue
+                        bad = True
+                        break
+                    if out.get("clock") == "cpu":
+                        cpu_clock_lua = True
+                    if ref is None:
+                        ref = (out["result"], key)
+                    elif not same_checksum(out["result"], ref[0]):
+                        msg = (f"{w.name}: CHECKSUM MISMATCH: {key[0]} printed result="
+                               f"{out['result']} but {ref[1][0]} printed result={ref[0]}")
+                        print(f"bench: {msg}", file=sys.stderr, flush=True)
+                        failures.append(msg)
+                        if key[0] == "base":
+                            # (the reference is always tgVM's: it runs first in repetition 0)
+                            base_bad = True
+                            continue
+                        bad = True
+                        break
+                    best[key] = min(best.get(key, out["ms"]), out["ms"])
+                if bad:
                     break
-                samples[key].append(out["ms"])
             if bad:
                 break
+            for key, ms in best.items():
+                if not (key[0] == "base" and base_bad):
+                    samples[key].append(ms)
         if base_bad:
             for k in samples:
                 if k[0] == "base":
@@ -695,10 +715,11 @@ def write_results(table, notes, rows, info, reps, wasm_reps, args, elapsed, impl
     text = f"""# Benchmark results
 
 Written by `bench/run --write` (see [README.md](README.md) for what each workload
-does and how it is timed). Times are medians over {reps} process run(s) ({wasm_reps} for
-each wasm column), in milliseconds; a process's sample is the median of its
-{args.timed_runs} timed kernel run(s), which follow an untimed warm-up inside the program (the
-kernel repeated for {args.warmup_ms} ms, {args.wasm_warmup_ms} ms for the wasm runs; at least once).
+does and how it is timed). Times are medians over {reps} repetition(s) ({wasm_reps} for
+each wasm column), in milliseconds; a repetition's sample is the fastest of {args.procs}
+interleaved process(es) of each native program (one for wasm), and a process's time is the
+median of its {args.timed_runs} timed kernel run(s), which follow an untimed warm-up inside the
+program (the kernel repeated for {args.warmup_ms} ms, {args.wasm_warmup_ms} ms for the wasm runs; at least once).
 "Python" is plain Python for scalar workloads and NumPy for array workloads; the
 target column compares tgVM with the issue's baseline for the workload (Lua 5.4 for
 scalar workloads, NumPy for array workloads).
@@ -715,7 +736,8 @@ scalar workloads, NumPy for array workloads).
 
 {notes}
 
-Samples (ms, one per process, in run order):
+Samples (ms, one per repetition, in run order; the whole-process rows: each the median of
+the repetition's processes):
 
 {chr(10).join(samples)}
 """
