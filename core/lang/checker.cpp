@@ -69,17 +69,6 @@ bool sameParams(const std::vector<Type>& a, const std::vector<Type>& b) {
 }  // namespace
 
 CheckedProgram Checker::run() {
-  for (const std::string& m : lib_.modules) nativeModules_.insert(m);
-  for (size_t i = 0; i < lib_.functions.size(); ++i) {
-    const NativeSig& n = lib_.functions[i];
-    if (!n.module.empty()) nativeModules_.insert(n.module);
-    if (n.receiver.empty()) nativeFns_[n.module + "::" + n.name].push_back(static_cast<int>(i));
-    else nativeMethods_[n.receiver + "." + n.name].push_back(static_cast<int>(i));
-  }
-  for (size_t i = 0; i < lib_.constants.size(); ++i) {
-    nativeModules_.insert(lib_.constants[i].module);
-    nativeConsts_[lib_.constants[i].module + "::" + lib_.constants[i].name] = static_cast<int>(i);
-  }
   if (in_.previousGlobals) {
     for (const GlobalInfo& g : *in_.previousGlobals) {
       out_.globals.push_back(g);
@@ -149,10 +138,11 @@ void Checker::collectImports(int f) {
     for (auto* other : in_.files)
       for (auto& m : other->modules)
         if (m == imp.path) userModule = true;
-    if (!nativeModules_.count(imp.path) && !userModule) {
+    const bool native = lib_.hasModule(imp.path);
+    if (!native && !userModule) {
       err(kImport, imp.range, "module '" + imp.path + "' is not available");
       badModules_.insert(imp.path);
-    } else if (nativeModules_.count(imp.path)) {
+    } else if (native) {
       out_.imports.push_back({imp.path, imp.alias});
     }
     fileAliases_[f][imp.alias] = imp.path;
@@ -285,7 +275,7 @@ void Checker::collectFunctions(int f) {
   for (auto& fd : ast.functions) {
     std::string ns = fd->qualifier.empty() ? fileNs(f) : resolveNamespace(fd->qualifier);
     if (!fd->qualifier.empty() && fd->qualifier.find('/') == std::string::npos &&
-        !nativeModules_.count(fd->qualifier))
+        !lib_.hasModule(fd->qualifier))
       ns = fd->qualifier;
     declareFunction(*fd, ns, -1);
   }
@@ -803,7 +793,7 @@ void Checker::checkConstruction(Stmt& s, const Type& t) {
     std::vector<Expr*> args;
     for (ExprPtr& a : s.ctorArgs) args.push_back(a.get());
     std::string recv = receiverName(t);
-    int n = resolveNative(nativeMethods_[recv + ".init"], args, s.range,
+    int n = resolveNative(lib_.methodOverloads(recv, "init"), args, s.range,
                           "constructor of type '" + t.name + "'");
     if (n >= 0) {
       s.calleeRes = Res::NativeCtor;
@@ -1129,11 +1119,11 @@ Type Checker::moduleNameType(Expr& e) {
     e.slot = g->second;
     return out_.globals[g->second].type;
   }
-  auto c = nativeConsts_.find(ns + "::" + e.name);
-  if (c != nativeConsts_.end()) {
+  const int c = lib_.constantIndex(ns, e.name);
+  if (c >= 0) {
     e.res = Res::Constant;
-    e.slot = c->second;  // index into LibraryInterface::constants
-    return lib_.constants[c->second].type;
+    e.slot = c;  // LibraryInterface::constant(c)
+    return lib_.constant(c).type;
   }
   if (badModules_.count(ns)) {
     err(kName, e.range, "'" + e.module + "::" + e.name + "' is not available (module '" + ns + "' is not available)");
@@ -1262,7 +1252,7 @@ Type Checker::fieldType(Expr& e) {
     return T(TypeKind::Invalid);
   }
   std::string recv = receiverName(rt);
-  if (!recv.empty() && nativeMethods_.count(recv + "." + e.name))
+  if (!recv.empty() && !lib_.methodOverloads(recv, e.name).empty())
     err(kType, e.range, "'" + e.name + "' is a method of " + recv + "; call it with (...)");
   else
     err(kType, e.range, "values of type " + typeToString(rt) + " have no field '" + e.name + "'");
@@ -1406,12 +1396,16 @@ int Checker::resolveNative(const std::vector<int>& overloads, std::vector<Expr*>
     return -1;
   }
   std::vector<Candidate> cands;
-  for (int i : overloads) cands.push_back({i, &lib_.functions[i].sig.params, lib_.functions[i].sig.variadic});
+  for (int i : overloads) {
+    const Signature& sig = lib_.function(i).sig;
+    cands.push_back({i, &sig.params, sig.variadic});
+  }
   return pickOverload(cands, args, at, what, true);
 }
 
 Type Checker::nativeReturn(int n, const Type* receiver, const std::vector<Expr*>& args) {
-  const Type& r = lib_.functions[n].sig.ret;
+  const NativeSig& native = lib_.function(n);
+  const Type& r = native.sig.ret;
   if (r.is(TypeKind::Elem)) {
     if (receiver && receiver->is(TypeKind::Array) && receiver->elem != ElemType::Unknown)
       return scalarOfElem(receiver->elem);
@@ -1420,7 +1414,7 @@ Type Checker::nativeReturn(int n, const Type* receiver, const std::vector<Expr*>
   if (r.is(TypeKind::Self)) return receiver ? *receiver : T(TypeKind::Any);
   // math::sin(array<double,1>) keeps the argument's rank
   if (r.is(TypeKind::Array) && r.rank < 0 && !args.empty() && args[0]->type.is(TypeKind::Array) &&
-      lib_.functions[n].receiver.empty()) {
+      native.receiver.empty()) {
     Type t = r;
     t.rank = args[0]->type.rank;
     if (t.elem == ElemType::Unknown) t.elem = args[0]->type.elem;
@@ -1472,17 +1466,17 @@ Type Checker::callType(Expr& e) {
   if (lib_.findType(e.name)) {  // ifile("data.txt"), plot("title"): library constructors
     if (anyInvalid(args)) return T(TypeKind::Invalid);
     Type t = Type::named(TypeKind::Native, e.name);
-    int n = resolveNative(nativeMethods_[receiverName(t) + ".init"], args, e.range,
+    int n = resolveNative(lib_.methodOverloads(receiverName(t), "init"), args, e.range,
                           "constructor of type '" + e.name + "'");
     if (n < 0) return T(TypeKind::Invalid);
     e.res = Res::NativeCtor;
     e.slot = n;
     return t;
   }
-  auto nf = nativeFns_.find("::" + e.name);
-  if (nf != nativeFns_.end()) {
+  const std::vector<int> nf = lib_.functionOverloads("", e.name);
+  if (!nf.empty()) {
     if (anyInvalid(args)) return T(TypeKind::Invalid);
-    int n = resolveNative(nf->second, args, e.range, "function '" + e.name + "'");
+    int n = resolveNative(nf, args, e.range, "function '" + e.name + "'");
     if (n < 0) return T(TypeKind::Invalid);
     e.res = Res::Native;
     e.slot = n;
@@ -1519,18 +1513,18 @@ Type Checker::moduleCallType(Expr& e) {
   }
   int sp = findSpecial(ns + "::" + e.name);
   if (sp >= 0) return constructorCall(e, sp, args);
-  auto nf = nativeFns_.find(ns + "::" + e.name);
-  if (nf == nativeFns_.end()) {
+  const std::vector<int> nf = lib_.functionOverloads(ns, e.name);
+  if (nf.empty()) {
     if (badModules_.count(ns))
       err(kName, e.range, "function '" + display + "' is not available (module '" + ns + "' is not available)");
-    else if (!nativeModules_.count(ns) && !userModuleExists(ns))
+    else if (!lib_.hasModule(ns) && !userModuleExists(ns))
       err(kName, e.range, "unknown module '" + e.module + "' in '" + display + "' (missing import?)");
     else
       err(kName, e.range, "function '" + display + "' is not available in module '" + ns + "'");
     return T(TypeKind::Invalid);
   }
   if (anyInvalid(args)) return T(TypeKind::Invalid);
-  int n = resolveNative(nf->second, args, e.range, "function '" + display + "'");
+  int n = resolveNative(nf, args, e.range, "function '" + display + "'");
   if (n < 0) return T(TypeKind::Invalid);
   e.res = Res::Native;
   e.slot = n;
@@ -1587,12 +1581,12 @@ Type Checker::methodCallType(Expr& e) {
     err(kType, e.range, "values of type " + typeToString(rt) + " have no methods");
     return T(TypeKind::Invalid);
   }
-  auto it = nativeMethods_.find(recv + "." + e.name);
-  if (it == nativeMethods_.end()) {
+  const std::vector<int> overloads = lib_.methodOverloads(recv, e.name);
+  if (overloads.empty()) {
     err(kName, e.range, "method '" + recv + "." + e.name + "' is not available");
     return T(TypeKind::Invalid);
   }
-  int n = resolveNative(it->second, args, e.range, "method '" + recv + "." + e.name + "'");
+  int n = resolveNative(overloads, args, e.range, "method '" + recv + "." + e.name + "'");
   if (n < 0) return T(TypeKind::Invalid);
   e.res = Res::Native;
   e.slot = n;

@@ -206,11 +206,8 @@ class Checker {
   FuncCtx* ctx_ = nullptr;  // the function being checked
   int curFile_ = 0;
   std::vector<std::unordered_map<std::string, std::string>> fileAliases_;
-  std::set<std::string> nativeModules_;
   std::set<std::string> badModules_;
-  std::unordered_map<std::string, std::vector<int>> nativeFns_;      // "module::name"
-  std::unordered_map<std::string, std::vector<int>> nativeMethods_;  // "recv.name"
-  std::unordered_map<std::string, int> nativeConsts_;
+
   std::unordered_map<std::string, std::vector<int>> userFns_;        // "ns::name"
   std::unordered_map<std::string, std::vector<int>> methodTable_;    // "Special.name"
   std::unordered_map<std::string, int> specialIndex_;
