@@ -30,6 +30,10 @@ Options for the thesis listings (whose directory is read-only):
     --directives FILE  extra directives, one per line, `key: value` (the `//` is optional)
     --cwd DIR          working directory (created if missing); the file is then passed
                        by absolute path instead of by basename
+    --prelude FILE / --epilogue FILE
+                       a fragment listing runs inside a program of ours: the driver writes
+                       <cwd>/<name>.tg = prelude + the listing's text, unchanged + epilogue
+                       and runs that (needs --cwd)
     --check-listing    run `<exe> check FILE`; pass if exit 0, or exit 2 where every
                        diagnostic says "is not available" (or matches an `allow:` line of
                        --check-rules FILE; `expect:` lines must appear in stderr)
@@ -184,6 +188,12 @@ def run_one(exe, path, opts, log):
         cwd = os.path.abspath(opts.cwd)
         os.makedirs(cwd, exist_ok=True)
         target = path
+        if opts.prelude or opts.epilogue:
+            parts = [read_text(opts.prelude) if opts.prelude else "", source,
+                     read_text(opts.epilogue) if opts.epilogue else ""]
+            target = os.path.join(cwd, base)
+            with open(target, "w", encoding="utf-8") as f:
+                f.write("\n".join(p if p.endswith("\n") or not p else p + "\n" for p in parts))
     else:
         cwd, target = directory, base
     expected_file = opts.expected or os.path.join(directory, stem + ".out")
@@ -369,6 +379,8 @@ def main(argv):
     ap.add_argument("--directives", metavar="FILE", help="extra directives file")
     ap.add_argument("--cwd", metavar="DIR", help="working directory (created if missing)")
     ap.add_argument("--check-listing", action="store_true", help="listing check mode")
+    ap.add_argument("--prelude", help="program text before a fragment listing")
+    ap.add_argument("--epilogue", help="program text after a fragment listing")
     ap.add_argument("--via-tgb", action="store_true",
                     help="compile each test to .tgb and run that instead of the source")
     ap.add_argument("--check-rules", help="listing check rules file (allow:/expect: lines)")
