@@ -10,6 +10,7 @@
 
 #include "geom/mesh_io.h"
 #include "stdlib/geom_util.h"
+#include "stdlib/point_cloud_type.h"
 #include "stdlib/stdlib.h"
 
 namespace tg {
@@ -159,6 +160,19 @@ MESH_METHOD(mBoundaryLoopIndices, "boundaryLoopIndices",
             auto loops = c.mesh().boundaryLoops();
             auto out = makeCollection();
             for (auto& l : loops) out->items.push_back(intArray(std::move(l)));
+            return out.value())
+MESH_METHOD(mBoundaryLoops, "boundaryLoops",
+            const SurfaceMesh& m = c.mesh();
+            auto out = makeCollection();
+            for (const auto& loop : m.boundaryLoops()) {
+              geom::CurveNetwork net;
+              for (int64_t v : loop) net.addNode(m.position(v));
+              const auto n = static_cast<int64_t>(loop.size());
+              for (int64_t k = 0; k < n; ++k) net.addEdge(k, (k + 1) % n);
+              std::vector<double> ids(loop.begin(), loop.end());
+              net.setNodeProperty("vertex", 1, std::move(ids));
+              out->items.push_back(curveNetworkValue(std::move(net)));
+            }
             return out.value())
 MESH_METHOD(mEuler, "eulerCharacteristic", return integer(c.mesh().eulerCharacteristic()))
 MESH_METHOD(mGenus, "genus", return integer(c.mesh().genus()))
@@ -450,6 +464,7 @@ void registerSurfaceMesh(Registry& r) {
       .method<mComponentLabels>("componentLabels", "() -> array<int,1>", "Component of each vertex [V], numbered in order of first vertex.")
       .method<mBoundaryLoopCount>("boundaryLoopCount", "() -> int", "Closed loops of boundary edges.")
       .method<mBoundaryLoopIndices>("boundaryLoopIndices", "() -> collection", "Each boundary loop as an int array of vertex ids.")
+      .method<mBoundaryLoops>("boundaryLoops", "() -> collection", "Each boundary loop as a closed curveNetwork (node property \"vertex\": the mesh vertex id).")
       .method<mEuler>("eulerCharacteristic", "() -> int", "V - E + F.")
       .method<mGenus>("genus", "() -> int", "(2C - chi - b) / 2 for C components and b boundary loops.")
       .method<mIsClosed>("isClosed", "() -> bool", "No boundary edges.")
