@@ -58,11 +58,17 @@ run_fuzz() {
     rm -rf "$art"; mkdir -p "$corpus" "$art"
     seed_corpus "$t" "$corpus"
     local dict=()
-    [[ -f tests/fuzz/$t.dict ]] && dict=(-dict="tests/fuzz/$t.dict")
+    [[ -f tests/fuzz/$t.dict ]] && dict=(-dict="$ROOT/tests/fuzz/$t.dict")
     echo "---- $t: ${FUZZ_SECONDS}s on $(ls "$corpus" | wc -l) corpus files"
-    build/fuzz/"$t" -max_total_time="$FUZZ_SECONDS" -timeout=10 -rss_limit_mb=2048 -max_len=16384 \
-      -print_final_stats=1 "${dict[@]}" -artifact_prefix="$art/" "$corpus" 2>&1 | tee "$LOGDIR/fuzz_$t.log"
+    # From a scratch directory: programs the fuzzer makes up may write files (ofile,
+    # mesh.save, plot.save) under relative names it invented.
+    local scratch
+    scratch=$(mktemp -d)
+    (cd "$scratch" && "$ROOT/build/fuzz/$t" -max_total_time="$FUZZ_SECONDS" -timeout=10 -rss_limit_mb=2048 \
+      -max_len=16384 -print_final_stats=1 "${dict[@]}" -artifact_prefix="$ROOT/$art/" "$ROOT/$corpus") 2>&1 \
+      | tee "$LOGDIR/fuzz_$t.log"
     local rc=${PIPESTATUS[0]}
+    rm -rf "$scratch"
     local execs
     execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$LOGDIR/fuzz_$t.log" | tail -1)
     if ((rc != 0)); then
