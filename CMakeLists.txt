@@ -143,6 +143,10 @@ else()
   set(THREADS_PREFER_PTHREAD_FLAG ON)
   find_package(Threads REQUIRED)
   target_link_libraries(tg_config INTERFACE Threads::Threads)
+  # One section per function, so the CLI can be linked in cmake/tglang.order (below)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(tg_config INTERFACE -ffunction-sections)
+  endif()
   target_compile_definitions(tg_config INTERFACE TG_HAVE_THREADS=1)
 endif()
 
@@ -203,6 +207,22 @@ if(TG_CLI_SOURCES)
         target_link_options(tglang PRIVATE -static)
       else()
         target_link_options(tglang PRIVATE -static-libstdc++ -static-libgcc)
+      endif()
+      # The functions a short script runs, first and together (cmake/tglang.order, made by
+      # scripts/startup_order.sh): start-up then faults in a few 64 KiB windows of code
+      # instead of 38 of the 56 (a fault costs 10-20 us on the benchmark machine). Needs
+      # lld for --symbol-ordering-file; without it the order is the linker's own.
+      set(TG_CLI_ORDER "${CMAKE_CURRENT_SOURCE_DIR}/cmake/tglang.order")
+      if(EXISTS "${TG_CLI_ORDER}")
+        include(CheckCXXSourceCompiles)
+        set(CMAKE_REQUIRED_LINK_OPTIONS -fuse-ld=lld)
+        check_cxx_source_compiles("int main() { return 0; }" TG_HAVE_LLD)
+        unset(CMAKE_REQUIRED_LINK_OPTIONS)
+        if(TG_HAVE_LLD)
+          target_link_options(tglang PRIVATE -fuse-ld=lld "LINKER:--symbol-ordering-file=${TG_CLI_ORDER}"
+                              "LINKER:--no-warn-symbol-ordering")
+          set_property(TARGET tglang APPEND PROPERTY LINK_DEPENDS "${TG_CLI_ORDER}")
+        endif()
       endif()
     endif()
   endif()
