@@ -12,7 +12,7 @@
 
 namespace tg {
 
-bool VM::runFastPath(FastRegs& r, size_t entryDepth) {
+TG_LOOP_ALIGN bool VM::runFastPath(FastRegs& r, size_t entryDepth) {
   const int32_t* ip = r.ip;
   Value* sp = r.sp;
   Value* base = r.base;

@@ -401,7 +401,7 @@ Value iterItem(const Value& v, int64_t i) {
   return v.as<NativeObject>()->iterItem(i);
 }
 
-bool VM::execute(size_t entryDepth, int64_t* budget) {
+TG_LOOP_ALIGN bool VM::execute(size_t entryDepth, int64_t* budget) {
 #if TG_COMPUTED_GOTO
   static void* const kLabels[] = {
 #define TG_LABEL(name, operands, pops, perCount, pushes, doc) &&L_##name,

@@ -18,6 +18,16 @@
 #define TG_LIKELY(x) __builtin_expect(!!(x), 1)
 #define TG_UNLIKELY(x) __builtin_expect(!!(x), 0)
 
+// The two instruction loops start on a cache line (64 bytes): their speed depends on where
+// their hot cases fall relative to the front end's fetch windows, and otherwise that moved
+// with every change elsewhere in the executable (the link order put them at offset 48 of a
+// line, 0.5-6% slower than at 0 across the loop workloads, 2026-12-18).
+#if (defined(__GNUC__) || defined(__clang__)) && !defined(__EMSCRIPTEN__)
+#define TG_LOOP_ALIGN __attribute__((aligned(64)))
+#else
+#define TG_LOOP_ALIGN
+#endif
+
 namespace tg {
 
 // Opcodes only the fast path implements: it always runs them in full.
