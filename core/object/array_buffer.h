@@ -87,8 +87,9 @@ class ArrayBuffer final : public ArrayView {
   size_t size() const { return isView() ? viewSize_ : own_.size(); }
   bool empty() const { return size() == 0; }
 
-  // Reads: never copy.
-  const T* data() const { return isView() ? view_ : own_.data(); }
+  // Reads: never copy. One load, as for a plain vector (the interpreter's element loads
+  // depend on it): ptr_ is the view or the own buffer, whichever holds the elements.
+  const T* data() const { return ptr_.load(std::memory_order_acquire); }
   const T* cdata() const { return data(); }  // a read through a non-const array
   const T& operator[](size_t k) const { return data()[k]; }
   const T* begin() const { return data(); }
@@ -104,18 +105,16 @@ class ArrayBuffer final : public ArrayView {
   T& back() { own(); return own_.back(); }
 
   // Whole-content replacement drops the view without copying it.
-  void assign(size_t n, const T& x) { forget(); own_.assign(n, x); }
+  void assign(size_t n, const T& x) { forget(); own_.assign(n, x); sync(); }
   template <class It>
-  void assign(It first, It last) { forget(); own_.assign(first, last); }
-  ArrayBuffer& operator=(std::vector<T> v) { forget(); own_ = std::move(v); return *this; }
-  void clear() { forget(); own_.clear(); }
+  void assign(It first, It last) { forget(); own_.assign(first, last); sync(); }
+  ArrayBuffer& operator=(std::vector<T> v) { forget(); own_ = std::move(v); sync(); return *this; }
+  void clear() { forget(); own_.clear(); sync(); }
 
-  void resize(size_t n, const T& fill = T()) { own(); own_.resize(n, fill); }
-  void reserve(size_t n) { own(); reserveHuge(own_, n); }
-  void push_back(const T& x) { own(); pushBackHuge(own_, x); }
-  void swap(ArrayBuffer& o) { own(); o.own(); own_.swap(o.own_); }
-  // The own buffer for the huge-page helpers (a view is copied first).
-  std::vector<T>& storage() { own(); return own_; }
+  void resize(size_t n, const T& fill = T()) { own(); own_.resize(n, fill); sync(); }
+  void reserve(size_t n) { own(); reserveHuge(own_, n); sync(); }
+  void push_back(const T& x) { own(); pushBackHuge(own_, x); sync(); }
+  void swap(ArrayBuffer& o) { own(); o.own(); own_.swap(o.own_); sync(); o.sync(); }
 
   // Makes this (empty, own) buffer a view of n elements at p, kept alive by owner.
   void setView(const T* p, size_t n, Value owner, ViewedMemory* memory) {
@@ -123,6 +122,7 @@ class ArrayBuffer final : public ArrayView {
     own_.shrink_to_fit();
     view_ = p;
     viewSize_ = n;
+    ptr_.store(p, std::memory_order_release);
     attach(std::move(owner), memory);
   }
 
@@ -139,13 +139,17 @@ class ArrayBuffer final : public ArrayView {
   }
   void forget() {
     if (isView()) detach(false);  // the content is about to be replaced: nothing to copy
+    sync();
   }
   void copyViewed() override {
     reserveHuge(own_, viewSize_);
     own_.assign(view_, view_ + viewSize_);
+    sync();  // readers on other threads see the same elements either way
   }
+  void sync() { ptr_.store(own_.data(), std::memory_order_release); }
 
   std::vector<T> own_;
+  std::atomic<const T*> ptr_{nullptr};
   const T* view_ = nullptr;
   size_t viewSize_ = 0;
 };
