@@ -123,11 +123,11 @@ std::string writeObj(const PolygonSoup& soup);
 std::string writeOff(const PolygonSoup& soup);
 std::string writePly(const PolygonSoup& soup, bool ascii);
 
-// Little-endian scalars in a byte buffer (any host).
-template <class T>
-inline T loadLE(const unsigned char* p) {
+// Scalars of a given byte order in a byte buffer (any host).
+template <class T, std::endian Order>
+inline T loadOrdered(const unsigned char* p) {
   unsigned char b[sizeof(T)];
-  if constexpr (std::endian::native == std::endian::little) {
+  if constexpr (std::endian::native == Order) {
     std::memcpy(b, p, sizeof(T));
   } else {
     for (size_t i = 0; i < sizeof(T); ++i) b[i] = p[sizeof(T) - 1 - i];
@@ -136,6 +136,10 @@ inline T loadLE(const unsigned char* p) {
   std::memcpy(&v, b, sizeof(T));
   return v;
 }
+template <class T>
+inline T loadLE(const unsigned char* p) { return loadOrdered<T, std::endian::little>(p); }
+template <class T>
+inline T loadBE(const unsigned char* p) { return loadOrdered<T, std::endian::big>(p); }
 template <class T>
 inline void appendLE(std::string& out, T v) {
   unsigned char b[sizeof(T)];

@@ -61,19 +61,6 @@ struct Element {
 enum class Encoding { Ascii, LittleEndian, BigEndian };
 
 template <class T>
-T loadBE(const unsigned char* p) {
-  unsigned char b[sizeof(T)];
-  if constexpr (std::endian::native == std::endian::big) {
-    std::memcpy(b, p, sizeof(T));
-  } else {
-    for (size_t i = 0; i < sizeof(T); ++i) b[i] = p[sizeof(T) - 1 - i];
-  }
-  T v;
-  std::memcpy(&v, b, sizeof(T));
-  return v;
-}
-
-template <class T>
 double load(const unsigned char* p, bool big) {
   return static_cast<double>(big ? loadBE<T>(p) : loadLE<T>(p));
 }

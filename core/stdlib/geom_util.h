@@ -53,6 +53,28 @@ inline void reserveBudget(double bytes) {
 }
 constexpr double kBytesPerMeshFace = 160;  // OpenMesh: a face, 1.5 edges, 3 halfedges, 0.5 vertex
 
+// One method call on a geometry object T (a NativeObject that is also ViewedMemory): the
+// typed arguments, the receiver, and edit(), which first gives array views of the
+// object's memory their own copy.
+template <class T>
+struct MethodCall {
+  MethodCall(Value* a, int n, const char* what) : g(a, n, what, true), self(a[0]), obj(g.template native<T>(0)) {}
+  native::Args g;
+  Value self;
+  T* obj;
+  T& edit() {
+    obj->detachViews();
+    return *obj;
+  }
+};
+
+// Runs f(call) for a method of C (a MethodCall), its GeomErrors raised as tgLang errors.
+template <class C, class F>
+Value methodCall(Value* a, int n, const char* what, F&& f) {
+  C c(a, n, what);
+  return guarded(what, [&] { return f(c); });
+}
+
 // The vector becomes the array's buffer (moved, not copied).
 inline Value doubleArray(std::vector<double>&& v, std::vector<int64_t> dims) {
   auto a = makeArray(DType::Double, {0});

@@ -79,6 +79,11 @@ void addProperties(vis::Structure& s, vis::Location on, const std::string& name,
   else if (width == 3) s.quantities.push_back(vis::vectorQuantity(name, on, std::move(values)));
 }
 
+// A cloud's or network's properties, in name order as the table keeps them.
+void addProperties(vis::Structure& s, vis::Location on, const geom::PropertyTable& table) {
+  for (const auto& [name, prop] : table.all()) addProperties(s, on, name, prop.width, prop.values);
+}
+
 Value pNew(NativeContext&, Value* a, int n) {
   auto o = makeNative<PlotObject>();
   if (n > 0) o->scene.title = Args(a, n, "plot").str(0);
@@ -120,10 +125,7 @@ Value pAddPointCloud(NativeContext&, Value* a, int n) {
   PlotObject* p = g.native<PlotObject>(0);
   const geom::PointCloud& c = g.native<PointCloudObject>(2)->cloud;
   vis::Structure s = vis::pointCloud(g.str(1), c.positions());
-  for (const auto& name : c.propertyNames()) {
-    const auto& prop = c.property(name);
-    addProperties(s, vis::Location::Point, name, prop.width, prop.values);
-  }
+  addProperties(s, vis::Location::Point, c.properties());
   put(p, std::move(s));
   return Value();
 }
@@ -133,10 +135,7 @@ Value pAddCurveNetwork(NativeContext&, Value* a, int n) {
   PlotObject* p = g.native<PlotObject>(0);
   const geom::CurveNetwork& c = g.native<CurveNetworkObject>(2)->net;
   vis::Structure s = vis::curveNetwork(g.str(1), c.positions(), toU32(c.edges(), "addCurveNetwork"));
-  for (const auto& name : c.nodePropertyNames()) {
-    const auto& prop = c.getNodeProperty(name);
-    addProperties(s, vis::Location::Node, name, prop.width, prop.values);
-  }
+  addProperties(s, vis::Location::Node, c.nodeProperties());
   put(p, std::move(s));
   return Value();
 }

@@ -71,24 +71,12 @@ Value box(const geom::Box3& b) {
   return doubleArray({b.min[0], b.min[1], b.min[2], b.max[0], b.max[1], b.max[2]}, {2, 3});
 }
 
-// A method call on T (PointCloudObject or CurveNetworkObject): edit() gives array views of
-// the object their own copy first.
 template <class T>
-struct On {
-  On(Value* a, int n, const char* what) : g(a, n, what, true), self(a[0]), obj(g.template native<T>(0)) {}
-  Args g;
-  Value self;
-  T* obj;
-  T& edit() {
-    obj->detachViews();
-    return *obj;
-  }
-};
+using On = geomb::MethodCall<T>;
 
 template <class T, class F>
 Value call(Value* a, int n, const char* what, F&& f) {
-  On<T> c(a, n, what);
-  return guarded(what, [&] { return f(c); });
+  return geomb::methodCall<On<T>>(a, n, what, std::forward<F>(f));
 }
 
 std::vector<double> pointsArg(const Args& g, int k, const char* what) {

@@ -26,25 +26,17 @@ using geomb::guarded;
 using geomb::intArray;
 using native::Args;
 
-// One method call: the typed arguments, the receiver, and the mesh to read or to edit
-// (edit() first gives array views of the mesh their own copy).
-struct Call {
-  Call(Value* a, int n, const char* what) : g(a, n, what, true), self(a[0]), obj(g.native<MeshObject>(0)) {}
-  Args g;
-  Value self;
-  MeshObject* obj;
+// A method call on a mesh: the mesh to read, or to edit (views copied first).
+struct Call : geomb::MethodCall<MeshObject> {
+  using MethodCall::MethodCall;
   const SurfaceMesh& mesh() const { return obj->mesh; }
-  SurfaceMesh& edit() {
-    obj->detachViews();
-    return obj->mesh;
-  }
+  SurfaceMesh& edit() { return MethodCall::edit().mesh; }
   int64_t id(int k) const { return g.integer(k); }
 };
 
 template <class F>
 Value call(Value* a, int n, const char* what, F&& f) {
-  Call c(a, n, what);
-  return guarded(what, [&] { return f(c); });
+  return geomb::methodCall<Call>(a, n, what, std::forward<F>(f));
 }
 
 Value none() { return Value(); }
@@ -181,16 +173,13 @@ MESH_METHOD(mIsManifold, "isManifold", return boolean(c.mesh().isManifold()))
 
 // ---------------------------------------------------------------- edits
 
-MESH_METHOD(mEdgeSplit, "edgeSplit", const int64_t e = c.id(1); c.mesh().edgeLength(e); return integer(c.edit().edgeSplit(e)))
-MESH_METHOD(mEdgeCollapse, "edgeCollapse",
-            const int64_t e = c.id(1);
-            if (!c.mesh().isCollapseOk(e)) return boolean(false);
-            return boolean(c.edit().edgeCollapse(e)))
+// Edits check their own legality (an illegal one changes nothing); views are copied
+// first either way, which a read of them cannot tell apart.
+MESH_METHOD(mEdgeSplit, "edgeSplit", return integer(c.edit().edgeSplit(c.id(1))))
+MESH_METHOD(mEdgeCollapse, "edgeCollapse", return boolean(c.edit().edgeCollapse(c.id(1))))
 MESH_METHOD(mEdgeFlip, "edgeFlip",
-            const int64_t e = c.id(1);
             const bool force = c.g.count() > 2 && c.g.boolean(2);
-            if (!c.mesh().isFlipOk(e) || (!force && !c.mesh().flipImprovesValence(e))) return boolean(false);
-            return boolean(c.edit().edgeFlip(e, force)))
+            return boolean(c.edit().edgeFlip(c.id(1), force)))
 MESH_METHOD(mIsCollapseOk, "isCollapseOk", return boolean(c.mesh().isCollapseOk(c.id(1))))
 MESH_METHOD(mIsFlipOk, "isFlipOk", return boolean(c.mesh().isFlipOk(c.id(1))))
 MESH_METHOD(mCompact, "compact", c.edit().compact(); return none())
