@@ -132,11 +132,13 @@ TG_LOOP_ALIGN bool VM::runFastPath(FastRegs& r, size_t entryDepth) {
       case Op::ADD_LOCAL_TO_LOCAL_D: base[ip[0]].addDoubleRaw(base[ip[1]].asDouble()); ip += 2; break;
 
       // ---- elements: rank-1 typed arrays, collections and dense tables held in locals
+      // (rank 1 tested as shape.size() == 1, not rank() == 1: rank()'s int cast kept the
+      // compiler from comparing the vector's byte length directly, one shift per access)
 #define ALOAD_LL(name, DT, buf, setter)                                                        \
   case Op::name: {                                                                             \
     const ArrayObject* a = typedArray(base[ip[0]], DT);                                        \
     const int64_t k = base[ip[1]].asInt();                                                     \
-    if (!(a && a->rank() == 1 && static_cast<uint64_t>(k) < static_cast<uint64_t>(a->shape[0]))) \
+    if (!(a && a->shape.size() == 1 && static_cast<uint64_t>(k) < static_cast<uint64_t>(a->shape[0]))) \
       HAND_BACK();                                                                             \
     sp->setter(a->buf[k]);                                                                     \
     ++sp;                                                                                      \
@@ -150,7 +152,7 @@ TG_LOOP_ALIGN bool VM::runFastPath(FastRegs& r, size_t entryDepth) {
   case Op::name: {                                                                             \
     ArrayObject* a = typedArray(base[ip[0]], DT);                                              \
     const int64_t k = base[ip[1]].asInt();                                                     \
-    if (!(a && a->rank() == 1 && sp[-1].CHECK() &&                                             \
+    if (!(a && a->shape.size() == 1 && sp[-1].CHECK() &&                                             \
           static_cast<uint64_t>(k) < static_cast<uint64_t>(a->shape[0])))                      \
       HAND_BACK();                                                                             \
     a->buf[k] = sp[-1].GET();                                                                  \
@@ -167,7 +169,7 @@ TG_LOOP_ALIGN bool VM::runFastPath(FastRegs& r, size_t entryDepth) {
   case Op::name: {                                                                            \
     if (ip[0] != 1) HAND_BACK();                                                              \
     const ArrayObject* a = typedArray(sp[-2], DT);                                            \
-    if (!(a && a->rank() == 1 && sp[-1].isInt() &&                                            \
+    if (!(a && a->shape.size() == 1 && sp[-1].isInt() &&                                            \
           static_cast<uint64_t>(sp[-1].asInt()) < static_cast<uint64_t>(a->shape[0])))       \
       HAND_BACK();                                                                            \
     const auto v = a->buf[sp[-1].asInt()];                                                    \
@@ -185,7 +187,7 @@ TG_LOOP_ALIGN bool VM::runFastPath(FastRegs& r, size_t entryDepth) {
   case Op::name: {                                                                            \
     if (ip[0] != 1) HAND_BACK();                                                              \
     ArrayObject* a = typedArray(sp[-3], DT);                                                  \
-    if (!(a && a->rank() == 1 && sp[-2].isInt() && sp[-1].CHECK() &&                          \
+    if (!(a && a->shape.size() == 1 && sp[-2].isInt() && sp[-1].CHECK() &&                          \
           static_cast<uint64_t>(sp[-2].asInt()) < static_cast<uint64_t>(a->shape[0])))       \
       HAND_BACK();                                                                            \
     a->buf[sp[-2].asInt()] = sp[-1].GET();                                                    \
@@ -420,7 +422,7 @@ TG_LOOP_ALIGN bool VM::runFastPath(FastRegs& r, size_t entryDepth) {
             static_cast<uint64_t>(i) < v.as<CollectionObject>()->items.size()) {
           sp->copyIntoEmpty(v.as<CollectionObject>()->items[static_cast<size_t>(i)]);
         } else if (const ArrayObject* a = typedArray(v, DType::Double);
-                   a && a->rank() == 1 && static_cast<uint64_t>(i) < static_cast<uint64_t>(a->shape[0])) {
+                   a && a->shape.size() == 1 && static_cast<uint64_t>(i) < static_cast<uint64_t>(a->shape[0])) {
           sp->setDoubleRaw(a->d[static_cast<size_t>(i)]);
         } else {
           SYNC_FOR_CALL();
