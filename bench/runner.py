@@ -297,12 +297,23 @@ def fmt_ratio(a, b):
     return f"{a / b:.2f}"
 
 
-def fmt_base_ratio(a, b):
+def fmt_base_ratio(r):
     """tgVM/baseline with three decimals (the tolerance is 3%), '!' when above it."""
-    if a is None or b is None or b <= 0:
+    if r is None:
         return "—"
-    r = a / b
     return f"{r:.3f}" + (" !" if r > BASELINE_TOLERANCE else "")
+
+
+def base_ratio(m):
+    """The row's tgVM/baseline: the median of the paired ratios (each tgVM process over the
+    baseline process that ran right next to it, in the same round), else the ratio of the
+    medians (whole-process rows, whose processes are not paired one to one)."""
+    pairs = m.get("pairs") or []
+    if pairs:
+        return statistics.median(pairs)
+    if m.get("tg") and m.get("base"):
+        return m["tg"] / m["base"]
+    return None
 
 
 def target_cell(w, tg, lua, py, main_tg=None):
@@ -470,7 +481,8 @@ def main():
             cmds[("wasm", None)] = impls.tg_wasm(w, n)
             if impls.wasm_tf:
                 cmds[("wasmtf", None)] = impls.tg_wasm(w, n, ["--no-liftoff"])
-        samples = {k: [] for k in cmds}  # per process: the median of its timed runs
+        samples = {k: [] for k in cmds}  # per repetition: the fastest of its processes
+        pair_ratios = {}  # thread count -> [tgVM / baseline, per round]
         ref = None  # (checksum, key)
         bad = False
         base_bad = False  # the baseline failed: its cells stay empty, the rest goes on
@@ -489,6 +501,7 @@ def main():
             rounds = 1 if w.kind == "process" else procs
             best = {}
             for rnd in range(rounds):
+                this_round = {}
                 for key in order:
                     cmd = cmds[key]
                     if key[0].startswith("wasm") and (rep >= wasm_reps or rnd > 0):
@@ -527,8 +540,14 @@ def main():
                         bad = True
                         break
                     best[key] = min(best.get(key, out["ms"]), out["ms"])
+                    this_round[key] = out["ms"]
                 if bad:
                     break
+                # tgVM over the baseline process next to it: the pair shares the machine's
+                # phase, which a slow phase lasting a whole repetition does not spoil
+                for key, ms in this_round.items():
+                    if key[0] == "tg" and ("base", key[1]) in this_round and not base_bad and w.kind != "process":
+                        pair_ratios.setdefault(key[1], []).append(ms / this_round[("base", key[1])])
             if bad:
                 break
             for key, ms in best.items():
@@ -544,6 +563,7 @@ def main():
             rows.append((w, t, {"tg": med[("tg", t)], "lua": med[("lua", None)],
                                 "py": med[("py", None)],
                                 "base": med.get(("base", t)),
+                                "pairs": [] if bad or base_bad else pair_ratios.get(t, []),
                                 "wasm": med.get(("wasm", None)) if t in (None, 1) else None,
                                 "wasmtf": med.get(("wasmtf", None)) if t in (None, 1) else None},
                          {k[0] + ("" if k[1] is None else f"@{k[1]}t"): v
@@ -592,7 +612,7 @@ def render_table(rows, baseline=False):
                  fmt_ms(m["wasmtf"]), fmt_ratio(m["wasmtf"], m["tg"]),
                  target_cell(w, m["tg"], m["lua"], m["py"], main_tg)]
         if baseline:
-            cells[2:2] = [fmt_ms(m["base"]), fmt_base_ratio(m["tg"], m["base"])]
+            cells[2:2] = [fmt_ms(m["base"]), fmt_base_ratio(base_ratio(m))]
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
@@ -660,23 +680,25 @@ def render_notes(rows, cpu_clock_lua, failures, args, impls):
 
 
 def baseline_note(rows, args):
-    """Which rows are more than 3% slower than the baseline, with the per-repetition
-    ratios (each tgVM sample over the baseline sample of the same repetition, which ran
-    next to it), which show how much of a difference the machine's noise covers."""
-    pairs = [(row_name(w, t), m["tg"] / m["base"], t, s) for w, t, m, s in rows
-             if m.get("base") and m["tg"]]
+    """Which rows are more than 3% slower than the baseline, with the spread of the paired
+    ratios (each tgVM process over the baseline process that ran right next to it), which
+    shows how much of a difference the machine's noise covers."""
+    pairs = [(row_name(w, t), base_ratio(m), m.get("pairs") or [], m, s) for w, t, m, s in rows
+             if base_ratio(m) is not None]
     if not pairs:
         return f"baseline {args.baseline_label}: no rows timed"
     slower = []
-    for name, r, t, s in pairs:
+    for name, r, pr, m, s in pairs:
         if r > BASELINE_TOLERANCE:
-            suffix = "" if t is None else f"@{t}t"
-            tg, base = s.get("tg" + suffix, []), s.get("base" + suffix, [])
-            paired = sorted(a / b for a, b in zip(tg, base) if b > 0)
-            rng = f" (per repetition {paired[0]:.3f}-{paired[-1]:.3f})" if paired else ""
+            if len(pr) > 1:
+                q = statistics.quantiles(sorted(pr), n=4)
+                rng = f" (paired {min(pr):.3f}-{max(pr):.3f}, quartiles {q[0]:.3f}-{q[2]:.3f})"
+            else:
+                rng = ""
             slower.append(f"{name} {r:.3f}{rng}")
-    return (f"tgVM/baseline (baseline: {args.baseline_label}, run next to tgVM in every "
-            f"repetition): median {statistics.median(r for _, r, _, _ in pairs):.3f} over "
+    return (f"tgVM/baseline (baseline: {args.baseline_label}): the median over the row's rounds of "
+            f"each tgVM process's time over the baseline process's next to it (whole-process "
+            f"rows: the ratio of the medians); median {statistics.median(r for _, r, _, _, _ in pairs):.3f} over "
             f"{len(pairs)} row{'s' if len(pairs) != 1 else ''}; more than {(BASELINE_TOLERANCE - 1) * 100:.0f}% slower: "
             + (", ".join(slower) if slower else "none"))
 
@@ -709,8 +731,10 @@ def write_results(table, notes, rows, info, reps, wasm_reps, args, elapsed, impl
     wasm_line = ("wasm not run (--no-wasm)" if args.no_wasm else
                  f"wasm `{rel(args.wasm)}` ({impls.ident['wasm']}) under Node {node_v}")
     samples = []
-    for w, t, _, s in rows:
+    for w, t, m, s in rows:
         parts = [f"{k} " + ", ".join(fmt_ms(x) for x in v) for k, v in s.items() if v]
+        if m.get("pairs"):
+            parts.append("tg/base paired " + ", ".join(f"{x:.3f}" for x in m["pairs"]))
         samples.append(f"- {row_name(w, t)}: " + "; ".join(parts))
     text = f"""# Benchmark results
 
