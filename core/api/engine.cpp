@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <cstdio>
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
@@ -366,6 +368,7 @@ std::unique_ptr<VM> makeVM(const Program& program, const RunOptions& opts,
   vo.err = err;
   vo.scriptPath = opts.args.empty() ? "" : opts.args[0];
   vo.interrupt = opts.interrupt;
+  vo.profileNatives = opts.profileNatives;
   ok = true;
   return std::make_unique<VM>(lp, vo);
 }
@@ -374,6 +377,45 @@ Value argsCollection(const RunOptions& opts) {
   auto c = makeCollection();
   for (const std::string& a : opts.args) c->items.push_back(makeString(a));
   return c.value();
+}
+
+// The profileNatives report: natives by time, then the VM's share.
+void reportNativeProfile(const VM& vm, const Program& program, double runMs,
+                         const std::function<void(std::string_view)>& err) {
+  const std::vector<NativeTime>& times = vm.nativeTimes();
+  std::vector<size_t> order;
+  double nativeMs = 0;
+  int64_t calls = 0;
+  for (size_t i = 0; i < times.size(); ++i) {
+    if (times[i].calls == 0) continue;
+    order.push_back(i);
+    nativeMs += static_cast<double>(times[i].ns) / 1e6;
+    calls += times[i].calls;
+  }
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return times[a].ns != times[b].ns ? times[a].ns > times[b].ns : a < b;
+  });
+  auto pct = [&](double ms) { return runMs > 0 ? 100.0 * ms / runMs : 0.0; };
+  char line[256];
+  std::string out;
+  std::snprintf(line, sizeof line,
+                "profile: run %.1f ms = natives %.1f ms (%.1f%%, %lld calls) + VM %.1f ms (%.1f%%)\n",
+                runMs, nativeMs, pct(nativeMs), static_cast<long long>(calls), runMs - nativeMs,
+                pct(runMs - nativeMs));
+  out += line;
+  // a native's key is its name and signature: the name is enough here
+  auto name = [&](size_t i) { return program.natives[i].substr(0, program.natives[i].find('(')); };
+  int width = 6;
+  for (size_t i : order) width = std::max(width, static_cast<int>(name(i).size()));
+  std::snprintf(line, sizeof line, "  %-*s %10s %10s %6s\n", width, "native", "calls", "ms", "%");
+  out += line;
+  for (size_t i : order) {
+    const double ms = static_cast<double>(times[i].ns) / 1e6;
+    std::snprintf(line, sizeof line, "  %-*s %10lld %10.2f %6.1f\n", width, name(i).c_str(),
+                  static_cast<long long>(times[i].calls), ms, pct(ms));
+    out += line;
+  }
+  err(out);
 }
 
 }  // namespace
@@ -385,6 +427,20 @@ int runProgram(const Program& program, const RunOptions& opts) {
   std::unique_ptr<VM> vm = makeVM(program, opts, err, ok, rc);
   if (!ok) return rc;
   CrashOutputScope crashOut(*vm, !opts.out);
+  const auto started = std::chrono::steady_clock::now();
+  struct ProfileReport {  // after the program's own output and error, however it ends
+    const RunOptions& opts;
+    VM& vm;
+    const Program& program;
+    std::chrono::steady_clock::time_point started;
+    std::function<void(std::string_view)>& err;
+    ~ProfileReport() {
+      if (!opts.profileNatives) return;
+      vm.flushOutput();
+      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
+      reportNativeProfile(vm, program, ms, err);
+    }
+  } profile{opts, *vm, program, started, err};
   int code = 0;
   try {
     vm->call(program.scriptFunction, {});

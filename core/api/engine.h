@@ -64,6 +64,9 @@ struct RunOptions {
   std::function<void(std::string_view)> out;  // stdout; default std::cout
   std::function<void(std::string_view)> err;  // stderr; default std::cerr
   std::atomic<bool>* interrupt = nullptr;
+  // After the run, write to err where the time went: the whole run's wall time, the time
+  // inside natives (library kernels) per native, and the rest (the VM itself).
+  bool profileNatives = false;
 };
 
 // Runs the top-level statements, then main if present. Returns the process exit code:

@@ -35,6 +35,7 @@ const char* kUsage =
 struct Common {
   bool optimize = true;
   int threads = 0;
+  bool profileNatives = false;
 };
 
 bool parseCommon(std::vector<std::string>& args, Common& c, std::string& err) {
@@ -57,6 +58,8 @@ bool parseCommon(std::vector<std::string>& args, Common& c, std::string& err) {
         err = "--threads needs a positive number";
         return false;
       }
+    } else if (a == "--profile-natives") {
+      c.profileNatives = true;
     } else if (a.rfind("--threads=", 0) == 0) {
       c.threads = std::atoi(a.c_str() + 10);
     } else {
@@ -111,12 +114,14 @@ int loadProgram(const std::string& path, const Common& c, Program& out) {
 
 int cmdRun(std::vector<std::string> args) {
   if (hasHelp(args)) {
-    std::cout << "usage: tglang run [--no-opt] [--threads N] FILE.tg|FILE.tgb [args...]\n"
+    std::cout << "usage: tglang run [--no-opt] [--threads N] [--profile-natives] FILE.tg|FILE.tgb [args...]\n"
                  "  Runs the top-level statements, then main() or main(collection args).\n"
                  "  args[0] is FILE, the rest are the extra arguments. The exit code is main's\n"
                  "  result; 1 after an uncaught error, 2 after a compile error.\n"
                  "  --no-opt      disable constant folding and dead-code elimination\n"
-                 "  --threads N   worker threads for parfor and parallel:: (default: cores)\n";
+                 "  --threads N   worker threads for parfor and parallel:: (default: cores)\n"
+                 "  --profile-natives  after the run, print on stderr the time spent in each\n"
+                 "                library function and method (kernels) and in the VM itself\n";
     return 0;
   }
   Common c;
@@ -130,6 +135,7 @@ int cmdRun(std::vector<std::string> args) {
   RunOptions ro;
   ro.args = args;
   ro.threads = c.threads > 0 ? c.threads : defaultThreadCount();
+  ro.profileNatives = c.profileNatives;
   return runProgram(p, ro);
 }
 

@@ -58,7 +58,7 @@ std::vector<double> SurfaceMesh::vertexNormals() const {
     // Unit face normals, unweighted (OpenMesh's calc_vertex_normal, which the thesis's
     // feature filters were tuned on: hole detection's loop score depends on it).
     const P3 n = unit(newellNormal(om, f));
-    for (auto v : om.fv_range(f)) acc[static_cast<size_t>(v.idx())] += n;
+    forEachFaceHalfedge(om, f, [&](OMesh::HalfedgeHandle h) { acc[static_cast<size_t>(om.to_vertex_handle(h).idx())] += n; });
   }
   std::vector<double> out(3 * om.n_vertices(), 0.0);
   for (size_t i = 0; i < acc.size(); ++i) put3(out, i, unit(acc[i]));
@@ -68,19 +68,23 @@ std::vector<double> SurfaceMesh::vertexNormals() const {
 std::vector<double> SurfaceMesh::vertexAreas() const {
   const OMesh& om = m_->om;
   std::vector<double> out(om.n_vertices(), 0.0);
+  std::vector<size_t> corners;
   for (auto f : om.faces()) {
     const double area = 0.5 * newellNormal(om, f).norm();
-    if (om.valence(f) != 3) {  // polygons: an equal share per corner
-      for (auto v : om.fv_range(f)) out[static_cast<size_t>(v.idx())] += area / static_cast<double>(om.valence(f));
+    corners.clear();
+    forEachFaceHalfedge(om, f, [&](OMesh::HalfedgeHandle h) {
+      corners.push_back(static_cast<size_t>(om.to_vertex_handle(h).idx()));
+    });
+    if (corners.size() != 3) {  // polygons: an equal share per corner
+      for (size_t v : corners) out[v] += area / static_cast<double>(corners.size());
       continue;
     }
     // Triangles: the mixed Voronoi area of Meyer et al. 2003 (Voronoi cells where the
     // triangle is not obtuse, else half / a quarter of it), so that curvature over area
     // converges on irregular meshes too.
-    OMesh::VertexHandle v[3];
-    int k = 0;
-    for (auto x : om.fv_range(f)) v[k++] = x;
-    const P3 p[3] = {om.point(v[0]), om.point(v[1]), om.point(v[2])};
+    const P3 p[3] = {om.point(OMesh::VertexHandle(static_cast<int>(corners[0]))),
+                     om.point(OMesh::VertexHandle(static_cast<int>(corners[1]))),
+                     om.point(OMesh::VertexHandle(static_cast<int>(corners[2])))};
     double share[3];
     bool obtuse = false;
     int obtuseAt = -1;
@@ -101,21 +105,25 @@ std::vector<double> SurfaceMesh::vertexAreas() const {
         share[i] = ((R - P).sqrnorm() * cot(P - Q, R - Q) + (Q - P).sqrnorm() * cot(P - R, Q - R)) / 8.0;
       }
     }
-    for (int i = 0; i < 3; ++i) out[static_cast<size_t>(v[i].idx())] += share[i];
+    for (int i = 0; i < 3; ++i) out[corners[static_cast<size_t>(i)]] += share[i];
   }
   return out;
 }
 
 std::vector<double> SurfaceMesh::angleDefects() const {
   const OMesh& om = m_->om;
-  std::vector<double> out(om.n_vertices(), 0.0);
+  // Face by face: each halfedge h of a face is the corner at h's target (one pass over the
+  // faces instead of a circulator per vertex).
+  std::vector<double> sum(om.n_vertices(), 0.0);
+  for (auto f : om.faces())
+    forEachFaceHalfedge(om, f, [&](OMesh::HalfedgeHandle h) {
+      sum[static_cast<size_t>(om.to_vertex_handle(h).idx())] += cornerAngle(om, h);
+    });
   for (auto v : om.vertices()) {
-    double sum = 0;
-    for (auto h : om.vih_range(v))
-      if (!om.is_boundary(h)) sum += cornerAngle(om, h);
-    out[static_cast<size_t>(v.idx())] = (om.is_boundary(v) ? M_PI : 2 * M_PI) - sum;
+    double& s = sum[static_cast<size_t>(v.idx())];
+    s = (om.is_boundary(v) ? M_PI : 2 * M_PI) - s;
   }
-  return out;
+  return sum;
 }
 
 std::vector<double> SurfaceMesh::gaussianCurvature() const {

@@ -51,16 +51,28 @@ struct SurfaceMesh::Impl {
 inline Vec3 toVec(const P3& p) { return {p[0], p[1], p[2]}; }
 inline P3 toP3(const Vec3& v) { return P3(v[0], v[1], v[2]); }
 
+// Calls fn(h) for the halfedges of face f in order, from halfedge_handle(f) (as OpenMesh's
+// face circulators, without their bookkeeping: the kernels' inner loops).
+template <class Fn>
+inline void forEachFaceHalfedge(const OMesh& m, OMesh::FaceHandle f, Fn&& fn) {
+  const OMesh::HalfedgeHandle h0 = m.halfedge_handle(f);
+  OMesh::HalfedgeHandle h = h0;
+  do {
+    fn(h);
+    h = m.next_halfedge_handle(h);
+  } while (h != h0);
+}
+
 // Newell's normal (unnormalised: its length is twice the polygon's area).
 inline P3 newellNormal(const OMesh& m, OMesh::FaceHandle f) {
   P3 n(0, 0, 0);
-  for (auto h : m.fh_range(f)) {
+  forEachFaceHalfedge(m, f, [&](OMesh::HalfedgeHandle h) {
     const P3& a = m.point(m.from_vertex_handle(h));
     const P3& b = m.point(m.to_vertex_handle(h));
     n[0] += (a[1] - b[1]) * (a[2] + b[2]);
     n[1] += (a[2] - b[2]) * (a[0] + b[0]);
     n[2] += (a[0] - b[0]) * (a[1] + b[1]);
-  }
+  });
   return n;
 }
 

@@ -1,6 +1,7 @@
 #include "util/trig.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -332,8 +333,15 @@ double atanUnit(double t) {
   }
   const double u = t / (1.0 + std::sqrt(1.0 + t * t));  // |u| <= 0.199
   const double u2 = u * u;
+  // The series' coefficients (-1)^k / (2k + 1), divided once at compile time (a correctly
+  // rounded division either way, so the same doubles as dividing in the loop).
+  static constexpr auto kCoeff = [] {
+    std::array<double, 17> c{};
+    for (int k = 0; k < 17; ++k) c[static_cast<size_t>(k)] = ((k & 1) ? -1.0 : 1.0) / static_cast<double>(2 * k + 1);
+    return c;
+  }();
   double s = 0.0;
-  for (int k = 16; k >= 0; --k) s = s * u2 + ((k & 1) ? -1.0 : 1.0) / static_cast<double>(2 * k + 1);
+  for (int k = 16; k >= 0; --k) s = s * u2 + kCoeff[static_cast<size_t>(k)];
   return base + 2.0 * u * s;
 }
 

@@ -368,7 +368,8 @@ TG_LOOP_ALIGN bool VM::runFastPath(FastRegs& r, size_t entryDepth) {
           }
         }
         SYNC_FOR_CALL();  // natives may throw or call back into the VM
-        Value result = prog_->natives[k](*this, args, n);
+        Value result = __builtin_expect(!nativeTimes_.empty(), 0) ? callNativeProfiled(k, args, n)
+                                                                  : prog_->natives[k](*this, args, n);
         sp = popAndPush(args, sp, std::move(result));
         break;
       }

@@ -3,6 +3,7 @@
 #include "vm/vm.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
@@ -142,6 +143,7 @@ VM::VM(std::shared_ptr<const LinkedProgram> prog, VMOptions opts,
        std::shared_ptr<std::vector<Value>> sharedGlobals, bool worker)
     : prog_(std::move(prog)), opts_(std::move(opts)), worker_(worker) {
   if (opts_.threads < 1) opts_.threads = 1;
+  if (opts_.profileNatives && !worker_) nativeTimes_.resize(prog_->natives.size());
   // A zero-filled Value is `none` (ValueType::None == 0, payload 0). malloc, not calloc:
   // calloc zeroed all 16 MiB up front (glibc serves it from the heap, see
   // configureProcessHeap, and must clear reused memory; the wasm heap has no lazily
@@ -412,6 +414,18 @@ Value VM::callFunction(const FunctionRef& f, std::string_view name, const Value*
   if (f.index < 0 || prog_->program.functions[static_cast<size_t>(f.index)].numParams != nargs)
     return callByName(name, args, nargs);
   return invokeFromNative(f.index, args, nargs, true);
+}
+
+Value VM::callNativeProfiled(int k, Value* args, int n) {
+  struct Timer {  // counts the call also when the native throws
+    NativeTime& t;
+    std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+    ~Timer() {
+      ++t.calls;
+      t.ns += std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start).count();
+    }
+  } timer{nativeTimes_[static_cast<size_t>(k)]};
+  return prog_->natives[static_cast<size_t>(k)](*this, args, n);
 }
 
 Value VM::callMethodDynamic(const std::string& name, Value* args, int nargs) {

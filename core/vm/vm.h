@@ -76,6 +76,15 @@ struct VMOptions {
   // raises tgInterrupt "tick limit reached", counted over every execute() of this VM,
   // natives' callbacks included (for untrusted programs, e.g. the fuzzer).
   int64_t maxTicks = 0;
+  // Count the calls of each native and the wall time spent in them (inclusive of any
+  // callbacks into the VM); see VM::nativeTimes. Costs two clock reads per native call.
+  bool profileNatives = false;
+};
+
+// Per native index of the LinkedProgram: calls and nanoseconds inside (profileNatives).
+struct NativeTime {
+  int64_t calls = 0;
+  int64_t ns = 0;
 };
 
 struct FastRegs;  // vm/interpreter_support.h
@@ -103,6 +112,9 @@ class VM final : public NativeContext {
   void flushOutput();
   // Printed text not yet handed to opts.out (a crash handler writes it before dying).
   const std::string& pendingOutput() const { return outBuf_; }
+  // VMOptions.profileNatives: per native index, on this VM's thread (parfor workers' calls
+  // are not counted); empty when profiling is off.
+  const std::vector<NativeTime>& nativeTimes() const { return nativeTimes_; }
 
   // NativeContext
   Value callByName(std::string_view name, const Value* args, int nargs) override;
@@ -221,6 +233,8 @@ class VM final : public NativeContext {
   Ref<ErrorObject> error_;
   size_t sliceDepth_ = 0;
   int64_t ticksUsed_ = 0;  // towards opts_.maxTicks
+  std::vector<NativeTime> nativeTimes_;  // profileNatives
+  Value callNativeProfiled(int k, Value* args, int n);
 };
 
 }  // namespace tg
