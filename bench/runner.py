@@ -56,6 +56,16 @@ class Workload:
     quick_size: int
     what: str
     threads: tuple = (None,)  # tgVM thread counts to time (None: CLI default)
+    # "kernel": a geometry kernel (argument 4: the inputs' directory, bench/data), target
+    #   Open3D (<name>.py imports open3d), no Lua.
+    # "thesis": a thesis listing from ../shared/seed/listings, unchanged, run as a whole
+    #   process (`tglang run LISTING args`) in a scratch directory; for fragments,
+    #   bench/thesis/<listing>.prelude.tg / .epilogue.tg make the program around it. The
+    #   target is 10x the thesis's Table 8 time (thesis_ms); one more run with
+    #   --profile-natives splits the time between the VM and the kernels.
+    listing: str = ""
+    args: tuple = ()      # "{data}" stands for the inputs' directory
+    thesis_ms: float = 0.0
     # "process" workloads are timed from outside as whole processes (start-up, compile,
     # run, exit: what `time tglang run x.tg` shows); `size` is then the number of process
     # runs per repetition, whose median wall time is the repetition's sample
@@ -78,7 +88,25 @@ WORKLOADS = [
     Workload("startup", "process", 20, 5, "whole process: print(1)"),
     Workload("toplevel_loop", "process", 3, 1, "whole process: 1e7-step int loop at top level"),
     Workload("main_loop", "process", 3, 1, "whole process: the same loop in func main"),
+    # geometry kernels against Open3D 0.16, one thread each (the runner sets OMP_NUM_THREADS=1)
+    Workload("voxel_1m", "kernel", 0, 0, "voxelDownsample(0.01), 1M points"),
+    Workload("knn_1m", "kernel", 0, 0, "kD-tree + 16 nearest of each, 1M points"),
+    Workload("normals_1m", "kernel", 0, 0, "PCA normals, k = 16, 1M points (unoriented)"),
+    Workload("normals_oriented_100k", "kernel", 0, 0, "PCA normals + MST orientation, 100k points"),
+    Workload("poisson_disk", "kernel", 0, 0, "Poisson-disk sampling, 200k-triangle torus, 32k points"),
+    Workload("taubin", "kernel", 0, 0, "10 Taubin steps, 200k-triangle torus"),
+    Workload("stl_load_1m", "kernel", 0, 0, "load a 1M-triangle binary STL"),
+    # thesis Table 8 (tgVM on an i7-10850H): the listings themselves, whole processes
+    Workload("thesis_hole_detection", "thesis", 5, 1, "appA_hole_detection, 126k-triangle plate, 96 holes' rims",
+             listing="appA_hole_detection.tg", args=("{data}/plate.stl",), thesis_ms=737.0),
+    Workload("thesis_polar_web", "thesis", 5, 1, "ch6_polar_web_restored",
+             listing="ch6_polar_web_restored.tg", thesis_ms=40.0),
+    Workload("thesis_voxel_downsampling", "thesis", 5, 1, "ch6_voxel_downsampling's functions, 100k points",
+             listing="ch6_voxel_downsampling.tg", thesis_ms=2300.0),
 ]
+KERNEL_KINDS = ("kernel", "thesis")  # rows with geometry inputs (bench/data/make_inputs.py)
+LISTINGS_DIR = os.path.join(os.path.dirname(ROOT), "shared", "seed", "listings")
+THESIS_SPEEDUP = 10.0  # the issue's goal: the thesis's scripts at least 10x faster
 
 STARTUP_TARGET_MS = 5.0       # the issue's goal for `tglang run` of print(1)
 STARTUP_TARGET_RSS_KB = 5 * 1024
@@ -118,11 +146,11 @@ def children_cpu() -> float:
     return r.ru_utime + r.ru_stime
 
 
-def run_program(cmd: list, env: dict, timeout: float, key: str = "?") -> dict:
+def run_program(cmd: list, env: dict, timeout: float, key: str = "?", cwd: str = WORKLOADS_DIR) -> dict:
     t0 = time.monotonic()
     c0 = children_cpu()
     try:
-        p = subprocess.run(cmd, cwd=WORKLOADS_DIR, env=env, capture_output=True,
+        p = subprocess.run(cmd, cwd=cwd, env=env, capture_output=True,
                            text=True, timeout=timeout)
     except subprocess.TimeoutExpired:
         raise BenchError(f"timed out after {timeout:.0f} s: {' '.join(cmd)}")
@@ -151,7 +179,7 @@ CPU_MS = {}  # (workload, implementation) -> [user + system ms of each process]
 
 
 def run_process(cmd: list, env: dict, runs: int, timeout: float, key: str, wname: str,
-                procrun: str) -> dict:
+                procrun: str, cwd: str = WORKLOADS_DIR) -> dict:
     """A "process" workload: `runs` whole-process runs, each timed from outside by the
     procrun helper (bench/procrun.c: fork to exit, and the child's own peak RSS); the
     sample is their median wall time. result= is the whole stdout."""
@@ -159,7 +187,7 @@ def run_process(cmd: list, env: dict, runs: int, timeout: float, key: str, wname
     for _ in range(runs):
         t0 = time.monotonic()
         try:
-            p = subprocess.run([procrun, *cmd], cwd=WORKLOADS_DIR, env=env, capture_output=True,
+            p = subprocess.run([procrun, *cmd], cwd=cwd, env=env, capture_output=True,
                                text=True, timeout=timeout)
         except subprocess.TimeoutExpired:
             raise BenchError(f"timed out after {timeout:.0f} s: {' '.join(cmd)}")
@@ -177,6 +205,25 @@ def run_process(cmd: list, env: dict, runs: int, timeout: float, key: str, wname
         times.append(float(fields["wall_ms"]))
         out_text = p.stdout.strip()
     return {"result": out_text, "ms": statistics.median(times), "time_ms": times}
+
+
+OTHER_RESULTS = {}  # kernel workload -> Open3D's result= (not compared: another algorithm)
+PROFILES = {}  # thesis workload -> (run ms, natives ms, VM ms, [(native, calls, ms)])
+
+
+def profile_split(cmd: list, env: dict, timeout: float, cwd: str):
+    """One more run with --profile-natives: where the listing's time goes."""
+    prof = cmd[:2] + ["--profile-natives"] + cmd[2:]
+    p = subprocess.run(prof, cwd=cwd, env=env, capture_output=True, text=True, timeout=timeout)
+    run = natives = vm = None
+    top = []
+    for line in p.stderr.splitlines():
+        f = line.split()
+        if line.startswith("profile: run"):
+            run, natives, vm = float(f[2]), float(f[6]), float(f[f.index("VM") + 1])
+        elif run is not None and len(f) == 4 and f[0] != "native":
+            top.append((f[0], int(f[1]), float(f[2])))
+    return (run, natives, vm, top[:4]) if run is not None else None
 
 
 def same_checksum(a: str, b: str) -> bool:
@@ -215,6 +262,9 @@ class Impls:
                                        "wasm")
         self.lua = args.lua
         self.python = args.python
+        self.data = args.data
+        self.scratch = os.path.join(self.tmp, "scratch")  # the thesis rows' working directory
+        os.makedirs(self.scratch)
         self.node = args.node
         # --quick is a smoke test: no time for steady states
         self.warmup_ms = 0 if args.quick else args.warmup_ms
@@ -258,6 +308,46 @@ class Impls:
         stack = [f"--stack-size={kb}"] if kb not in ("", "0") else []
         return [self.node, *stack, *node_flags, self.wasm, "run", w.name + ".tg", str(n),
                 str(self.wasm_warmup_ms), self.timed_runs]
+
+    def node_wasm(self):
+        # --stack-size as the build's pre-js would set it (see tg_wasm)
+        kb = os.environ.get("TG_NODE_STACK_KB", "4000")
+        return [self.node] + ([f"--stack-size={kb}"] if kb not in ("", "0") else []) + [self.wasm]
+
+    def kernel_cmds(self, w):
+        """Geometry kernels: tgVM at one thread (as Open3D with OMP_NUM_THREADS=1 and the
+        single-threaded wasm build), Open3D, wasm; argument 4 is the inputs' directory."""
+        tail = ["0", str(self.warmup_ms), self.timed_runs, self.data]
+        cmds = {("tg", None): [self.native, "run", "--threads", "1", w.name + ".tg"] + tail,
+                ("py", None): [self.python, w.name + ".py"] + tail}
+        if self.wasm:
+            cmds[("wasm", None)] = self.node_wasm() + ["run", w.name + ".tg", "0",
+                                                      str(self.wasm_warmup_ms), self.timed_runs, self.data]
+        return cmds
+
+    def thesis_program(self, w):
+        """The listing as a runnable file: itself, or (a fragment) composed with
+        bench/thesis/<name>.prelude.tg and .epilogue.tg in the scratch directory."""
+        listing = os.path.join(LISTINGS_DIR, w.listing)
+        stem = os.path.join(BENCH, "thesis", os.path.splitext(w.listing)[0])
+        parts = [stem + ".prelude.tg", listing, stem + ".epilogue.tg"]
+        if not any(os.path.exists(x) for x in (parts[0], parts[2])):
+            return listing
+        prog = os.path.join(self.scratch, w.listing)
+        with open(prog, "w") as out:
+            for part in parts:
+                if os.path.exists(part):
+                    with open(part) as f:
+                        out.write(f.read().rstrip("\n") + "\n")
+        return prog
+
+    def thesis_cmds(self, w):
+        prog = self.thesis_program(w)
+        args = [a.replace("{data}", self.data) for a in w.args]
+        cmds = {("tg", None): [self.native, "run", prog] + args}
+        if self.wasm:
+            cmds[("wasm", None)] = self.node_wasm() + ["run", prog] + args
+        return cmds
 
     def process_cmds(self, w):
         """Whole-process workloads: the plain command a user would time."""
@@ -326,9 +416,13 @@ def target_cell(w, tg, lua, py, main_tg=None):
             return "—"
         r = tg / main_tg
         return f"≤ {TOPLEVEL_TARGET:.2f}x main_loop: " + ("met" if r <= TOPLEVEL_TARGET else "not met") + f" ({r:.2f}x)"
+    if w.kind == "thesis":
+        goal = w.thesis_ms / THESIS_SPEEDUP
+        return (f"≤ {goal:.0f} ms (thesis {w.thesis_ms:.0f} ms / {THESIS_SPEEDUP:.0f}): "
+                + ("met" if tg <= goal else "not met") + f" ({w.thesis_ms / tg:.1f}x the thesis)")
     if w.kind == "process":
         return "—"
-    base, label = (py, "NumPy") if w.kind == "array" else (lua, "Lua")
+    base, label = {"array": (py, "NumPy"), "kernel": (py, "Open3D")}.get(w.kind, (lua, "Lua"))
     if base is None:
         return "—"
     r = tg / base
@@ -420,6 +514,8 @@ def main():
     ap.add_argument("--lua-cpath", default=os.path.join(BENCH, ".build", "?.so"),
                     help="LUA_CPATH entry for the monoclock module")
     ap.add_argument("--timeout", type=float, default=180.0, help="seconds per program")
+    ap.add_argument("--data", default=os.path.join(BENCH, ".build", "data"),
+                    help="the geometry rows' inputs (written by bench/data/make_inputs.py when missing)")
     ap.add_argument("--procrun", default=os.path.join(BENCH, ".build", "procrun"),
                     help="the whole-process timer (bench/procrun.c, built by bench/run)")
     args = ap.parse_args()
@@ -438,10 +534,17 @@ def main():
         if unknown:
             ap.error("unknown workload(s): " + ", ".join(sorted(unknown)))
         selected = [w for w in WORKLOADS if w.name in names]
-    if any(w.kind == "process" for w in selected) and not os.access(args.procrun, os.X_OK):
+    if any(w.kind in ("process", "thesis") for w in selected) and not os.access(args.procrun, os.X_OK):
         print(f"bench: {args.procrun} missing (bench/run builds it): whole-process rows skipped",
               file=sys.stderr)
-        selected = [w for w in selected if w.kind != "process"]
+        selected = [w for w in selected if w.kind not in ("process", "thesis")]
+
+    if any(w.kind == "thesis" for w in selected) and not os.path.isdir(LISTINGS_DIR):
+        print(f"bench: {LISTINGS_DIR} missing: the thesis rows are skipped", file=sys.stderr)
+        selected = [w for w in selected if w.kind != "thesis"]
+    if any(w.kind in KERNEL_KINDS for w in selected):
+        # deterministic inputs, written once (a stamp keeps them while make_inputs.py is unchanged)
+        subprocess.run([args.python, os.path.join(BENCH, "data", "make_inputs.py"), args.data], check=True)
 
     try:
         impls = Impls(args)
@@ -467,8 +570,14 @@ def main():
         n = w.quick_size if args.quick else w.size
         # one entry per implementation key -> command
         cmds = {}
+        cwd = WORKLOADS_DIR
         if w.kind == "process":
             cmds = impls.process_cmds(w)
+        elif w.kind == "kernel":
+            cmds = impls.kernel_cmds(w)
+        elif w.kind == "thesis":
+            cmds = impls.thesis_cmds(w)
+            cwd = impls.scratch
         else:
             for t in w.threads:
                 cmds[("tg", t)] = impls.tg(w, n, t)
@@ -476,7 +585,7 @@ def main():
                     cmds[("base", t)] = impls.tg(w, n, t, impls.baseline)
             cmds[("lua", None)] = impls.lua_cmd(w, n)
             cmds[("py", None)] = impls.py_cmd(w, n)
-        if impls.wasm and w.kind != "process":
+        if impls.wasm and w.kind not in ("process",) + KERNEL_KINDS:
             # the wasm build is single-threaded (TG_HAVE_THREADS=0): time it once
             cmds[("wasm", None)] = impls.tg_wasm(w, n)
             if impls.wasm_tf:
@@ -498,7 +607,8 @@ def main():
             # kernel rows: `procs` rounds of every native program, interleaved; each
             # program's fastest process of the repetition is its sample (whole-process
             # rows run their own n processes and take the median: one round)
-            rounds = 1 if w.kind == "process" else procs
+            whole = w.kind in ("process", "thesis")  # timed from outside, n processes
+            rounds = 1 if whole else procs
             best = {}
             for rnd in range(rounds):
                 this_round = {}
@@ -510,11 +620,11 @@ def main():
                         continue
                     try:
                         label = key[0] if key[1] is None else f"{key[0]}@{key[1]}t"
-                        if w.kind == "process":
+                        if whole:
                             out = run_process(cmd, impls.env, n, args.timeout, label, w.name,
-                                              args.procrun)
+                                              args.procrun, cwd)
                         else:
-                            out = run_program(cmd, impls.env, args.timeout, label)
+                            out = run_program(cmd, impls.env, args.timeout, label, cwd)
                     except BenchError as e:
                         msg = f"{w.name} [{key[0]}]: {e}"
                         print(f"bench: FAILED {msg}", file=sys.stderr, flush=True)
@@ -526,7 +636,10 @@ def main():
                         break
                     if out.get("clock") == "cpu":
                         cpu_clock_lua = True
-                    if ref is None:
+                    if w.kind == "kernel" and key[0] == "py":
+                        # Open3D's own algorithm: its checksum is its own (RESULTS.md lists it)
+                        OTHER_RESULTS[w.name] = out["result"]
+                    elif ref is None:
                         ref = (out["result"], key)
                     elif not same_checksum(out["result"], ref[0]):
                         msg = (f"{w.name}: CHECKSUM MISMATCH: {key[0]} printed result="
@@ -560,8 +673,8 @@ def main():
         med = {k: (statistics.median(v) if v and not bad else None)
                for k, v in samples.items()}
         for t in w.threads:
-            rows.append((w, t, {"tg": med[("tg", t)], "lua": med[("lua", None)],
-                                "py": med[("py", None)],
+            rows.append((w, t, {"tg": med[("tg", t)], "lua": med.get(("lua", None)),
+                                "py": med.get(("py", None)),
                                 "base": med.get(("base", t)),
                                 "pairs": [] if bad or base_bad else pair_ratios.get(t, []),
                                 "wasm": med.get(("wasm", None)) if t in (None, 1) else None,
@@ -569,6 +682,8 @@ def main():
                          {k[0] + ("" if k[1] is None else f"@{k[1]}t"): v
                           for k, v in samples.items()
                           if (k[1] == t if k[0] in ("tg", "base") else t in (None, 1))}))
+        if w.kind == "thesis" and not bad:
+            PROFILES[w.name] = profile_split(cmds[("tg", None)], impls.env, args.timeout, cwd)
         status = "ok" if not bad else "FAILED"
         print(f"  {w.name}: {status} ({time.monotonic() - started:.0f} s so far)",
               file=sys.stderr, flush=True)
@@ -605,7 +720,8 @@ def render_table(rows, baseline=False):
              "|" + "|".join(["---"] + ["---:"] * (len(head) - 2) + ["---"]) + "|"]
     main_tg = next((m["tg"] for w, _, m, _ in rows if w.name == "main_loop"), None)
     for w, t, m, _ in rows:
-        py_label = fmt_ms(m["py"]) + (" (NumPy)" if w.kind in ("array", "parfor") and m["py"] else "")
+        py_label = fmt_ms(m["py"]) + ({"array": " (NumPy)", "parfor": " (NumPy)", "kernel": " (Open3D)"}
+                                      .get(w.kind, "") if m["py"] else "")
         cells = [row_name(w, t), fmt_ms(m["tg"]), fmt_ms(m["lua"]), py_label,
                  fmt_ratio(m["tg"], m["lua"]), fmt_ratio(m["tg"], m["py"]),
                  fmt_ms(m["wasm"]), fmt_ratio(m["wasm"], m["tg"]),
@@ -648,9 +764,19 @@ def render_notes(rows, cpu_clock_lua, failures, args, impls):
         if cpu:
             out.append(f"{wname} CPU time (user + system, median ms; less sensitive to other "
                        "jobs than wall time): " + ", ".join(f"{k} {fmt_ms(v)}" for k, v in cpu.items()))
+    for name, prof in PROFILES.items():
+        if prof:
+            run, natives, vm, top = prof
+            out.append(f"{name}, split (one run with --profile-natives, {run:.0f} ms from the first "
+                       f"statement to exit): natives {natives:.1f} ms ({100 * natives / run:.0f}%), "
+                       f"VM {vm:.1f} ms ({100 * vm / run:.0f}%); largest natives: "
+                       + ", ".join(f"{n} {ms:.1f} ms ({c} calls)" for n, c, ms in top))
+    if OTHER_RESULTS:
+        out.append("Open3D rows' results (their own algorithms, not compared with tgLang's): "
+                   + ", ".join(f"{k} {v}" for k, v in OTHER_RESULTS.items()))
     for key, label in (("wasm", "wasm/native"), ("wasmtf", "wasm-TF/native")):
         pairs = [(row_name(w, t), m[key] / m["tg"]) for w, t, m, _ in rows
-                 if m[key] and m["tg"] and w.kind != "process"]
+                 if m[key] and m["tg"] and w.kind not in ("process", "thesis")]
         if pairs:
             over = [f"{name} {x:.2f}" for name, x in pairs if x > 1.5]
             out.append(f"{label}: median {statistics.median(x for _, x in pairs):.2f}x "

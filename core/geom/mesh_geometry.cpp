@@ -68,34 +68,31 @@ std::vector<double> SurfaceMesh::vertexNormals() const {
 std::vector<double> SurfaceMesh::vertexAreas() const {
   const OMesh& om = m_->om;
   std::vector<double> out(om.n_vertices(), 0.0);
-  std::vector<size_t> corners;
+  const P3* pts = om.points();
   for (auto f : om.faces()) {
     const double area = 0.5 * newellNormal(om, f).norm();
-    corners.clear();
-    forEachFaceHalfedge(om, f, [&](OMesh::HalfedgeHandle h) {
-      corners.push_back(static_cast<size_t>(om.to_vertex_handle(h).idx()));
-    });
-    if (corners.size() != 3) {  // polygons: an equal share per corner
-      for (size_t v : corners) out[v] += area / static_cast<double>(corners.size());
+    const auto h0 = om.halfedge_handle(f);
+    const auto h1 = om.next_halfedge_handle(h0), h2 = om.next_halfedge_handle(h1);
+    if (om.next_halfedge_handle(h2) != h0) {  // polygons: an equal share per corner
+      size_t k = 0;
+      forEachFaceHalfedge(om, f, [&](OMesh::HalfedgeHandle) { ++k; });
+      forEachFaceHalfedge(om, f, [&](OMesh::HalfedgeHandle h) {
+        out[static_cast<size_t>(om.to_vertex_handle(h).idx())] += area / static_cast<double>(k);
+      });
       continue;
     }
     // Triangles: the mixed Voronoi area of Meyer et al. 2003 (Voronoi cells where the
     // triangle is not obtuse, else half / a quarter of it), so that curvature over area
     // converges on irregular meshes too.
-    const P3 p[3] = {om.point(OMesh::VertexHandle(static_cast<int>(corners[0]))),
-                     om.point(OMesh::VertexHandle(static_cast<int>(corners[1]))),
-                     om.point(OMesh::VertexHandle(static_cast<int>(corners[2])))};
+    const size_t v[3] = {static_cast<size_t>(om.to_vertex_handle(h0).idx()),
+                         static_cast<size_t>(om.to_vertex_handle(h1).idx()),
+                         static_cast<size_t>(om.to_vertex_handle(h2).idx())};
+    const P3 p[3] = {pts[v[0]], pts[v[1]], pts[v[2]]};
     double share[3];
-    bool obtuse = false;
     int obtuseAt = -1;
-    for (int i = 0; i < 3; ++i) {
-      const P3 a = p[(i + 1) % 3] - p[i], b = p[(i + 2) % 3] - p[i];
-      if (OpenMesh::dot(a, b) < 0) {
-        obtuse = true;
-        obtuseAt = i;
-      }
-    }
-    if (obtuse) {
+    for (int i = 0; i < 3; ++i)
+      if (OpenMesh::dot(p[(i + 1) % 3] - p[i], p[(i + 2) % 3] - p[i]) < 0) obtuseAt = i;
+    if (obtuseAt >= 0) {
       for (int i = 0; i < 3; ++i) share[i] = i == obtuseAt ? area / 2 : area / 4;
     } else {
       for (int i = 0; i < 3; ++i) {
@@ -105,7 +102,7 @@ std::vector<double> SurfaceMesh::vertexAreas() const {
         share[i] = ((R - P).sqrnorm() * cot(P - Q, R - Q) + (Q - P).sqrnorm() * cot(P - R, Q - R)) / 8.0;
       }
     }
-    for (int i = 0; i < 3; ++i) out[corners[static_cast<size_t>(i)]] += share[i];
+    for (int i = 0; i < 3; ++i) out[v[i]] += share[i];
   }
   return out;
 }

@@ -282,9 +282,14 @@ NeighborTable PointCloud::knnAll(int64_t k, bool includeSelf, int threads) const
   t.distances.resize(static_cast<size_t>(t.rows * k));
   const KdIndex& tree = index();
   const size_t query = static_cast<size_t>(includeSelf ? k : k + 1);
+  // Queries in the tree's leaf order (nanoflann's permutation of the points): consecutive
+  // queries then visit the same nodes and points, which stay in cache. Each row's answer
+  // does not depend on the order.
+  const auto& leafOrder = tree.tree.vAcc;
   parallelFor(t.rows, threads, [&](int64_t begin, int64_t end) {
     std::vector<Item> items(query);
-    for (int64_t i = begin; i < end; ++i) {
+    for (int64_t j = begin; j < end; ++j) {
+      const int64_t i = static_cast<int64_t>(leafOrder[static_cast<size_t>(j)]);
       const size_t found = tree.knn(positions_.data() + 3 * i, query, items.data());
       int64_t* rowI = t.indices.data() + i * k;
       double* rowD = t.distances.data() + i * k;

@@ -133,6 +133,12 @@ class SurfaceMesh {
   void compact();  // drops deleted elements, renumbers densely (properties follow)
   void triangulate();
   void loopSubdivide(int iterations);  // triangles only
+  // Taubin's lambda|mu smoothing (1995): `iterations` times, p += lambda L(p), then
+  // p += mu L(p) (mu < -lambda < 0 keeps the volume), where L is the uniform Laplacian
+  // (mean of the neighbours minus the vertex; any polygons) or, with cotan = true, the
+  // normalised cotangent one of laplaceCotan() (triangles), recomputed at every step.
+  // Boundary vertices stay where they are.
+  void taubinSmooth(int iterations, double lambda, double mu, bool cotan = false);
   void translate(const Vec3& t);
   void scale(const Vec3& s, const Vec3& center);
   void rotate(const Vec3& axis, double angleDeg, const Vec3& center);

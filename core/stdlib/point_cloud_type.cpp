@@ -135,7 +135,8 @@ PC_METHOD(pRadius, "radiusSearch",
           return intArray(c.obj->cloud.radiusSearch(q, c.g.number(2)).indices))
 PC_METHOD(pNormals, "estimateNormals",
           const auto& cl = c.obj->cloud;
-          return doubleArray(geom::computeNormals(cl, c.g.integer(1), true, 1), {cl.size(), 3}))
+          const bool orient = c.g.count() < 3 || c.g.boolean(2);
+          return doubleArray(geom::computeNormals(cl, c.g.integer(1), orient, 1), {cl.size(), 3}))
 PC_METHOD(pVoxel, "voxelDownsample", return pointCloudValue(geom::voxelDownsample(c.obj->cloud, c.g.number(1))))
 PC_METHOD(pSetProperty, "setProperty",
           int width = 1;
@@ -386,6 +387,7 @@ void registerPointCloud(Registry& r) {
       .method<pKnnAll>("knnAll", "(int) -> array<int,2>", "knnAll(k): [N,k] nearest other points of every point.")
       .method<pRadius>("radiusSearch", "(array, double) -> array<int,1>", "Indices of the points within distance r of q, nearest first.")
       .method<pNormals>("estimateNormals", "(int) -> array<double,2>", "Unit normals [N,3] by PCA over k neighbours, consistently oriented (Hoppe et al. 1992).")
+      .method<pNormals>("estimateNormals", "(int, bool) -> array<double,2>", "estimateNormals(k, orient): orient = false skips the orientation (each normal's sign is arbitrary).")
       .method<pVoxel>("voxelDownsample", "(double) -> pointCloud", "Centroid of the points in each voxel of the given size (voxels from the bounds' minimum, ordered by voxel index).")
       .method<pSetProperty>("setProperty", "(string, array) -> none", "Named per-point values [N] or [N,w].")
       .method<pGetProperty>("getProperty", "(string) -> array", "A named per-point property.")

@@ -192,6 +192,16 @@ MESH_METHOD(mLoopSubdivide, "subdivideLoop",
             if (faces > 1e8) throwError(errc::Runtime, "out of memory: subdivideLoop(" + std::to_string(it) + ") would make " + std::to_string(static_cast<int64_t>(faces)) + " faces");
             geomb::reserveBudget(faces * geomb::kBytesPerMeshFace);
             c.edit().loopSubdivide(static_cast<int>(it)); return none())
+MESH_METHOD(mTaubinSmooth, "taubinSmooth",
+            bool cotan = false;
+            if (c.g.count() > 4) {
+              const std::string w = c.g.str(4);
+              if (w != "uniform" && w != "cotan") throwError(errc::Value, "surfaceMesh.taubinSmooth: weights must be \"uniform\" or \"cotan\", got \"" + w + "\"");
+              cotan = w == "cotan";
+            }
+            const int64_t it = c.id(1);
+            if (it > 100000) throwError(errc::Value, "surfaceMesh.taubinSmooth: iterations must be in 0..100000, got " + std::to_string(it));
+            c.edit().taubinSmooth(static_cast<int>(it), c.g.number(2), c.g.number(3), cotan); return none())
 MESH_METHOD(mTranslate, "translate", const auto t = geomb::vec3Arg(c.g, 1, "surfaceMesh.translate"); c.edit().translate(t); return none())
 MESH_METHOD(mScale, "scale",
             geom::Vec3 s;
@@ -467,6 +477,8 @@ void registerSurfaceMesh(Registry& r) {
       .method<mCompact>("compact", "() -> none", "Drops deleted elements and renumbers densely (properties follow).")
       .method<mTriangulate>("triangulate", "() -> none", "Splits every polygon into a fan of triangles.")
       .method<mLoopSubdivide>("subdivideLoop", "(int) -> none", "Loop subdivision, n times (triangles).")
+      .method<mTaubinSmooth>("taubinSmooth", "(int, double, double) -> none", "taubinSmooth(iterations, lambda, mu): Taubin lambda|mu smoothing with the uniform Laplacian (e.g. 10, 0.5, -0.53); boundary vertices stay.")
+      .method<mTaubinSmooth>("taubinSmooth", "(int, double, double, string) -> none", "taubinSmooth(iterations, lambda, mu, weights): weights \"uniform\" or \"cotan\" (the normalised cotangent Laplacian of laplaceCotan, triangles).")
       .method<mTranslate>("translate", "(array) -> none", "Moves every vertex by [dx, dy, dz].")
       .method<mScale>("scale", "(double) -> none", "Scales about the origin.")
       .method<mScale>("scale", "(array) -> none", "Scales each axis about the origin.")
