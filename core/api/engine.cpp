@@ -23,6 +23,7 @@
 #include <unistd.h>
 #endif
 
+#include "api/source_loader.h"
 #include "compiler/compiler.h"
 #include "bytecode/verifier.h"
 #include "lang/lexer.h"
@@ -49,79 +50,6 @@ std::string BuildResult::formatDiagnostics(bool withFile) const {
   return out;
 }
 
-namespace {
-
-bool readFileDefault(const std::string& path, std::string& text) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  text = ss.str();
-  return true;
-}
-
-bool isFileImport(const ImportDecl& imp) {
-  if (!imp.isString) return false;
-  const std::string& p = imp.path;
-  return p.size() > 3 && p.compare(p.size() - 3, 3, ".tg") == 0;
-}
-
-// Loads a file and, recursively, the .tg files it imports.
-struct Loader {
-  const BuildOptions& opts;
-  std::vector<SourceText>& files;
-  std::vector<std::unique_ptr<FileAst>> asts;
-  std::vector<std::vector<std::pair<std::string, int>>> fileImports;
-  std::vector<int> order;
-  std::map<std::string, int> byPath;
-  std::vector<int> state;  // 0 new, 1 loading, 2 done
-  DiagnosticSink& diags;
-
-  int parse(const std::string& path, std::string text) {
-    int idx = static_cast<int>(files.size());
-    files.push_back(SourceText{path, std::move(text)});
-    std::vector<Token> toks = lex(files[idx].text, idx);
-    asts.push_back(std::make_unique<FileAst>(parseFile(toks, idx, diags)));
-    fileImports.emplace_back();
-    state.push_back(1);
-    return idx;
-  }
-
-  void resolveImports(int idx) {
-    FileAst& ast = *asts[idx];
-    fs::path dir = fs::path(files[idx].path).parent_path();
-    for (ImportDecl& imp : ast.imports) {
-      if (!isFileImport(imp)) continue;
-      fs::path p = dir / imp.path;
-      std::string key = p.lexically_normal().string();
-      auto it = byPath.find(key);
-      int target;
-      if (it != byPath.end()) {
-        target = it->second;
-        if (state[target] == 1) {
-          diags.report("Import error", imp.range.begin, "import cycle: '" + imp.path + "' is already being imported");
-          continue;
-        }
-      } else {
-        std::string text;
-        auto reader = opts.readFile ? opts.readFile : readFileDefault;
-        if (!reader(key, text)) {
-          diags.report("Import error", imp.range.begin, "cannot read imported file '" + imp.path + "' (looked for " + key + ")");
-          continue;
-        }
-        target = parse(key, std::move(text));
-        byPath[key] = target;
-        resolveImports(target);
-      }
-      fileImports[idx].push_back({imp.alias, target});
-    }
-    state[idx] = 2;
-    order.push_back(idx);
-  }
-};
-
-}  // namespace
-
 // Diagnostics in reading order (the parser, name resolution and type checking run as
 // separate passes and would otherwise list line 9 before line 2): files in order of their
 // first diagnostic, then line and column; a stable sort keeps same-position reports in order.
@@ -141,10 +69,8 @@ static std::vector<Diagnostic> sortedDiagnostics(std::vector<Diagnostic> ds) {
 BuildResult buildSource(const std::string& path, const std::string& source, const BuildOptions& opts) {
   BuildResult res;
   DiagnosticSink diags(&res.files);
-  Loader loader{opts, res.files, {}, {}, {}, {}, {}, diags};
-  int main = loader.parse(path, source);
-  loader.byPath[fs::path(path).lexically_normal().string()] = main;
-  loader.resolveImports(main);
+  SourceLoader loader(opts.readFile, res.files, diags);
+  loader.loadMain(path, source);
   std::vector<int> order = loader.order;
   // REPL history: declarations only, sharing the input's namespace
   for (const SourceText& h : opts.replHistory) {
@@ -189,7 +115,7 @@ BuildResult buildSource(const std::string& path, const std::string& source, cons
 
 BuildResult buildFile(const std::string& path, const BuildOptions& opts) {
   std::string text;
-  auto reader = opts.readFile ? opts.readFile : readFileDefault;
+  auto reader = opts.readFile ? opts.readFile : readFileFromDisk;
   if (!reader(path, text)) {
     BuildResult res;
     Diagnostic d;

@@ -54,6 +54,32 @@ class RegistryLibrary final : public LibraryInterface {
   }
   const NativeConstSig& constant(int i) const override { return constants().sigs.at(static_cast<size_t>(i)); }
 
+  std::vector<std::string> moduleNames() const override {
+    const Index& ix = index();
+    return std::vector<std::string>(ix.modules.begin(), ix.modules.end());
+  }
+  std::string moduleDoc(const std::string& module) const override {
+    for (const Registry::ModuleInfo& m : r_.modules())
+      if (m.name == module) return m.doc;
+    return "";
+  }
+  std::vector<int> moduleFunctions(const std::string& module) const override { return members(false, module); }
+  std::vector<int> receiverMethods(const std::string& receiver) const override { return members(true, receiver); }
+  std::vector<int> moduleConstants(const std::string& module) const override {
+    const Constants& cs = constants();
+    std::map<std::string_view, int> byName;  // the last of equal names, as constantIndex answers
+    for (size_t i = 0; i < cs.sigs.size(); ++i)
+      if (cs.valid[i] && cs.sigs[i].module == module) byName[cs.sigs[i].name] = static_cast<int>(i);
+    std::vector<int> out;
+    for (const auto& [name, i] : byName) out.push_back(i);
+    return out;
+  }
+  std::vector<std::string> typeFamilies() const override {
+    std::vector<std::string> out;
+    for (const NativeTypeSig& t : types()) out.push_back(t.family);
+    return out;
+  }
+
  private:
   // Every function by (method?, module or receiver, name), views into the registry's strings.
   struct Entry {
@@ -99,6 +125,17 @@ class RegistryLibrary final : public LibraryInterface {
       sigState_.resize(fns.size(), SigState::Unknown);
     });
     return index_;
+  }
+
+  // Every function of one module or receiver with a usable signature, sorted by name.
+  std::vector<int> members(bool method, const std::string& space) const {
+    const Index& ix = index();
+    const Entry key{method, space, "", -1};
+    std::vector<int> out;
+    for (auto it = std::lower_bound(ix.entries.begin(), ix.entries.end(), key, entryLess);
+         it != ix.entries.end() && it->method == method && it->space == space; ++it)
+      if (signature(it->index)) out.push_back(it->index);
+    return out;
   }
 
   std::vector<int> overloads(bool method, const std::string& space, const std::string& name) const {
@@ -172,6 +209,7 @@ class RegistryLibrary final : public LibraryInterface {
         s.name = c.name;
         const bool ok = parseTypeString(c.type, s.type, isNative);
         s.index = static_cast<int>(i);
+        s.doc = c.doc;
         if (c.value.isInt()) s.ival = c.value.asInt();
         if (c.value.isDouble()) s.dval = c.value.asDouble();
         if (c.value.isBool()) s.ival = c.value.asBool();

@@ -1,6 +1,7 @@
 // The `tglang` command line: run, test, check, compile, disasm, repl.
 // Exit codes: 0 success, 1 runtime error (or failed tests), 2 compile or usage error.
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "api/engine.h"
+#include "api/language_services.h"
 #include "cli/repl.h"
 #include "bytecode/disasm.h"
 #include "bytecode/tgb.h"
@@ -26,6 +28,8 @@ const char* kUsage =
     "  run FILE.tg|FILE.tgb [args]   compile (if needed) and run a program\n"
     "  test FILE|DIR                 run the test blocks of a file or of every .tg file in DIR\n"
     "  check FILE [--json]           report diagnostics only\n"
+    "  services KIND FILE LINE COL   editor services as JSON; KIND: complete, hover,\n"
+    "                                signature or definition\n"
     "  compile FILE -o OUT.tgb       write bytecode\n"
     "  disasm FILE.tg|FILE.tgb       print bytecode with source lines\n"
     "  repl                          interactive session\n"
@@ -235,6 +239,44 @@ int cmdCheck(std::vector<std::string> args) {
   return 0;
 }
 
+int cmdServices(const std::vector<std::string>& args) {
+  if (hasHelp(args)) {
+    std::cout << "usage: tglang services (complete|hover|signature|definition) FILE LINE COL\n"
+                 "  Prints the editor service's JSON answer for the 1-based position LINE:COL\n"
+                 "  of FILE (columns in characters); works on files with errors. An answer with\n"
+                 "  nothing in it (no items, an empty hover) is still exit 0; bad arguments exit 2.\n"
+                 "  Shapes: docs/language_services.md.\n";
+    return 0;
+  }
+  if (args.size() != 4) {
+    std::cerr << "tglang services: expected KIND FILE LINE COL\n";
+    return 2;
+  }
+  auto number = [](const std::string& s, int& out) {
+    char* end = nullptr;
+    const long v = std::strtol(s.c_str(), &end, 10);
+    if (s.empty() || *end != '\0' || v < 0 || v > 1000000000) return false;
+    out = static_cast<int>(v);
+    return true;
+  };
+  ServiceRequest rq;
+  rq.path = args[1];
+  if (!number(args[2], rq.line) || !number(args[3], rq.column)) {
+    std::cerr << "tglang services: LINE and COL must be numbers\n";
+    return 2;
+  }
+  const std::string& kind = args[0];
+  if (kind == "complete") std::cout << completionJson(rq) << "\n";
+  else if (kind == "hover") std::cout << hoverJson(rq) << "\n";
+  else if (kind == "signature") std::cout << signatureHelpJson(rq) << "\n";
+  else if (kind == "definition") std::cout << definitionJson(rq) << "\n";
+  else {
+    std::cerr << "tglang services: unknown service '" << kind << "' (complete, hover, signature, definition)\n";
+    return 2;
+  }
+  return 0;
+}
+
 int cmdCompile(std::vector<std::string> args) {
   if (hasHelp(args)) {
     std::cout << "usage: tglang compile [--no-opt] FILE.tg -o OUT.tgb\n"
@@ -312,6 +354,7 @@ int main(int argc, char** argv) {
     if (cmd == "run") return cmdRun(args);
     if (cmd == "test") return cmdTest(args);
     if (cmd == "check") return cmdCheck(args);
+    if (cmd == "services") return cmdServices(args);
     if (cmd == "compile") return cmdCompile(args);
     if (cmd == "disasm") return cmdDisasm(args);
     if (cmd == "repl") return runRepl(args);

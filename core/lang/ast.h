@@ -78,6 +78,7 @@ struct Expr {
   bool bval = false;
   std::string name;    // identifier, method, field, string literal value
   std::string module;  // alias in m::x / m::f()
+  SrcPos namePos;      // where `name` is written when it is not at range.begin (m::f, o.m); line 0 otherwise
   Tok op = Tok::End;
   ExprPtr object;      // receiver / indexed object
   std::vector<ExprPtr> args;
@@ -117,6 +118,7 @@ enum class StmtKind : uint8_t {
 struct CatchClause {
   std::string category;  // "" = all
   std::string bindName;  // "" = none
+  SrcRange bindRange;    // where bindName is written
   int bindSlot = -1;
   Block body;
   SrcRange range;
@@ -128,6 +130,7 @@ struct Stmt {
   // declarations
   TypeExpr declType;
   std::string name;
+  SrcRange nameRange;  // the declared name as written
   ExprPtr init;
   std::vector<ExprPtr> ctorArgs;
   bool hasCtorArgs = false;
@@ -192,12 +195,14 @@ struct FuncDecl {
 struct FieldDecl {
   TypeExpr type;
   std::string name;
+  SrcRange nameRange;
   ExprPtr init;
   SrcRange range;
 };
 
 struct SpecialDecl {
   std::string name;  // qualified
+  SrcRange nameRange;
   std::vector<FieldDecl> fields;
   std::vector<std::unique_ptr<FuncDecl>> methods;  // includes init
   bool isExtension = false;

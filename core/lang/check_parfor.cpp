@@ -34,7 +34,7 @@ void Checker::checkParFor(Stmt& s) {
   // the loop variables, set from k at the top of each iteration
   if (s.kind == StmtKind::ForGrid) {
     for (size_t i = 0; i < s.vars.size() && i < s.args.size(); ++i)
-      s.varSlots.push_back(declareLocal(s.vars[i], T(TypeKind::Int), s.varRanges[i]));
+      s.varSlots.push_back(declareLocal(s.vars[i], T(TypeKind::Int), s.varRanges[i], SymbolKind::LoopVariable));
     s.parforTmp = newSlot("");
   } else {
     declareItemVars(s, items);
@@ -89,14 +89,17 @@ void Checker::declareParforParams(Stmt& s, FuncCtx& outer, int hidden) {
   const bool range = s.kind == StmtKind::ForRange;
   int loopSlot = newSlot(range ? s.vars[0] : "");
   newTemps(2);
-  if (range) ctx_->scopes.back()[s.vars[0]] = Local{loopSlot, T(TypeKind::Int)};
+  if (range) {
+    ctx_->scopes.back()[s.vars[0]] = Local{loopSlot, T(TypeKind::Int)};
+    bindLoopSymbol(s, 0, T(TypeKind::Int));
+  }
   std::set<std::string> loopVars(s.vars.begin(), s.vars.end());
   for (const std::string& n : names) {
     if (loopVars.count(n)) continue;
     Local* ol = lookupLocalIn(&outer, n);
     if (!ol) continue;
     int inner = newSlot(n);
-    ctx_->scopes.back()[n] = Local{inner, ol->type, ol->topLevel};
+    ctx_->scopes.back()[n] = Local{inner, ol->type, ol->topLevel, ol->symbol};
     ctx_->capturedInner.insert(inner);
     s.captureSlots.push_back(ol->slot);
   }

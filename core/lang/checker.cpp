@@ -1,5 +1,6 @@
 // The checker's main line: names and namespaces, declarations, statements, expressions and
 // calls. parfor lowering and literal typing live in check_parfor.cpp and check_literals.cpp.
+#include <algorithm>
 #include <cctype>
 #include <map>
 #include <set>
@@ -31,6 +32,9 @@ bool isGrammarTypeName(const std::string& n) {
   return false;
 }
 
+}  // namespace
+}  // namespace check
+
 // Name of the registry receiver for a static type ("" if methods cannot be looked up).
 std::string receiverName(const Type& t) {
   switch (t.kind) {
@@ -50,6 +54,9 @@ std::string receiverName(const Type& t) {
   }
 }
 
+namespace check {
+namespace {
+
 // `array<double,{3, N}>`: an extent written as a number (else it names an int variable)
 bool isLiteralExtent(const std::string& d) {
   return !d.empty() && std::isdigit(static_cast<unsigned char>(d[0]));
@@ -57,6 +64,15 @@ bool isLiteralExtent(const std::string& d) {
 
 bool isErrorCategory(const std::string& name) {
   return name.size() >= 5 && name.compare(name.size() - 5, 5, "Error") == 0;
+}
+
+// Where e's name is written (identifiers are ASCII: one column per character).
+SrcRange nameRangeOf(const Expr& e) {
+  SrcRange r;
+  r.begin = e.namePos.line > 0 ? e.namePos : e.range.begin;
+  r.end = r.begin;
+  r.end.col += std::max<int>(0, static_cast<int>(e.name.size()) - 1);
+  return r;
 }
 
 bool sameParams(const std::vector<Type>& a, const std::vector<Type>& b) {
@@ -92,6 +108,32 @@ CheckedProgram Checker::run() {
     for (auto& t : in_.files[f]->tests) checkTest(static_cast<int>(f), *t);
   findMain();
   return std::move(out_);
+}
+
+// ---------- the symbol index ----------
+int Checker::addSymbol(SymbolKind kind, const std::string& name, const Type& type, const SrcRange& at,
+                       int function, const std::string& container) {
+  if (!in_.symbols) return -1;
+  in_.symbols->symbols.push_back(Symbol{kind, name, container, type, at, function});
+  return static_cast<int>(in_.symbols->symbols.size() - 1);
+}
+
+void Checker::addRef(SymbolRef::Target target, int index, const SrcRange& at, const std::string& name) {
+  if (!in_.symbols || index < 0) return;
+  in_.symbols->refs.push_back(SymbolRef{target, index, name, at});
+}
+
+// A call's callee is recorded when its name is resolved to a set of overloads (so a call
+// with wrong arguments still has one); once an overload is picked the ref names it.
+void Checker::retargetLastRef(const SrcRange& at, int index) {
+  if (!in_.symbols || in_.symbols->refs.empty() || index < 0) return;
+  SymbolRef& r = in_.symbols->refs.back();
+  if (r.range.begin.line == at.begin.line && r.range.begin.col == at.begin.col) r.index = index;
+}
+
+void Checker::bindLoopSymbol(Stmt& s, int i, const Type& t) {
+  if (!in_.symbols || i >= static_cast<int>(s.varRanges.size())) return;
+  ctx_->scopes.back()[s.vars[i]].symbol = addSymbol(SymbolKind::LoopVariable, s.vars[i], t, s.varRanges[i]);
 }
 
 // ---------- namespaces ----------
@@ -185,7 +227,10 @@ Type Checker::resolveType(const TypeExpr& te, bool reportUnknown) {
     }
     return t;
   }
-  if (const NativeTypeSig* lt = lib_.findType(n)) return libraryType(*lt, te, reportUnknown);
+  if (const NativeTypeSig* lt = lib_.findType(n)) {
+    if (reportUnknown) addRef(SymbolRef::Target::NativeType, 0, te.range, lt->family);
+    return libraryType(*lt, te, reportUnknown);
+  }
   if (isGrammarTypeName(n)) {
     if (reportUnknown) err(kName, te.range, "type '" + n + "' is not available");
     return T(TypeKind::Invalid);
@@ -195,7 +240,10 @@ Type Checker::resolveType(const TypeExpr& te, bool reportUnknown) {
     return T(TypeKind::Invalid);
   }
   int s = findSpecial(n);
-  if (s >= 0) return Type::named(TypeKind::Special, out_.specials[s].name);
+  if (s >= 0) {
+    if (reportUnknown && specialSymbol_.count(s)) refSymbol(specialSymbol_[s], te.range);
+    return Type::named(TypeKind::Special, out_.specials[s].name);
+  }
   if (reportUnknown) err(kName, te.range, "unknown type '" + n + "'");
   return T(TypeKind::Invalid);
 }
@@ -245,8 +293,10 @@ void Checker::collectSpecials(int f) {
     SpecialInfo info;
     info.name = sp->name;
     info.range = sp->range;
-    specialIndex_[sp->name] = static_cast<int>(out_.specials.size());
+    const int s = static_cast<int>(out_.specials.size());
+    specialIndex_[sp->name] = s;
     out_.specials.push_back(std::move(info));
+    specialSymbol_[s] = addSymbol(SymbolKind::Special, sp->name, Type::named(TypeKind::Special, sp->name), sp->nameRange);
   }
   // fields after all names exist (fields may have special types)
   for (auto& sp : in_.files[f]->specials) {
@@ -260,6 +310,8 @@ void Checker::collectSpecials(int f) {
         continue;
       }
       out_.specials[s].fields.push_back(FieldInfo{fd.name, resolveType(fd.type), fd.init.get()});
+      fieldSymbol_[{s, static_cast<int>(out_.specials[s].fields.size() - 1)}] =
+          addSymbol(SymbolKind::Field, fd.name, out_.specials[s].fields.back().type, fd.nameRange, -1, sp->name);
     }
   }
 }
@@ -320,6 +372,12 @@ void Checker::declareFunction(FuncDecl& fd, const std::string& ns, int special) 
   int idx = addFunction(std::move(fi));
   fd.index = idx;
   overloads.push_back(idx);
+  if (special >= 0)
+    functionSymbol_[idx] = addSymbol(SymbolKind::Method, fd.name, out_.functions[idx].ret, fd.nameRange, idx,
+                                     out_.specials[special].name);
+  else
+    functionSymbol_[idx] = addSymbol(SymbolKind::Function, out_.functions[idx].name, out_.functions[idx].ret,
+                                     fd.nameRange, idx);
   if (special >= 0) {
     if (fd.isInit) {
       if (out_.specials[special].init >= 0)
@@ -414,6 +472,7 @@ void Checker::collectGlobals(int f) {
     out_.globals.push_back(GlobalInfo{s->name, t, f});
     s->slot = static_cast<int>(out_.globals.size() - 1);
     globalIndex_[key] = s->slot;
+    globalSymbol_[s->slot] = addSymbol(SymbolKind::Global, s->name, t, s->nameRange);
   }
 }
 
@@ -435,14 +494,15 @@ int Checker::newTemps(int n) {
   return base;
 }
 
-int Checker::declareLocal(const std::string& name, const Type& t, const SrcRange& r) {
+int Checker::declareLocal(const std::string& name, const Type& t, const SrcRange& r, SymbolKind kind,
+                          const SrcRange* nameAt) {
   auto& scope = ctx_->scopes.back();
   if (scope.count(name)) {
     err(kName, r, "'" + name + "' is already declared in this scope");
     return scope[name].slot;
   }
   int slot = newSlot(name);
-  scope[name] = Local{slot, t};
+  scope[name] = Local{slot, t, false, addSymbol(kind, name, t, nameAt ? *nameAt : r)};
   return slot;
 }
 
@@ -510,8 +570,13 @@ void Checker::checkFunctionBody(int idx) {
   ctx_ = &c;
   pushScope();
   size_t p = 0;
-  if (fi.special >= 0) declareLocal("self", fi.params[p++], fd.range);
-  for (Param& prm : fd.params) declareLocal(prm.name, fi.params[p++], prm.range);
+  if (fi.special >= 0) declareLocal("self", fi.params[p++], fd.range, SymbolKind::Parameter, &fd.nameRange);
+  for (Param& prm : fd.params) {
+    // the name is the parameter's last token
+    SrcRange at{prm.range.end, prm.range.end};
+    at.begin.col = std::max<int>(1, at.end.col - static_cast<int>(prm.name.size()) + 1);
+    declareLocal(prm.name, fi.params[p++], prm.range, SymbolKind::Parameter, &at);
+  }
   checkBlock(fd.body);
   popScope();
   ctx_ = nullptr;
@@ -766,9 +831,12 @@ void Checker::checkVarDecl(Stmt& s) {
   if (s.isGlobal && ctx_->isScript && ctx_->scopes.size() == 1) {
     out_.globals[s.slot].type = t;
     declaredGlobals_.insert(s.slot);
+    auto sym = globalSymbol_.find(s.slot);
+    if (in_.symbols && sym != globalSymbol_.end() && sym->second >= 0) in_.symbols->symbols[sym->second].type = t;
   } else {
     s.isGlobal = false;
-    s.slot = declareLocal(s.name, t, s.range);
+    const bool topLevel = ctx_->isScript && ctx_->scopes.size() == 1;
+    s.slot = declareLocal(s.name, t, s.range, topLevel ? SymbolKind::Global : SymbolKind::Local, &s.nameRange);
     if (ctx_->isScript && ctx_->scopes.size() == 1 && curFile_ == 0 && scriptLocals_.count(s.name))
       ctx_->scopes.back()[s.name].topLevel = true;
   }
@@ -862,6 +930,7 @@ Type Checker::checkNameTarget(Expr& tgt) {
     tgt.res = Res::Local;
     tgt.slot = l->slot;
     tgt.type = l->type;
+    refSymbol(l->symbol, tgt.range);
     if (ctx_->capturedInner.count(l->slot)) reportParforAssign(tgt, l->topLevel);
     return l->type;
   }
@@ -880,6 +949,7 @@ Type Checker::checkNameTarget(Expr& tgt) {
     tgt.res = Res::Global;
     tgt.slot = g;
     tgt.type = out_.globals[g].type;
+    if (globalSymbol_.count(g)) refSymbol(globalSymbol_[g], tgt.range);
     return tgt.type;
   }
   err(kName, tgt.range, "undefined name '" + tgt.name + "'");
@@ -924,7 +994,8 @@ void Checker::checkTry(Stmt& s) {
     if (!c.category.empty() && !isErrorCategory(c.category))
       err(kName, c.range, "'" + c.category + "' is not an error category");
     pushScope();
-    if (!c.bindName.empty()) c.bindSlot = declareLocal(c.bindName, T(TypeKind::Error), c.range);
+    if (!c.bindName.empty())
+      c.bindSlot = declareLocal(c.bindName, T(TypeKind::Error), c.range, SymbolKind::CatchBinding, &c.bindRange);
     else c.bindSlot = newTemps(1);
     for (StmtPtr& st : c.body) checkStmt(*st);
     popScope();
@@ -988,16 +1059,16 @@ std::vector<Type> Checker::checkLoopOperands(Stmt& s) {
 void Checker::declareItemVars(Stmt& s, const std::vector<Type>& items) {
   switch (s.kind) {
     case StmtKind::ForIter:
-      s.varSlots = {declareLocal(s.vars[0], items[0], s.varRanges[0])};
+      s.varSlots = {declareLocal(s.vars[0], items[0], s.varRanges[0], SymbolKind::LoopVariable)};
       break;
     case StmtKind::ForEnumerate:
-      s.varSlots = {declareLocal(s.vars[0], T(TypeKind::Int), s.varRanges[0]),
+      s.varSlots = {declareLocal(s.vars[0], T(TypeKind::Int), s.varRanges[0], SymbolKind::LoopVariable),
                     declareLocal(s.vars.size() > 1 ? s.vars[1] : "_", items[0],
-                                 s.varRanges.size() > 1 ? s.varRanges[1] : s.range)};
+                                 s.varRanges.size() > 1 ? s.varRanges[1] : s.range, SymbolKind::LoopVariable)};
       break;
     case StmtKind::ForZip:
       for (size_t i = 0; i < s.vars.size() && i < items.size(); ++i)
-        s.varSlots.push_back(declareLocal(s.vars[i], items[i], s.varRanges[i]));
+        s.varSlots.push_back(declareLocal(s.vars[i], items[i], s.varRanges[i], SymbolKind::LoopVariable));
       break;
     default: break;
   }
@@ -1057,6 +1128,7 @@ void Checker::bindLoopVar(Stmt& s, int i, const Type& t) {
   int slot = s.varSlots[i];
   ctx_->scopes.back()[s.vars[i]] = Local{slot, t};
   out_.functions[ctx_->function].localNames[slot] = s.vars[i];
+  bindLoopSymbol(s, i, t);
 }
 
 // ---------- expressions ----------
@@ -1092,12 +1164,14 @@ Type Checker::nameType(Expr& e) {
   if (Local* l = lookupLocal(e.name)) {
     e.res = Res::Local;
     e.slot = l->slot;
+    refSymbol(l->symbol, e.range);
     return l->type;
   }
   int g = lookupGlobal(e.name);
   if (g >= 0) {
     e.res = Res::Global;
     e.slot = g;
+    if (globalSymbol_.count(g)) refSymbol(globalSymbol_[g], e.range);
     return out_.globals[g].type;
   }
   if (e.name == "empty") {
@@ -1117,10 +1191,12 @@ Type Checker::moduleNameType(Expr& e) {
   if (g != globalIndex_.end()) {
     e.res = Res::Global;
     e.slot = g->second;
+    if (globalSymbol_.count(g->second)) refSymbol(globalSymbol_[g->second], nameRangeOf(e));
     return out_.globals[g->second].type;
   }
   const int c = lib_.constantIndex(ns, e.name);
   if (c >= 0) {
+    addRef(SymbolRef::Target::NativeConstant, c, nameRangeOf(e));
     e.res = Res::Constant;
     e.slot = c;  // LibraryInterface::constant(c)
     return lib_.constant(c).type;
@@ -1241,6 +1317,8 @@ Type Checker::fieldType(Expr& e) {
     const SpecialInfo& info = out_.specials[sp];
     for (size_t i = 0; i < info.fields.size(); ++i)
       if (info.fields[i].name == e.name) {
+        auto sym = fieldSymbol_.find({sp, static_cast<int>(i)});
+        if (sym != fieldSymbol_.end()) refSymbol(sym->second, nameRangeOf(e));
         e.res = Res::SpecialField;
         e.slot = static_cast<int>(i);
         return info.fields[i].type;
@@ -1443,6 +1521,7 @@ Type Checker::callUser(Expr& e, const std::vector<int>& overloads, std::vector<E
   for (int i : overloads) cands.push_back({i, &out_.functions[i].params, false});
   int f = pickOverload(cands, args, e.range, what, false);
   if (f < 0) return T(TypeKind::Invalid);
+  retargetLastRef(nameRangeOf(e), functionSymbol(f));
   e.res = Res::UserFunction;
   e.slot = f;
   return out_.functions[f].ret;
@@ -1457,6 +1536,7 @@ Type Checker::callType(Expr& e) {
   for (const std::string& ns : spaces) {
     auto it = userFns_.find(ns + "::" + e.name);
     if (it != userFns_.end()) {
+      refSymbol(functionSymbol(it->second.front()), nameRangeOf(e));
       if (anyInvalid(args)) return T(TypeKind::Invalid);
       return callUser(e, it->second, args, "function '" + e.name + "'");
     }
@@ -1464,6 +1544,7 @@ Type Checker::callType(Expr& e) {
   int sp = findSpecial(e.name);
   if (sp >= 0) return constructorCall(e, sp, args);
   if (lib_.findType(e.name)) {  // ifile("data.txt"), plot("title"): library constructors
+    addRef(SymbolRef::Target::NativeType, 0, nameRangeOf(e), e.name);
     if (anyInvalid(args)) return T(TypeKind::Invalid);
     Type t = Type::named(TypeKind::Native, e.name);
     int n = resolveNative(lib_.methodOverloads(receiverName(t), "init"), args, e.range,
@@ -1475,9 +1556,11 @@ Type Checker::callType(Expr& e) {
   }
   const std::vector<int> nf = lib_.functionOverloads("", e.name);
   if (!nf.empty()) {
+    addRef(SymbolRef::Target::NativeFunction, nf.front(), nameRangeOf(e));
     if (anyInvalid(args)) return T(TypeKind::Invalid);
     int n = resolveNative(nf, args, e.range, "function '" + e.name + "'");
     if (n < 0) return T(TypeKind::Invalid);
+    retargetLastRef(nameRangeOf(e), n);
     e.res = Res::Native;
     e.slot = n;
     return nativeReturn(n, nullptr, args);
@@ -1492,6 +1575,7 @@ Type Checker::callType(Expr& e) {
 }
 
 Type Checker::constructorCall(Expr& e, int sp, std::vector<Expr*>& args) {
+  if (specialSymbol_.count(sp)) refSymbol(specialSymbol_[sp], nameRangeOf(e));
   const FunctionInfo& ctor = out_.functions[out_.specials[sp].constructor];
   if (anyInvalid(args)) return Type::named(TypeKind::Special, out_.specials[sp].name);
   std::vector<Candidate> c{{out_.specials[sp].constructor, &ctor.params, false}};
@@ -1508,6 +1592,7 @@ Type Checker::moduleCallType(Expr& e) {
   std::string display = e.module + "::" + e.name;
   auto uf = userFns_.find(ns + "::" + e.name);
   if (uf != userFns_.end()) {
+    refSymbol(functionSymbol(uf->second.front()), nameRangeOf(e));
     if (anyInvalid(args)) return T(TypeKind::Invalid);
     return callUser(e, uf->second, args, "function '" + display + "'");
   }
@@ -1523,9 +1608,11 @@ Type Checker::moduleCallType(Expr& e) {
       err(kName, e.range, "function '" + display + "' is not available in module '" + ns + "'");
     return T(TypeKind::Invalid);
   }
+  addRef(SymbolRef::Target::NativeFunction, nf.front(), nameRangeOf(e));
   if (anyInvalid(args)) return T(TypeKind::Invalid);
   int n = resolveNative(nf, args, e.range, "function '" + display + "'");
   if (n < 0) return T(TypeKind::Invalid);
+  retargetLastRef(nameRangeOf(e), n);
   e.res = Res::Native;
   e.slot = n;
   return nativeReturn(n, nullptr, args);
@@ -1570,8 +1657,10 @@ Type Checker::methodCallType(Expr& e) {
       params.emplace_back(p.begin() + 1, p.end());
     }
     for (size_t i = 0; i < it->second.size(); ++i) cands.push_back({it->second[i], &params[i], false});
+    refSymbol(functionSymbol(it->second.front()), nameRangeOf(e));
     int f = pickOverload(cands, args, e.range, "method '" + rt.name + "." + e.name + "'", false);
     if (f < 0) return T(TypeKind::Invalid);
+    retargetLastRef(nameRangeOf(e), functionSymbol(f));
     e.res = Res::UserFunction;
     e.slot = f;
     return out_.functions[f].ret;
@@ -1586,8 +1675,10 @@ Type Checker::methodCallType(Expr& e) {
     err(kName, e.range, "method '" + recv + "." + e.name + "' is not available");
     return T(TypeKind::Invalid);
   }
+  addRef(SymbolRef::Target::NativeFunction, overloads.front(), nameRangeOf(e));
   int n = resolveNative(overloads, args, e.range, "method '" + recv + "." + e.name + "'");
   if (n < 0) return T(TypeKind::Invalid);
+  retargetLastRef(nameRangeOf(e), n);
   e.res = Res::Native;
   e.slot = n;
   return nativeReturn(n, &rt, args);

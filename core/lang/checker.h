@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "lang/ast.h"
+#include "lang/symbols.h"
 #include "types/types.h"
 
 namespace tg {
@@ -26,6 +27,7 @@ struct NativeConstSig {
   std::string name;
   Type type;
   int index;  // registry constant index
+  std::string doc;
   // the value, copied into the program's constant pool
   int64_t ival = 0;
   double dval = 0;
@@ -59,6 +61,15 @@ class LibraryInterface {
   // By index from the lists above (a function whose signature does not parse is in none).
   virtual const NativeSig& function(int index) const = 0;
   virtual const NativeConstSig& constant(int index) const = 0;
+
+  // Listings for editor completion (checking never enumerates). Indices as above, sorted
+  // by name, overloads in registration order.
+  virtual std::vector<std::string> moduleNames() const = 0;  // sorted
+  virtual std::string moduleDoc(const std::string& module) const = 0;
+  virtual std::vector<int> moduleFunctions(const std::string& module) const = 0;  // "": global functions
+  virtual std::vector<int> moduleConstants(const std::string& module) const = 0;
+  virtual std::vector<int> receiverMethods(const std::string& receiver) const = 0;  // constructors ("init") too
+  virtual std::vector<std::string> typeFamilies() const = 0;  // registration order
 };
 
 struct FunctionInfo {
@@ -127,8 +138,14 @@ struct CheckInput {
   const std::vector<GlobalInfo>* previousGlobals = nullptr;
   // REPL: every file shares the main file's namespace.
   bool sharedNamespace = false;
+  // Editor services: filled with every declaration and resolved name (nullptr: not kept).
+  SymbolIndex* symbols = nullptr;
 };
 
 CheckedProgram checkProgram(CheckInput& in, DiagnosticSink& diags);
+
+// The registry receiver whose methods a value of type t has ("int", "array", "surfaceMesh");
+// "" if it has none there (specials, none, any).
+std::string receiverName(const Type& t);
 
 }  // namespace tg

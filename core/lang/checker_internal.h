@@ -2,6 +2,7 @@
 // names, declarations, statements, expressions and calls; check_parfor.cpp lowers parfor
 // loops; check_literals.cpp types [..] and {..} literals.
 #pragma once
+#include <map>
 #include <set>
 #include <string>
 #include <unordered_map>
@@ -45,6 +46,7 @@ struct Local {
   int slot;
   Type type;
   bool topLevel = false;  // a main-file top-level variable kept as a script local
+  int symbol = -1;        // CheckInput::symbols entry, if kept
 };
 
 struct FuncCtx {
@@ -120,7 +122,9 @@ class Checker {
   void popScope() { ctx_->scopes.pop_back(); }
   int newSlot(const std::string& debugName);
   int newTemps(int n);
-  int declareLocal(const std::string& name, const Type& t, const SrcRange& r);
+  // r: what a redeclaration error points at; nameAt: the name itself (default r)
+  int declareLocal(const std::string& name, const Type& t, const SrcRange& r,
+                   SymbolKind kind = SymbolKind::Local, const SrcRange* nameAt = nullptr);
   Local* lookupLocalIn(FuncCtx* c, const std::string& name);
   Local* lookupLocal(const std::string& name);
   int lookupGlobal(const std::string& name);
@@ -199,6 +203,20 @@ class Checker {
   bool userModuleExists(const std::string& ns);
   Type methodCallType(Expr& e);
 
+  // the symbol index (no-ops unless CheckInput::symbols is set)
+  int addSymbol(SymbolKind kind, const std::string& name, const Type& type, const SrcRange& at,
+                int function = -1, const std::string& container = "");
+  void addRef(SymbolRef::Target target, int index, const SrcRange& at, const std::string& name = "");
+  void refSymbol(int symbol, const SrcRange& at) {
+    if (symbol >= 0) addRef(SymbolRef::Target::Symbol, symbol, at);
+  }
+  int functionSymbol(int function) const {
+    auto it = functionSymbol_.find(function);
+    return it == functionSymbol_.end() ? -1 : it->second;
+  }
+  void bindLoopSymbol(Stmt& s, int i, const Type& t);
+  void retargetLastRef(const SrcRange& at, int index);
+
   CheckInput& in_;
   DiagnosticSink& diags_;
   const LibraryInterface& lib_;
@@ -214,6 +232,11 @@ class Checker {
   std::unordered_map<std::string, int> globalIndex_;
   std::set<int> declaredGlobals_;
   std::set<std::string> scriptLocals_;  // main-file top-level variables kept as script locals
+  // symbol index entries of globals (by slot), functions, specials and fields (special, field)
+  std::unordered_map<int, int> globalSymbol_;
+  std::unordered_map<int, int> functionSymbol_;
+  std::unordered_map<int, int> specialSymbol_;
+  std::map<std::pair<int, int>, int> fieldSymbol_;
 };
 
 }  // namespace tg::check

@@ -284,8 +284,10 @@ class Parser {
     advance();  // 'special'
     auto s = std::make_unique<SpecialDecl>();
     s->isExtension = extension;
+    const SrcPos nb = cur().pos;
     std::string name = expectIdent("for the special");
     while (accept(Tok::ColonColon)) name += "::" + expectIdent("after '::'");
+    s->nameRange = rangeFrom(nb);
     s->name = qualifier.empty() || extension ? name : qualifier + "::" + name;
     expect(Tok::LBrace, "to open the special body");
     while (!at(Tok::RBrace) && !at(Tok::End)) {
@@ -300,7 +302,9 @@ class Parser {
           FieldDecl fd;
           SrcPos fb = cur().pos;
           fd.type = typeExpr();
+          const SrcPos nb = cur().pos;
           fd.name = expectIdent("for the field");
+          fd.nameRange = rangeFrom(nb);
           if (accept(Tok::Assign)) fd.init = expr();
           fd.range = rangeFrom(fb);
           expectSemicolon();
@@ -411,9 +415,14 @@ class Parser {
       }
       if (p_ == before) advance();
     }
-    if (at(Tok::End))  // the end of the file is far from the cause: name the opening brace
-      fail(cur().pos, "missing '}': unclosed '{' opened at " + std::to_string(open.line) + ":" +
-                          std::to_string(open.col));
+    if (at(Tok::End)) {  // the end of the file is far from the cause: name the opening brace
+      error(cur().pos, "missing '}': unclosed '{' opened at " + std::to_string(open.line) + ":" +
+                           std::to_string(open.col));
+      // The statements read so far are kept (each enclosing block reports its own brace, as
+      // when this threw): editor services then still see a function being typed.
+      unclosedAtEnd_ = true;
+      return b;
+    }
     advance();
     return b;
   }
@@ -510,7 +519,9 @@ class Parser {
     SrcPos b = cur().pos;
     auto s = mk(StmtKind::VarDecl, b);
     s->declType = typeExpr();
+    const SrcPos nb = cur().pos;
     s->name = expectIdent("for the variable");
+    s->nameRange = rangeFrom(nb);
     if (accept(Tok::Assign)) {
       s->init = expr();
     } else if (at(Tok::LParen)) {
@@ -623,12 +634,19 @@ class Parser {
     SrcPos b = advance().pos;
     auto s = mk(StmtKind::Try, b);
     s->body = block();
-    if (!at(Tok::Catch)) fail(cur().pos, "expected 'catch' after the try block");
+    if (!at(Tok::Catch)) {
+      if (unclosedAtEnd_) return s;  // the unclosed brace is the error, already reported
+      fail(cur().pos, "expected 'catch' after the try block");
+    }
     while (at(Tok::Catch)) {
       CatchClause c;
       SrcPos cb = advance().pos;
       if (at(Tok::Ident)) c.category = advance().text;
-      if (accept(Tok::As)) c.bindName = expectIdent("after 'as'");
+      if (accept(Tok::As)) {
+        const SrcPos nb = cur().pos;
+        c.bindName = expectIdent("after 'as'");
+        c.bindRange = rangeFrom(nb);
+      }
       c.body = block();
       c.range = rangeFrom(cb);
       s->catches.push_back(std::move(c));
@@ -743,11 +761,13 @@ class Parser {
       SrcPos b = e->range.begin;
       if (at(Tok::Dot)) {
         advance();
+        const SrcPos np = cur().pos;
         std::string name = expectIdent("after '.'");
         if (at(Tok::LParen)) {
           advance();
           auto m = mkE(ExprKind::MethodCall, b);
           m->name = name;
+          m->namePos = np;
           m->object = std::move(e);
           argList(m->args, Tok::RParen, "to close the method arguments");
           m->range = rangeFrom(b);
@@ -755,6 +775,7 @@ class Parser {
         } else {
           auto f = mkE(ExprKind::Field, b);
           f->name = name;
+          f->namePos = np;
           f->object = std::move(e);
           f->range = rangeFrom(b);
           e = sized(std::move(f));
@@ -819,6 +840,7 @@ class Parser {
         std::string name = advance().text;
         if (at(Tok::ColonColon)) {
           advance();
+          const SrcPos np = cur().pos;
           std::string member = expectIdent("after '::'");
           // nested qualification (mod::Special::x is not supported; mod::Type is)
           if (at(Tok::LParen)) {
@@ -826,6 +848,7 @@ class Parser {
             auto e = mkE(ExprKind::ModuleCall, b);
             e->module = name;
             e->name = member;
+            e->namePos = np;
             argList(e->args, Tok::RParen, "to close the arguments");
             e->range = rangeFrom(b);
             return e;
@@ -833,6 +856,7 @@ class Parser {
           auto e = mkE(ExprKind::ModuleName, b);
           e->module = name;
           e->name = member;
+          e->namePos = np;
           e->range = rangeFrom(b);
           return e;
         }
@@ -919,6 +943,7 @@ class Parser {
   DiagnosticSink& diags_;
   size_t p_ = 0;
   int depth_ = 0;
+  bool unclosedAtEnd_ = false;  // a block ran into the end of the file
 };
 
 }  // namespace
