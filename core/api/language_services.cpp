@@ -387,13 +387,8 @@ bool resolveAlias(const Analysis& a, const std::string& alias, Namespace& ns) {
 void moduleMembers(Items& items, const Analysis& a, const std::string& alias) {
   Namespace ns;
   if (!resolveAlias(a, alias, ns)) return;
-  if (ns.file >= 0) {  // an imported file's top level
+  if (ns.file >= 0) {  // an imported file: its top-level functions (its variables stay its own)
     addUserFunctions(items, a, "", ns.file);
-    for (const Symbol& s : a.symbols.symbols) {
-      if (s.nameRange.begin.file != ns.file || s.name.find("::") != std::string::npos) continue;
-      if (s.kind == SymbolKind::Global) items.add(s.name, "variable", typeToString(s.type), "", s.name);
-      if (s.kind == SymbolKind::Special) items.add(s.name, "class", "special " + s.name, "", s.name);
-    }
     return;
   }
   const LibraryInterface& lib = *a.lib;
