@@ -169,6 +169,29 @@ std::string patched(const Cursor& c, const std::vector<Token>& toks, const std::
   return c.text.substr(0, c.offset) + insert + closers + c.text.substr(c.offset);
 }
 
+// `text` with the brackets the cursor's line leaves open closed before the line's last ';'
+// (or at its end): a statement broken by a missing ')' parses again.
+std::string lineClosed(const Cursor& c, const std::vector<Token>& toks) {
+  std::vector<const Token*> line;
+  for (const Token& t : toks)
+    if (t.kind != Tok::End && t.pos.line == c.pos.line) line.push_back(&t);
+  size_t stop = line.size();
+  if (stop > 0 && line[stop - 1]->kind == Tok::Semicolon) --stop;
+  std::vector<Tok> open;
+  for (size_t i = 0; i < stop; ++i) {
+    const Tok k = line[i]->kind;
+    if (k == Tok::LParen || k == Tok::LBracket) open.push_back(k);
+    if ((k == Tok::RParen || k == Tok::RBracket) && !open.empty()) open.pop_back();
+  }
+  if (open.empty()) return c.text;
+  std::string closers;
+  for (auto it = open.rbegin(); it != open.rend(); ++it) closers += *it == Tok::LParen ? ")" : "]";
+  size_t at = c.lineStart + c.lineText.size();
+  if (stop < line.size()) at = byteOffset(c.text, c.pos.line, line[stop]->pos.col);
+  if (at == std::string::npos) return c.text;
+  return c.text.substr(0, at) + closers + c.text.substr(at);
+}
+
 // ---------------------------------------------------------------- AST walk
 
 void walkExpr(Expr& e, const std::function<void(Expr&)>& f) {
@@ -585,9 +608,14 @@ std::string hoverJson(const ServiceRequest& rq) {
     if (!readCursor(rq, c)) return emptyHover().dump();
     std::unique_ptr<Analysis> a = analyse(rq, c.text);
     SymbolRef decl;
+    const SymbolRef* r = refAt(*a, c.pos, decl);
+    if (!r) {  // perhaps in a statement that did not parse: close its brackets and look again
+      std::unique_ptr<Analysis> p = analyse(rq, lineClosed(c, a->tokens(0)));
+      if ((r = refAt(*p, c.pos, decl))) a = std::move(p);
+    }
     json contents = json::array();
     SrcRange range;
-    if (const SymbolRef* r = refAt(*a, c.pos, decl)) {
+    if (r) {
       range = r->range;
       const LibraryInterface& lib = *a->lib;
       switch (r->target) {
@@ -637,6 +665,10 @@ std::string definitionJson(const ServiceRequest& rq) {
     std::unique_ptr<Analysis> a = analyse(rq, c.text);
     SymbolRef decl;
     const SymbolRef* r = refAt(*a, c.pos, decl);
+    if (!r) {  // as in hover: a statement broken by a missing bracket
+      std::unique_ptr<Analysis> p = analyse(rq, lineClosed(c, a->tokens(0)));
+      if ((r = refAt(*p, c.pos, decl))) a = std::move(p);
+    }
     if (r && r->target == SymbolRef::Target::Symbol) {
       const Symbol& s = a->symbols.symbols[static_cast<size_t>(r->index)];
       const int file = s.nameRange.begin.file;

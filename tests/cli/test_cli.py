@@ -40,7 +40,7 @@ def main():
     # help for the tool and every command
     code, out, _ = run(exe, ["--help"], d)
     check("--help exits 0 and lists commands", code == 0 and "run" in out and "disasm" in out, out)
-    for cmd in ["run", "test", "check", "compile", "disasm", "repl"]:
+    for cmd in ["run", "test", "check", "services", "compile", "disasm", "repl"]:
         code, out, _ = run(exe, [cmd, "--help"], d)
         check(cmd + " --help", code == 0 and ("usage: tglang " + cmd) in out, out)
     code, _, err = run(exe, ["frobnicate"], d)
@@ -74,6 +74,24 @@ def main():
     check("check --json of a clean file is []", code == 0 and json.loads(out) == [], out)
     code, out, err = run(exe, ["check", "ok.tg"], d)
     check("check of a clean file prints nothing", code == 0 and out == "" and err == "", out + err)
+
+    # services: the editor's JSON answers, also for a file with errors
+    write(d, "svc.tg", 'import "math" as math;\nint total = 1;\nprint(math::sqrt(total);\nm.\n')
+    code, out, _ = run(exe, ["services", "complete", "svc.tg", "3", "13"], d)
+    check("services complete lists module members", code == 0 and
+          "sqrt" in [i["label"] for i in json.loads(out)["items"]], out)
+    code, out, _ = run(exe, ["services", "hover", "svc.tg", "3", "18"], d)
+    check("services hover names the global's type", code == 0 and "int total" in json.loads(out)["contents"][0]["value"], out)
+    code, out, _ = run(exe, ["services", "signature", "svc.tg", "3", "18"], d)
+    check("services signature", code == 0 and json.loads(out)["signatures"][0]["label"].startswith("math::sqrt("), out)
+    code, out, _ = run(exe, ["services", "definition", "svc.tg", "3", "18"], d)
+    check("services definition", code == 0 and json.loads(out)["locations"][0]["range"]["startLineNumber"] == 2, out)
+    code, out, _ = run(exe, ["services", "hover", "svc.tg", "0", "1"], d)
+    check("services at line 0 is empty", code == 0 and json.loads(out) == {"contents": []}, out)
+    code, _, err = run(exe, ["services", "frob", "svc.tg", "1", "1"], d)
+    check("services with an unknown kind exits 2", code == 2 and "unknown service" in err, err)
+    code, _, err = run(exe, ["services", "hover", "svc.tg", "x", "1"], d)
+    check("services with a bad line exits 2", code == 2, err)
 
     # compile -> .tgb -> run gives the same output; disasm shows source lines
     prog = write(d, "prog.tg", 'func sq(int x) -> int { return x * x; }\n'

@@ -51,6 +51,7 @@ struct Workspace {
 };
 
 json complete(const ServiceRequest& rq) { return json::parse(completionJson(rq)); }
+json definition(const ServiceRequest& rq) { return json::parse(definitionJson(rq)); }
 
 std::map<std::string, json> itemsByLabel(const json& completion) {
   std::map<std::string, json> out;
@@ -266,6 +267,12 @@ TEST(LanguageServices, HoverOnALocalInBrokenCode) {
       "  int k = xs[0] +;\n"
       "}\n";
   EXPECT_EQ(hoverText(w.at("main.tg", 2, 19)), "```tglang\n(local) array<double,1> xs\n```\n");
+  // inside the statement that lacks its ')': found once the line's brackets are closed
+  EXPECT_EQ(hoverText(w.at("main.tg", 3, 9)), "```tglang\n(local) array<double,1> xs\n```\n");
+  EXPECT_NE(hoverText(w.at("main.tg", 3, 12)).find("array.size() -> int"), std::string::npos);
+  json d = definition(w.at("main.tg", 3, 9));
+  ASSERT_EQ(d.at("locations").size(), 1u) << d.dump();
+  EXPECT_EQ(d.at("locations")[0].at("range").at("startLineNumber"), 2);
 }
 
 json signature(const ServiceRequest& rq) { return json::parse(signatureHelpJson(rq)); }
@@ -299,8 +306,6 @@ TEST(LanguageServices, SignatureHelpInsideCalls) {
   w.files["main.tg"] = "int x = (1 + 2) * |3;\n";
   EXPECT_TRUE(signature(w.atMarker("main.tg")).at("signatures").empty());
 }
-
-json definition(const ServiceRequest& rq) { return json::parse(definitionJson(rq)); }
 
 TEST(LanguageServices, DefinitionAcrossAnImportAndOfLocals) {
   Workspace w;
