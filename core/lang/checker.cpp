@@ -241,7 +241,7 @@ Type Checker::resolveType(const TypeExpr& te, bool reportUnknown) {
   }
   int s = findSpecial(n);
   if (s >= 0) {
-    if (reportUnknown && specialSymbol_.count(s)) refSymbol(specialSymbol_[s], te.range);
+    if (reportUnknown && in_.symbols && specialSymbol_.count(s)) refSymbol(specialSymbol_[s], te.range);
     return Type::named(TypeKind::Special, out_.specials[s].name);
   }
   if (reportUnknown) err(kName, te.range, "unknown type '" + n + "'");
@@ -949,7 +949,7 @@ Type Checker::checkNameTarget(Expr& tgt) {
     tgt.res = Res::Global;
     tgt.slot = g;
     tgt.type = out_.globals[g].type;
-    if (globalSymbol_.count(g)) refSymbol(globalSymbol_[g], tgt.range);
+    if (in_.symbols && globalSymbol_.count(g)) refSymbol(globalSymbol_[g], tgt.range);
     return tgt.type;
   }
   err(kName, tgt.range, "undefined name '" + tgt.name + "'");
@@ -1171,7 +1171,7 @@ Type Checker::nameType(Expr& e) {
   if (g >= 0) {
     e.res = Res::Global;
     e.slot = g;
-    if (globalSymbol_.count(g)) refSymbol(globalSymbol_[g], e.range);
+    if (in_.symbols && globalSymbol_.count(g)) refSymbol(globalSymbol_[g], e.range);
     return out_.globals[g].type;
   }
   if (e.name == "empty") {
@@ -1191,7 +1191,7 @@ Type Checker::moduleNameType(Expr& e) {
   if (g != globalIndex_.end()) {
     e.res = Res::Global;
     e.slot = g->second;
-    if (globalSymbol_.count(g->second)) refSymbol(globalSymbol_[g->second], nameRangeOf(e));
+    if (in_.symbols && globalSymbol_.count(g->second)) refSymbol(globalSymbol_[g->second], nameRangeOf(e));
     return out_.globals[g->second].type;
   }
   const int c = lib_.constantIndex(ns, e.name);
@@ -1317,8 +1317,10 @@ Type Checker::fieldType(Expr& e) {
     const SpecialInfo& info = out_.specials[sp];
     for (size_t i = 0; i < info.fields.size(); ++i)
       if (info.fields[i].name == e.name) {
-        auto sym = fieldSymbol_.find({sp, static_cast<int>(i)});
-        if (sym != fieldSymbol_.end()) refSymbol(sym->second, nameRangeOf(e));
+        if (in_.symbols) {
+          auto sym = fieldSymbol_.find({sp, static_cast<int>(i)});
+          if (sym != fieldSymbol_.end()) refSymbol(sym->second, nameRangeOf(e));
+        }
         e.res = Res::SpecialField;
         e.slot = static_cast<int>(i);
         return info.fields[i].type;
@@ -1575,7 +1577,7 @@ Type Checker::callType(Expr& e) {
 }
 
 Type Checker::constructorCall(Expr& e, int sp, std::vector<Expr*>& args) {
-  if (specialSymbol_.count(sp)) refSymbol(specialSymbol_[sp], nameRangeOf(e));
+  if (in_.symbols && specialSymbol_.count(sp)) refSymbol(specialSymbol_[sp], nameRangeOf(e));
   const FunctionInfo& ctor = out_.functions[out_.specials[sp].constructor];
   if (anyInvalid(args)) return Type::named(TypeKind::Special, out_.specials[sp].name);
   std::vector<Candidate> c{{out_.specials[sp].constructor, &ctor.params, false}};

@@ -791,6 +791,27 @@ TEST(Parser, StatementInModuleOrSpecialBodyIsOneError) {
   }
 }
 
+// A block still open at the end of the file keeps what it read (editor services see the
+// function being typed); each unclosed brace is reported once, as before, and an open
+// `try` body adds no "expected 'catch'".
+TEST(Parser, BlocksOpenAtTheEndOfTheFileKeepTheirStatements) {
+  auto p = parse("func f(int n) {\n  int k = n;\n  if k > 0 {\n    print(k);\n");
+  ASSERT_EQ(p->ast.functions.size(), 1u) << p->dump();
+  const FuncDecl& f = *p->ast.functions[0];
+  ASSERT_EQ(f.body.size(), 2u);
+  EXPECT_EQ(f.body[1]->kind, StmtKind::If);
+  EXPECT_EQ(f.body[1]->blocks[0].size(), 1u);
+  ASSERT_EQ(p->list().size(), 2u) << p->dump();
+  EXPECT_EQ(p->list()[0].message, "missing '}': unclosed '{' opened at 3:12");
+  EXPECT_EQ(p->list()[1].message, "missing '}': unclosed '{' opened at 1:15");
+  p = parse("try {\n  print(1);\n");
+  ASSERT_EQ(p->list().size(), 1u) << p->dump();
+  EXPECT_EQ(p->list()[0].message, "missing '}': unclosed '{' opened at 1:5");
+  p = parse("try { }\n");  // a closed try body without catch is still that error
+  ASSERT_EQ(p->list().size(), 1u);
+  EXPECT_EQ(p->list()[0].message, "expected 'catch' after the try block");
+}
+
 TEST(Parser, ModerateNestingIsAccepted) {
   const int n = 100;
   auto p = parseOk("print(" + std::string(n, '(') + "1" + std::string(n, ')') + ");\n");
