@@ -384,8 +384,46 @@ TG_LOOP_ALIGN bool VM::runFastPath(FastRegs& r, size_t entryDepth) {
         sp[-1] = genericBinary(op, std::move(a), std::move(b));
         break;
       }
+      case Op::INDEX_GET: {
+        // an untyped array (declared `array`) read at in-range int indices: the element
+        // inline; anything else (other containers, errors) runs the full version
+        const int n = *ip;
+        Value* obj = sp - n - 1;
+        const int64_t k = arrayFlatIndex(*obj, obj + 1, n);
+        if (k < 0) HAND_BACK();
+        const ArrayObject& a = *obj->as<ArrayObject>();
+        Value r = a.dtype == DType::Double ? Value::number(a.d[static_cast<size_t>(k)])
+                  : a.dtype == DType::Int  ? Value::integer(a.i[static_cast<size_t>(k)])
+                                           : Value::boolean(a.b[static_cast<size_t>(k)] != 0);
+        sp = popAndPush(obj, sp, std::move(r));
+        ++ip;
+        break;
+      }
+      case Op::INDEX_SET: {
+        const int n = *ip;
+        Value* obj = sp - n - 2;
+        const int64_t k = arrayFlatIndex(*obj, obj + 1, n);
+        if (k < 0) HAND_BACK();
+        ArrayObject& a = *obj->as<ArrayObject>();
+        const Value& v = sp[-1];
+        // only stores of the element's own type; conversions and type errors: full version
+        if (a.dtype == DType::Double && v.isDouble()) a.d[static_cast<size_t>(k)] = v.asDouble();
+        else if (a.dtype == DType::Int && v.isInt()) a.i[static_cast<size_t>(k)] = v.asInt();
+        else if (a.dtype == DType::Bool && v.isBool()) a.b[static_cast<size_t>(k)] = v.asBool() ? 1 : 0;
+        else HAND_BACK();
+        sp = popTo(obj, sp);
+        ++ip;
+        break;
+      }
       case Op::CHECK_TYPE: {
-        const Type& t = prog_->types[*ip++];
+        const Type& t = prog_->types[*ip];
+        // the common outcome, a scalar already of its type, without a call
+        if ((t.kind == TypeKind::Int && sp[-1].isInt()) || (t.kind == TypeKind::Double && sp[-1].isDouble()) ||
+            (t.kind == TypeKind::Bool && sp[-1].isBool())) {
+          ++ip;
+          break;
+        }
+        ++ip;
         SYNC_FOR_CALL();
         Value v = std::move(sp[-1]);
         sp[-1] = checkType(std::move(v), t);

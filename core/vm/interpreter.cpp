@@ -873,6 +873,7 @@ TG_LOOP_ALIGN bool VM::execute(size_t entryDepth, int64_t* budget) {
       CASE(STACK_ROWS) REPLACE_OPERANDS(1, stackRows)
 #undef REPLACE_OPERANDS
       CASE(INDEX_GET) {
+        FAST_FIRST();
         {  // scoped: locals must be destroyed before the dispatch jump
           int n = *ip++;
           Value* obj = sp - n - 1;
@@ -883,6 +884,7 @@ TG_LOOP_ALIGN bool VM::execute(size_t entryDepth, int64_t* budget) {
         NEXT;
       }
       CASE(INDEX_SET) {
+        FAST_FIRST();
         {  // scoped: locals must be destroyed before the dispatch jump
           int n = *ip++;
           Value* obj = sp - n - 2;

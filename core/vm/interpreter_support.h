@@ -53,7 +53,7 @@ namespace tg {
   X(ALOAD_LL_D) X(ALOAD_LL_I) X(ASTORE_LL_D) X(ASTORE_LL_I) X(INDEX_GET_L) X(INDEX_SET_L)    \
   X(FIELD_GET) X(FIELD_SET) X(CALL) X(RETURN) X(RETURN_NONE) X(STORE_GLOBAL)   \
   X(ALOAD_D) X(ALOAD_I) X(ALOAD_B) X(ASTORE_D) X(ASTORE_I) X(ASTORE_B) X(ADD_TO_GLOBAL_I)    \
-  X(ADD_TO_GLOBAL_D)
+  X(ADD_TO_GLOBAL_D) X(INDEX_GET) X(INDEX_SET)
 
 // The interpreter registers handed between execute() and the fast path.
 struct FastRegs {
@@ -117,6 +117,26 @@ inline Value* fastElement(const Value& obj, int64_t k) {
   }
   if (obj.isKind(ObjKind::Table)) return obj.as<TableObject>()->denseSlot(k);
   return nullptr;
+}
+
+// The flat element offset of obj[idx[0], ..., idx[n-1]] when obj is an array of rank n
+// (1 or 2) and every index is an int within its axis; -1 otherwise (the caller then runs
+// the full INDEX_GET / INDEX_SET, which raises the right error).
+inline int64_t arrayFlatIndex(const Value& obj, const Value* idx, int n) {
+  if (!obj.isKind(ObjKind::Array)) return -1;
+  const ArrayObject& a = *obj.as<ArrayObject>();
+  if (static_cast<int>(a.shape.size()) != n) return -1;
+  if (n == 1) {
+    if (!idx[0].isInt() || static_cast<uint64_t>(idx[0].asInt()) >= static_cast<uint64_t>(a.shape[0])) return -1;
+    return idx[0].asInt();
+  }
+  if (n == 2) {
+    if (!idx[0].isInt() || !idx[1].isInt()) return -1;
+    const uint64_t r = static_cast<uint64_t>(idx[0].asInt()), c = static_cast<uint64_t>(idx[1].asInt());
+    if (r >= static_cast<uint64_t>(a.shape[0]) || c >= static_cast<uint64_t>(a.shape[1])) return -1;
+    return static_cast<int64_t>(r) * a.shape[1] + static_cast<int64_t>(c);
+  }
+  return -1;
 }
 
 // The end of an opcode that consumed the operands [from, sp): clears them (slots above
