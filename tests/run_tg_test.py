@@ -20,6 +20,10 @@ Contract for a test file foo.tg (directives are whole lines, anywhere in the fil
     // tgvis: FILE N              after the run, FILE (in the working directory) must parse
                                  with the Studio's JS reader (web/tgvis.js) and hold N
                                  structures (checked when node is installed)
+    // then: SCRIPT [args]        after a successful run, `<exe> run SCRIPT args` (SCRIPT
+                                 relative to the repository) in the same working directory,
+                                 its stdout appended to the run's: checks of the files the
+                                 program wrote (e.g. a remeshed mesh's edge lengths)
 
 The driver cds to the file's directory and runs `<exe> <mode> foo.tg [args]`.
 Expected stdout is foo.out next to foo.tg (missing file = empty stdout); stdout is
@@ -56,7 +60,7 @@ import sys
 import time
 
 SKIP = 77
-DIRECTIVE_RE = re.compile(r"^\s*(?://\s*)?(mode|args|expect-exit|expect-stderr|expect-stdout-re|env|input|tgvis)\s*:(.*)$")
+DIRECTIVE_RE = re.compile(r"^\s*(?://\s*)?(mode|args|expect-exit|expect-stderr|expect-stdout-re|env|input|tgvis|then)\s*:(.*)$")
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 MODES = ("run", "test", "check", "module")
 
@@ -70,6 +74,7 @@ class Spec:
         self.env = {}
         self.inputs = []  # (source relative to the repository, destination in the cwd)
         self.tgvis = []   # (file in the cwd, expected structure count)
+        self.then = []    # [script relative to the repository, args...]
 
 
 def parse_directives(text, spec, require_comment=True):
@@ -101,6 +106,11 @@ def parse_directives(text, spec, require_comment=True):
             if not 1 <= len(parts) <= 2:
                 raise ValueError("input directive needs SRC [DEST], got %r" % value)
             spec.inputs.append((parts[0], parts[1] if len(parts) == 2 else os.path.basename(parts[0])))
+        elif key == "then":
+            parts = shlex.split(value)
+            if not parts:
+                raise ValueError("then directive needs SCRIPT [args]")
+            spec.then.append(parts)
         elif key == "tgvis":
             parts = value.split()
             if len(parts) != 2:
@@ -220,6 +230,12 @@ def run_one(exe, path, opts, log):
             return "fail"
         cmd = exe + [spec.mode, tgb] + spec.args
     code, out, err, secs = run_cmd(cmd, cwd, opts.timeout, spec.env)
+    for script, *targs in spec.then if code == spec.exit else []:
+        tcode, tout, terr, _ = run_cmd(exe + ["run", os.path.join(REPO, script)] + targs, cwd, opts.timeout, spec.env)
+        out += tout
+        err += terr
+        if tcode != 0:
+            out += "(then %s: exit %s)\n" % (script, tcode)
     problems = []
     if code is None:
         problems.append("timed out after %g s" % opts.timeout)
