@@ -87,20 +87,34 @@ std::vector<double> SurfaceMesh::vertexAreas() const {
     const size_t v[3] = {static_cast<size_t>(om.to_vertex_handle(h0).idx()),
                          static_cast<size_t>(om.to_vertex_handle(h1).idx()),
                          static_cast<size_t>(om.to_vertex_handle(h2).idx())};
-    const P3 p[3] = {pts[v[0]], pts[v[1]], pts[v[2]]};
+    // corners P = p[i], Q = p[i+1], R = p[i+2]: edges e[i] = p[i+2] - p[i+1] (opposite p[i])
+    double e[3][3], len2[3];
+    for (int i = 0; i < 3; ++i) {
+      const P3& a = pts[v[(i + 1) % 3]];
+      const P3& b = pts[v[(i + 2) % 3]];
+      for (int c = 0; c < 3; ++c) e[i][c] = b[c] - a[c];
+      len2[i] = e[i][0] * e[i][0] + e[i][1] * e[i][1] + e[i][2] * e[i][2];
+    }
+    // the angle at p[i] is obtuse when the other two edges' squares sum below its opposite's
     double share[3];
     int obtuseAt = -1;
     for (int i = 0; i < 3; ++i)
-      if (OpenMesh::dot(p[(i + 1) % 3] - p[i], p[(i + 2) % 3] - p[i]) < 0) obtuseAt = i;
+      if (len2[(i + 1) % 3] + len2[(i + 2) % 3] < len2[i]) obtuseAt = i;
     if (obtuseAt >= 0) {
       for (int i = 0; i < 3; ++i) share[i] = i == obtuseAt ? area / 2 : area / 4;
     } else {
+      // cot of the angle at p[i] = (u . w) / |u x w| with u, w the edges leaving p[i];
+      // |u x w| = 2 * area for every corner
+      double cotAt[3];
+      const double twiceArea = 2.0 * area;
       for (int i = 0; i < 3; ++i) {
-        const P3& P = p[i];
-        const P3& Q = p[(i + 1) % 3];
-        const P3& R = p[(i + 2) % 3];
-        share[i] = ((R - P).sqrnorm() * cot(P - Q, R - Q) + (Q - P).sqrnorm() * cot(P - R, Q - R)) / 8.0;
+        const double* u = e[(i + 2) % 3];  // p[i+1] - p[i]
+        const double* w = e[(i + 1) % 3];  // p[i+2] - p[i] reversed: p[i] - p[i+2]
+        const double dot = -(u[0] * w[0] + u[1] * w[1] + u[2] * w[2]);
+        cotAt[i] = twiceArea > 1e-300 ? dot / twiceArea : 0.0;
       }
+      for (int i = 0; i < 3; ++i)  // |PR|^2 cot(Q) + |PQ|^2 cot(R), over 8
+        share[i] = (len2[(i + 1) % 3] * cotAt[(i + 1) % 3] + len2[(i + 2) % 3] * cotAt[(i + 2) % 3]) / 8.0;
     }
     for (int i = 0; i < 3; ++i) out[v[i]] += share[i];
   }

@@ -130,6 +130,12 @@ class Value {
     u_ = v.u_;
   }
   void setNoneRaw() { type_ = ValueType::None; }
+  // = Value(): releases an object, leaves none (what a popped operand slot becomes).
+  void clear() {
+    if (isObject()) release(u_.o);
+    type_ = ValueType::None;
+    u_.i = 0;
+  }
   void setIntRaw(int64_t i) { type_ = ValueType::Int; u_.i = i; }
   void setDoubleRaw(double d) { type_ = ValueType::Double; u_.d = d; }
   void setBoolRaw(bool b) { type_ = ValueType::Bool; u_.b = b; }

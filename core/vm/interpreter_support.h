@@ -141,11 +141,13 @@ inline int64_t arrayFlatIndex(const Value& obj, const Value* idx, int n) {
 
 // The end of an opcode that consumed the operands [from, sp): clears them (slots above
 // sp never hold objects) and returns the new sp; popAndPush leaves its result in `from`.
-inline Value* popTo(Value* from, Value* sp) {
-  for (Value* p = from; p < sp; ++p) *p = Value();
+// (Always inlined: out of line, the call cost more than the clearing of its one to three
+// slots, 5 million times in the hole-detection listing.)
+[[gnu::always_inline]] inline Value* popTo(Value* from, Value* sp) {
+  for (Value* p = from; p < sp; ++p) p->clear();
   return from;
 }
-inline Value* popAndPush(Value* from, Value* sp, Value&& result) {
+[[gnu::always_inline]] inline Value* popAndPush(Value* from, Value* sp, Value&& result) {
   popTo(from, sp);
   *from = std::move(result);
   return from + 1;
