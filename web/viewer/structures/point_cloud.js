@@ -1,0 +1,93 @@
+// Point cloud (docs/tgvis.md §3.2): one THREE.Points draw with sphere-shaded sprites of a
+// world-space radius (materials.js), so a million points stay one draw call and 12 bytes
+// of GPU position each (plus 12 of colour when a quantity colours them).
+import * as THREE from 'three';
+import { centredFloat32 } from '../geometry_buffers.js';
+import { colorFromSrgb, pickMaterial, pointSpriteMaterial } from '../materials.js';
+import { pointAt, quantityValuesAt } from '../picking.js';
+import { Structure } from './structure.js';
+
+export class PointCloud extends Structure {
+  static kind = 'pointCloud';
+
+  constructor(source, context) {
+    super(source, context);
+    this.positionsLocal = centredFloat32(source.points, context.centre);
+    this.geometry = new THREE.BufferGeometry();
+    this.geometry.setAttribute('position', new THREE.BufferAttribute(this.positionsLocal, 3));
+    this.geometry.computeBoundingSphere();
+    this.material = pointSpriteMaterial();
+    // One pointScale uniform object for every sprite material: the viewer sets it from the
+    // canvas height and field of view before each frame.
+    this.material.uniforms.pointScale = context.shared.pointScale;
+    this.material.uniforms.pointRadius.value = this.options.radius;
+    this.points = new THREE.Points(this.geometry, this.material);
+    this.points.frustumCulled = false;
+    this.points.name = source.name;
+    this.object.add(this.points);
+
+    const pick = pickMaterial('vertex', { points: true });
+    pick.uniforms.pointScale = context.shared.pointScale;
+    pick.uniforms.pointRadius = this.material.uniforms.pointRadius;  // same object: radius edits reach both
+    this.pickPoints = new THREE.Points(this.geometry, pick);
+    this.pickPoints.frustumCulled = false;
+    this.pickObject.add(this.pickPoints);
+    this.finishBuild();
+  }
+
+  applyColors() {
+    const colors = this.activeElementColors();
+    if (colors) {
+      this.geometry.setAttribute('color', new THREE.BufferAttribute(colors.rgb, 3));
+      this.material.vertexColors = true;
+    } else {
+      this.geometry.deleteAttribute('color');
+      this.material.vertexColors = false;
+      this.material.uniforms.baseColor.value.copy(colorFromSrgb(this.options.color));
+    }
+    this.material.needsUpdate = true;
+  }
+
+  optionControls() {
+    return [
+      { key: 'color', label: 'colour', type: 'color' },
+      { key: 'radius', label: 'radius', type: 'number', min: 0, step: this.context.defaultRadius / 4 },
+    ];
+  }
+
+  setOption(key, value) {
+    super.setOption(key, value);
+    if (key === 'color') this.applyColors();
+    else if (key === 'radius') this.material.uniforms.pointRadius.value = value;
+  }
+
+  elementPositionsLocal() {
+    return this.positionsLocal;
+  }
+
+  allocatePickIds(ranges) {
+    this.pickPoints.material.uniforms.pickBase.value = ranges.allocate(this.source.pointCount, { structure: this, part: 'point' });
+  }
+
+  describePick(part, index) {
+    return {
+      element: 'point',
+      index,
+      position: pointAt(this.source.points, index),
+      quantities: quantityValuesAt(this.source, { point: index }),
+    };
+  }
+
+  // glTF has no sprite points: export plain points (POINTS mode) with their colours.
+  exportObject() {
+    if (this.source.pointCount === 0) return null;
+    const g = new THREE.BufferGeometry();
+    g.setAttribute('position', this.geometry.getAttribute('position'));
+    const color = this.geometry.getAttribute('color');
+    if (color) g.setAttribute('color', color);
+    const m = new THREE.PointsMaterial({
+      size: 2 * this.options.radius, color: color ? 0xffffff : colorFromSrgb(this.options.color), vertexColors: !!color,
+    });
+    return Object.assign(new THREE.Points(g, m), { name: this.name });
+  }
+}
