@@ -248,18 +248,6 @@ export function srgbArrayToLinear(values, out = new Float32Array(values.length))
   return out;
 }
 
-// Evenly spaced tick values for a colour bar over [lo, hi] (at most `count` + 1 of them, at
-// "nice" steps 1, 2, 5 x 10^k), so the labels read as round numbers.
-export function colorbarTicks(lo, hi, count = 4) {
-  if (!(hi > lo)) return [lo];
-  const raw = (hi - lo) / count;
-  const mag = 10 ** Math.floor(Math.log10(raw));
-  const step = [1, 2, 5, 10].map((m) => m * mag).find((s) => s >= raw);
-  const ticks = [];
-  for (let v = Math.ceil(lo / step) * step; v <= hi + step * 1e-9; v += step) ticks.push(Math.abs(v) < step * 1e-9 ? 0 : v);
-  return ticks;
-}
-
 // A number for a label or the pick panel: integers as they are, others to `digits`
 // significant digits, very large or small magnitudes in exponent form.
 export function formatNumber(v, digits = 6) {

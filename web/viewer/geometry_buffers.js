@@ -124,18 +124,33 @@ export function faceNormals(s) {
   return out;
 }
 
-// Area-weighted vertex normals (Float32Array, 3 per vertex): each triangle adds its
-// unnormalised normal (twice its area) to its corners.
-export function vertexNormals(positions, triangles, vertexCount) {
-  const acc = new Float64Array(3 * vertexCount);
-  for (let t = 0; t < triangles.length; t += 3) {
-    const a = 3 * triangles[t], b = 3 * triangles[t + 1], c = 3 * triangles[t + 2];
-    const ux = positions[b] - positions[a], uy = positions[b + 1] - positions[a + 1], uz = positions[b + 2] - positions[a + 2];
-    const vx = positions[c] - positions[a], vy = positions[c + 1] - positions[a + 1], vz = positions[c + 2] - positions[a + 2];
-    const nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
-    for (const i of [a, b, c]) { acc[i] += nx; acc[i + 1] += ny; acc[i + 2] += nz; }
+// Area-weighted vertex normals (Float32Array, 3 per vertex): each face adds its Newell
+// vector (the normal scaled by twice the face's area) to each of its corners once. Per face
+// rather than per display triangle, so a polygon's fan triangulation does not weigh the
+// corner it fans from more than the others.
+export function vertexNormals(positions, s) {
+  const acc = new Float64Array(3 * s.vertexCount);
+  const corners = faceCorners(s);
+  const idx = corners.indices;
+  for (let f = 0; f < s.faceCount; f++) {
+    const [begin, end] = corners.range(f);
+    let nx = 0, ny = 0, nz = 0;
+    const o = 3 * idx[begin];
+    for (let k = begin; k < end; k++) {
+      const a = 3 * idx[k];
+      const b = 3 * idx[k + 1 < end ? k + 1 : begin];
+      const ax = positions[a] - positions[o], ay = positions[a + 1] - positions[o + 1], az = positions[a + 2] - positions[o + 2];
+      const bx = positions[b] - positions[o], by = positions[b + 1] - positions[o + 1], bz = positions[b + 2] - positions[o + 2];
+      nx += ay * bz - az * by;
+      ny += az * bx - ax * bz;
+      nz += ax * by - ay * bx;
+    }
+    for (let k = begin; k < end; k++) {
+      const v = 3 * idx[k];
+      acc[v] += nx; acc[v + 1] += ny; acc[v + 2] += nz;
+    }
   }
-  const out = new Float32Array(3 * vertexCount);
+  const out = new Float32Array(3 * s.vertexCount);
   for (let i = 0; i < out.length; i += 3) {
     const len = Math.hypot(acc[i], acc[i + 1], acc[i + 2]);
     if (len > 0) { out[i] = acc[i] / len; out[i + 1] = acc[i + 1] / len; out[i + 2] = acc[i + 2] / len; }
@@ -183,7 +198,7 @@ export function meshDisplayBuffers(s, centre, { shading = 'smooth', colors = nul
   const position = new Float32Array(3 * corners);
   const normal = new Float32Array(3 * corners);
   const color = colors ? new Float32Array(3 * corners) : null;
-  const perVertex = shading === 'flat' ? null : vertexNormals(local, triangles, s.vertexCount);
+  const perVertex = shading === 'flat' ? null : vertexNormals(local, s);
   const perFace = shading === 'flat' ? faceNormals(s) : null;
   for (let c = 0; c < corners; c++) {
     const v = triangles[c];
