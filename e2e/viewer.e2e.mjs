@@ -235,8 +235,10 @@ try {
     const t0 = Date.now();
     await openThroughPicker(join(dir, 'points.tgvis'));
     measurements.loadMs = Date.now() - t0;
-    const frame = await page.evaluate(() => window.tgvisViewer.measureFrameTime({ frames: 10 }));
+    const frame = await page.evaluate(() => window.tgvisViewer.measureFrameTime({ frames: 6 }));
     measurements.frame = frame;
+    const moving = await page.evaluate(() => window.tgvisViewer.measureFrameTime({ frames: 20, moving: true }));
+    measurements.moving = moving;
     const c = await canvasCentre();
     const pick = await page.evaluate(({ x, y }) => {
       const t = performance.now();
@@ -247,7 +249,8 @@ try {
     assert(pick.info && pick.info.element === 'point' && pick.info.index >= 0 && pick.info.index < POINTS,
       `pick gave ${JSON.stringify(pick.info)}`);
     assert(pick.info.quantities.length === 1 && pick.info.quantities[0].name === 'z', 'the z scalar is reported');
-    return `load ${measurements.loadMs} ms, frame median ${frame.medianMs.toFixed(1)} ms, pick ${pick.ms.toFixed(0)} ms, point ${pick.info.index}`;
+    return `load ${measurements.loadMs} ms, full frame median ${frame.medianMs.toFixed(1)} ms, ` +
+      `while orbiting ${moving.medianMs.toFixed(1)} ms, pick ${pick.ms.toFixed(0)} ms, point ${pick.info.index}`;
   });
 
   await check('no errors on the page', async () => {
@@ -262,6 +265,7 @@ try {
 const failed = results.filter((r) => !r.ok).length;
 const f = measurements.frame;
 console.log(`viewer e2e: ${results.length - failed} passed, ${failed} failed; ` +
-  `${POINTS.toLocaleString('en')} points: ${f ? `${f.medianMs.toFixed(1)} ms/frame median (${f.minMs.toFixed(1)}-${f.maxMs.toFixed(1)})` : 'n/a'}, ` +
+  `${POINTS.toLocaleString('en')} points: ${f ? `full frame ${f.medianMs.toFixed(1)} ms median (${f.minMs.toFixed(1)}-${f.maxMs.toFixed(1)}), ` +
+    `orbiting ${measurements.moving.medianMs.toFixed(1)} ms/frame` : 'n/a'}, ` +
   `pick ${measurements.pickMs !== undefined ? `${measurements.pickMs.toFixed(0)} ms` : 'n/a'}; renderer: ${measurements.renderer}`);
 process.exit(failed ? 1 : 0);

@@ -371,3 +371,24 @@ export function nodeSphereMatrices(nodesLocal, radius) {
   }
   return m;
 }
+
+// ---------------------------------------------------------------- level of detail
+// An ordering of 0..n-1 whose every prefix is spread evenly over the whole range: index
+// i*stride mod n with stride near n/golden ratio and coprime to n (so it is a permutation).
+// Drawing the first m of these indices shows an even m/n sample of a point cloud whatever
+// order the file lists its points in (files are often sorted spatially, so the first m
+// points alone would show one corner).
+export function spreadOrder(n) {
+  const order = new Uint32Array(n);
+  if (n === 0) return order;
+  const gcd = (a, b) => { while (b) [a, b] = [b, a % b]; return a; };
+  let stride = Math.max(1, Math.round(n * 0.6180339887498949));
+  while (gcd(stride, n) !== 1) stride++;
+  let k = 0;
+  for (let i = 0; i < n; i++) {
+    order[i] = k;
+    k += stride;
+    if (k >= n) k -= n;
+  }
+  return order;
+}

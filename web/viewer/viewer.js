@@ -35,6 +35,14 @@ const PICK_WINDOW = 9;
 // The direction the framed view looks from when the scene has no camera (z up, as tgLang
 // scenes are): front-right, a little above.
 const DEFAULT_VIEW_DIRECTION = new THREE.Vector3(0.9, -1.6, 0.9).normalize();
+// Level of detail while the camera moves: if a full frame takes longer than this (software
+// WebGL with a million points takes seconds), point clouds draw an even sample sized to fit
+// it until the camera has rested for REST_MS, then everything is drawn again.
+const FRAME_BUDGET_MS = 50;
+const REST_MS = 250;
+const MIN_DETAIL = 0.002;
+// Scenes with fewer points than this never need the sample, so they skip timing a frame.
+const LOD_MIN_POINTS = 100_000;
 
 export function createViewer(container, options = {}) {
   return new TgvisViewer(container, options);
@@ -91,6 +99,10 @@ export class TgvisViewer {
 
     this.frameRequested = false;
     this.lastFrameMs = 0;
+    this.cameraMoving = false;
+    this.restTimer = null;
+    this.fullFrameMs = 0;
+    this.timeNextFullFrame = false;
     this.disposed = false;
     this.resizeObserver = new ResizeObserver(() => this.resize());
     this.resizeObserver.observe(this.panel.root);
@@ -113,7 +125,7 @@ export class TgvisViewer {
     if (this.controls) this.controls.dispose();
     this.controls = new OrbitControls(this.camera, this.canvas);
     this.controls.target.copy(target);
-    this.controls.addEventListener('change', () => this.requestRender());
+    this.controls.addEventListener('change', () => this.cameraMoved());
     this.controls.update();
   }
 
@@ -171,6 +183,9 @@ export class TgvisViewer {
       this.root.add(s.object);
       this.pickRoot.add(s.pickObject);
     });
+    const points = this.structures.reduce((n, s) => n + (s.kind === 'pointCloud' ? s.source.pointCount : 0), 0);
+    this.fullFrameMs = 0;
+    this.timeNextFullFrame = points >= LOD_MIN_POINTS;
     this.panel.setTitle(data.title);
     this.panel.showMessage(warnings.join('\n'), warnings.length ? 'warning' : '');
     this.panel.showStructures(this.structures);
@@ -335,6 +350,13 @@ export class TgvisViewer {
     this.requestRender();
   }
 
+  cameraMoved() {
+    this.cameraMoving = true;
+    clearTimeout(this.restTimer);
+    this.restTimer = setTimeout(() => { this.cameraMoving = false; this.requestRender(); }, REST_MS);
+    this.requestRender();
+  }
+
   requestRender() {
     if (this.frameRequested || this.disposed) return;
     this.frameRequested = true;
@@ -352,26 +374,42 @@ export class TgvisViewer {
   renderNow() {
     const t0 = performance.now();
     this.prepareFrame();
+    const sampled = this.cameraMoving && this.fullFrameMs > FRAME_BUDGET_MS;
+    const detail = sampled ? Math.max(MIN_DETAIL, (0.8 * FRAME_BUDGET_MS) / this.fullFrameMs) : null;
+    for (const s of this.structures) if (s.setDetail) s.setDetail(detail);
     this.renderer.setRenderTarget(null);
     this.renderer.render(this.scene, this.camera);
+    if (this.timeNextFullFrame && !sampled) {
+      // Once per scene with many points: wait for the GPU (a one-pixel read) to learn what a
+      // full frame costs, which decides whether moving the camera draws a sample.
+      const gl = this.renderer.getContext();
+      gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, new Uint8Array(4));
+      this.fullFrameMs = performance.now() - t0;
+      this.timeNextFullFrame = false;
+    }
     this.lastFrameMs = performance.now() - t0;
   }
 
   // Diagnostic for benchmarks: renders `frames` frames while orbiting the camera a little
   // each frame, waits for the GPU after each (a one-pixel read forces completion, or the
   // numbers would time command submission only) and returns milliseconds per frame.
-  measureFrameTime({ frames = 20 } = {}) {
+  //   moving: time the frames drawn while the camera moves (the level-of-detail sample
+  //           when full frames are slow) instead of full frames.
+  measureFrameTime({ frames = 20, moving = false } = {}) {
     const gl = this.renderer.getContext();
     const pixel = new Uint8Array(4);
     const times = [];
     for (let i = 0; i < frames; i++) {
       this.camera.position.applyAxisAngle(this.camera.up, (2 * Math.PI) / 360);
       this.controls.update();
+      clearTimeout(this.restTimer);
+      this.cameraMoving = moving;
       const t0 = performance.now();
       this.renderNow();
       gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);
       times.push(performance.now() - t0);
     }
+    if (moving) this.cameraMoved();  // rests (and draws in full) REST_MS from now
     times.sort((a, b) => a - b);
     const mean = times.reduce((a, b) => a + b, 0) / times.length;
     return { frames, meanMs: mean, medianMs: times[times.length >> 1], minMs: times[0], maxMs: times[times.length - 1] };
@@ -455,6 +493,7 @@ export class TgvisViewer {
   // drawing buffer is not preserved between frames (preserving it costs every frame).
   screenshot() {
     return new Promise((resolve, reject) => {
+      this.cameraMoving = false;
       this.renderNow();
       this.canvas.toBlob((blob) => (blob ? resolve(blob) : reject(new Error('the canvas gave no image'))), 'image/png');
     });
@@ -488,6 +527,7 @@ export class TgvisViewer {
 
   dispose() {
     this.disposed = true;
+    clearTimeout(this.restTimer);
     this.resizeObserver.disconnect();
     this.removeStructures();
     this.controls.dispose();

@@ -2,7 +2,7 @@
 // world-space radius (materials.js), so a million points stay one draw call and 12 bytes
 // of GPU position each (plus 12 of colour when a quantity colours them).
 import * as THREE from 'three';
-import { centredFloat32 } from '../geometry_buffers.js';
+import { centredFloat32, spreadOrder } from '../geometry_buffers.js';
 import { colorFromSrgb, pickMaterial, pointSpriteMaterial } from '../materials.js';
 import { pointAt, quantityValuesAt } from '../picking.js';
 import { Structure } from './structure.js';
@@ -32,7 +32,41 @@ export class PointCloud extends Structure {
     this.pickPoints = new THREE.Points(this.geometry, pick);
     this.pickPoints.frustumCulled = false;
     this.pickObject.add(this.pickPoints);
+    this.preview = null;  // the decimated stand-in drawn while the camera moves (setDetail)
     this.finishBuild();
+  }
+
+  // Level of detail for slow renderers: with a fraction in (0, 1) only that share of the
+  // points is drawn (an even sample, see spreadOrder), with null all of them. The viewer
+  // uses it while the camera moves when a full frame would be too slow to follow the mouse
+  // (software WebGL), and draws everything again once the camera rests.
+  setDetail(fraction) {
+    const n = this.source.pointCount;
+    if (fraction === null || fraction >= 1 || n === 0) {
+      this.points.visible = true;
+      if (this.preview) this.preview.visible = false;
+      return;
+    }
+    if (!this.preview) {
+      const g = new THREE.BufferGeometry();
+      g.setAttribute('position', this.geometry.getAttribute('position'));
+      g.setIndex(new THREE.BufferAttribute(spreadOrder(n), 1));
+      this.preview = new THREE.Points(g, this.material);
+      this.preview.frustumCulled = false;
+      this.preview.name = `${this.name}/preview`;
+      this.object.add(this.preview);
+      this.syncPreviewColors();
+    }
+    this.preview.geometry.setDrawRange(0, Math.max(1, Math.round(fraction * n)));
+    this.preview.visible = true;
+    this.points.visible = false;
+  }
+
+  syncPreviewColors() {
+    if (!this.preview) return;
+    const color = this.geometry.getAttribute('color');
+    if (color) this.preview.geometry.setAttribute('color', color);
+    else this.preview.geometry.deleteAttribute('color');
   }
 
   applyColors() {
@@ -45,6 +79,7 @@ export class PointCloud extends Structure {
       this.material.vertexColors = false;
       this.material.uniforms.baseColor.value.copy(colorFromSrgb(this.options.color));
     }
+    this.syncPreviewColors();
     this.material.needsUpdate = true;
   }
 
@@ -81,6 +116,7 @@ export class PointCloud extends Structure {
   // glTF has no sprite points: export plain points (POINTS mode) with their colours.
   exportObject() {
     if (this.source.pointCount === 0) return null;
+    this.setDetail(null);
     const g = new THREE.BufferGeometry();
     g.setAttribute('position', this.geometry.getAttribute('position'));
     const color = this.geometry.getAttribute('color');

@@ -214,3 +214,20 @@ describe('instances', () => {
     assert.ok(Math.abs(base.edgeRgb[4] - 0.2) < 1e-7);
   });
 });
+
+describe('level of detail', () => {
+  test('spreadOrder is a permutation whose prefixes cover the range evenly', async () => {
+    const { spreadOrder } = await import('../geometry_buffers.js');
+    for (const n of [1, 2, 10, 1000, 1_000_000]) {
+      const o = spreadOrder(n);
+      const seen = new Uint8Array(n);
+      for (const i of o) seen[i]++;
+      assert.ok(seen.every((c) => c === 1), `n = ${n}: not a permutation`);
+    }
+    // The first 1 % of a million lands in every tenth of the range, about equally.
+    const o = spreadOrder(1_000_000);
+    const buckets = new Array(10).fill(0);
+    for (let i = 0; i < 10_000; i++) buckets[Math.floor(o[i] / 100_000)]++;
+    assert.ok(buckets.every((b) => b > 900 && b < 1100), `buckets ${buckets}`);
+  });
+});
