@@ -181,3 +181,46 @@ export function quantityValuesAt(structure, at) {
 export function pointAt(positions, i) {
   return [positions[3 * i], positions[3 * i + 1], positions[3 * i + 2]];
 }
+
+// ---------------------------------------------------------------- points on the CPU
+// Picking a large point cloud without the id pass: project every point with the camera's
+// view-projection matrix (column-major, as three.js stores it) and test its sprite disk
+// against the cursor, as the sprite shader would draw it. One tight loop over a million
+// points takes milliseconds, where a software rasteriser needs seconds for the id pass.
+//   positions: centred float32 (3 per point); cursor (px, py) in drawing-buffer pixels
+//   from the bottom-left; radiusPx(w): sprite radius in pixels at clip w; tolerance: how
+//   many pixels beside a sprite still count (as the id pass's read window does);
+//   keep(x, y, z): false for points the clipping plane cuts away (or null).
+// Returns {index, depth (clip w, the view distance), screenDistance} or null. A point whose
+// disk covers the cursor beats one that only comes within the tolerance; among those the
+// nearest to the camera wins (what the depth test does), among the others the nearest on
+// screen.
+export function pickPointOnCpu(positions, viewProjection, width, height, px, py, radiusPx, tolerance, keep = null) {
+  const m = viewProjection;
+  const cx = px + 0.5;
+  const cy = py + 0.5;
+  let covering = null;
+  let near = null;
+  for (let i = 0, n = positions.length / 3; i < n; i++) {
+    const x = positions[3 * i], y = positions[3 * i + 1], z = positions[3 * i + 2];
+    const w = m[3] * x + m[7] * y + m[11] * z + m[15];
+    if (!(w > 0)) continue;
+    const sx = ((m[0] * x + m[4] * y + m[8] * z + m[12]) / w * 0.5 + 0.5) * width;
+    const r = radiusPx(w);
+    const dx = sx - cx;
+    if (dx > r + tolerance || dx < -r - tolerance) continue;
+    const sy = ((m[1] * x + m[5] * y + m[9] * z + m[13]) / w * 0.5 + 0.5) * height;
+    const dy = sy - cy;
+    const d = Math.hypot(dx, dy);
+    if (d > r + tolerance) continue;
+    const zc = (m[2] * x + m[6] * y + m[10] * z + m[14]) / w;
+    if (zc < -1 || zc > 1) continue;  // outside the near/far planes, as the GPU clips it
+    if (keep && !keep(x, y, z)) continue;
+    if (d <= r) {
+      if (!covering || w < covering.depth) covering = { index: i, depth: w, screenDistance: d };
+    } else if (!near || d < near.screenDistance) {
+      near = { index: i, depth: w, screenDistance: d };
+    }
+  }
+  return covering || near;
+}

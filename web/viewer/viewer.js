@@ -23,7 +23,7 @@ import { parseTgvis } from '../tgvis.js';
 import { sceneBounds } from './geometry_buffers.js';
 import { pixelsPerUnitAtUnitDistance } from './materials.js';
 import { ViewerPanel } from './panel.js';
-import { PickIdRanges, nearestPickInWindow } from './picking.js';
+import { PickIdRanges, nearestPickInWindow, pickPointOnCpu } from './picking.js';
 import { QUANTITY_MODULES, STRUCTURE_MODULES } from './registry.js';
 
 // A click must not move further than this (CSS pixels) between press and release to pick:
@@ -435,13 +435,48 @@ export class TgvisViewer {
     return info;
   }
 
+  // Big point clouds (LOD_MIN_POINTS or more) are picked on the CPU (picking.js,
+  // pickPointOnCpu) and left out of the id pass, whose cost on a software rasteriser is a
+  // full frame of every point; everything else goes through the id pass. The nearer of the
+  // two answers wins, as the depth test would decide.
   pickPixel(px, py, size) {
+    const half = (PICK_WINDOW - 1) / 2;
+    const bigClouds = this.structures.filter((s) => s.visible && s.kind === 'pointCloud' && s.source.pointCount >= LOD_MIN_POINTS);
+    for (const s of bigClouds) s.pickObject.visible = false;
+    const gpu = this.pickWithIdPass(px, py, size, half);
+    for (const s of bigClouds) s.pickObject.visible = true;
+    const candidates = gpu ? [gpu] : [];
+    if (bigClouds.length) {
+      this.camera.updateMatrixWorld();
+      const viewProjection = new THREE.Matrix4().multiplyMatrices(this.camera.projectionMatrix, this.camera.matrixWorldInverse).elements;
+      const scale = this.shared.pointScale.value;
+      const plane = this.renderer.clippingPlanes.length ? this.clipPlane : null;
+      const keep = plane ? (x, y, z) => plane.normal.x * x + plane.normal.y * y + plane.normal.z * z + plane.constant >= 0 : null;
+      for (const s of bigClouds) {
+        const r = s.options.radius;
+        // The pick sprite is at least 3 pixels wide (materials.js), so at least 1.5 in radius.
+        const hit = pickPointOnCpu(s.positionsLocal, viewProjection, size.x, size.y, px, py, (w) => Math.max(1.5, (r * scale) / w), half, keep);
+        if (hit) candidates.push({ structure: s, part: 'point', index: hit.index, depth: hit.depth, covers: hit.screenDistance <= Math.max(1.5, (r * scale) / hit.depth), hx: px, hy: py });
+      }
+    }
+    if (!candidates.length) return null;
+    const covering = candidates.filter((c) => c.covers);
+    const best = covering.length ? covering.reduce((a, b) => (b.depth < a.depth ? b : a)) : candidates[0];
+    const ray = this.worldRay(best.hx, best.hy, size);
+    const detail = best.detail || best.structure.describePick(best.part, best.index, ray);
+    if (!detail) return null;
+    return { structure: best.structure.name, structureKind: best.structure.kind, ...detail };
+  }
+
+  // The id pass (picking.js): renders the pick scene, reads the window around (px, py) and
+  // returns {structure, part, index, detail, depth, covers, hx, hy} for the nearest id, or null.
+  pickWithIdPass(px, py, size, half) {
+    if (!this.structures.some((s) => s.visible && s.pickObject.visible)) return null;
     if (!this.pickTarget) {
       this.pickTarget = new THREE.WebGLRenderTarget(size.x, size.y, { depthBuffer: true, samples: 0 });
     } else if (this.pickTarget.width !== size.x || this.pickTarget.height !== size.y) {
       this.pickTarget.setSize(size.x, size.y);
     }
-    const half = (PICK_WINDOW - 1) / 2;
     const x0 = Math.max(0, px - half);
     const y0 = Math.max(0, py - half);
     const w = Math.min(size.x, px + half + 1) - x0;
@@ -465,11 +500,14 @@ export class TgvisViewer {
     if (!found) return null;
     const hx = x0 + (w - 1) / 2 + hit.dx;
     const hy = y0 + (h - 1) / 2 + hit.dy;
-    const ray = this.worldRay(hx, hy, size);
     const { structure, part } = found.owner;
-    const detail = structure.describePick(part, found.index, ray);
+    const detail = structure.describePick(part, found.index, this.worldRay(hx, hy, size));
     if (!detail) return null;
-    return { structure: structure.name, structureKind: structure.kind, ...detail };
+    // View depth of the hit, to compare with CPU-picked points.
+    const c = this.centre;
+    const local = new THREE.Vector3(detail.position[0] - c[0], detail.position[1] - c[1], detail.position[2] - c[2]);
+    const depth = -local.applyMatrix4(this.camera.matrixWorldInverse).z;
+    return { structure, part, index: found.index, detail, depth, covers: hx === px && hy === py, hx, hy };
   }
 
   // The ray through drawing-buffer pixel (x, y from the bottom) in world coordinates.

@@ -4,7 +4,7 @@
 import { describe, test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
-  NO_HIT, PickIdRanges, closestPointOnSegmentToRay, decodePickPixel, encodePickId, heatmapCell, nearestCorner,
+  NO_HIT, PickIdRanges, closestPointOnSegmentToRay, pickPointOnCpu, decodePickPixel, encodePickId, heatmapCell, nearestCorner,
   nearestPickInWindow, quantityValuesAt, rayPlaneCoordinates, rayTriangle,
 } from '../picking.js';
 
@@ -117,5 +117,31 @@ describe('values at a pick', () => {
       { name: 'c', kind: 'color', on: 'face', index: 0, value: [1, 0.5, 0] },
     ]);
     assert.deepEqual(quantityValuesAt(s, { vertex: 9 }), [], 'an out-of-range index reports nothing');
+  });
+});
+
+describe('points picked on the CPU', () => {
+  // A camera at the origin looking down -z with a 90-degree field of view, aspect 1, near
+  // 0.1, far 100: the view-projection matrix in three.js's column-major layout.
+  const n = 0.1, f = 100;
+  const VP = [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, -(f + n) / (f - n), -1, 0, 0, (-2 * f * n) / (f - n), 0];
+  const radius = () => 2;
+
+  test('the covering point nearest the camera wins', () => {
+    // Three points on the view axis (the centre pixel of a 100 x 100 view) and one aside.
+    const p = Float32Array.from([0, 0, -10, 0, 0, -5, 0, 0, -20, 3, 0, -5]);
+    const hit = pickPointOnCpu(p, VP, 100, 100, 49.5, 49.5, radius, 4);
+    assert.equal(hit.index, 1);
+    assert.ok(Math.abs(hit.depth - 5) < 1e-6);
+  });
+
+  test('within the tolerance the nearest on screen; behind the camera or clipped: nothing', () => {
+    const p = Float32Array.from([0.2, 0, -1, 0.3, 0, -1]);  // 10 and 15 pixels right of centre
+    const hit = pickPointOnCpu(p, VP, 100, 100, 50, 50, radius, 9);
+    assert.equal(hit.index, 0);
+    assert.equal(pickPointOnCpu(p, VP, 100, 100, 50, 50, radius, 2), null);
+    assert.equal(pickPointOnCpu(Float32Array.from([0, 0, 5]), VP, 100, 100, 50, 50, radius, 4), null);
+    const keep = (x, y, z) => z < -7;
+    assert.equal(pickPointOnCpu(Float32Array.from([0, 0, -5, 0, 0, -10]), VP, 100, 100, 50, 50, radius, 4, keep).index, 1);
   });
 });
