@@ -28,7 +28,8 @@ endif()
 
 # ---------------------------------------------------------------- (a2) .tgvis: C++ writer -> JS reader
 # tgvis_fixtures writes .tgvis files (and what web/tgvis.js must read from them) into
-# build/<tree>/tgvis-fixtures; web/node then runs `node --test web/test/` on them.
+# build/<tree>/tgvis-fixtures; web/node then runs `node --test web/` (the reader's tests on
+# them, and the viewer's pure modules: web/viewer/test/).
 add_executable(tgvis_fixtures tgvis_fixtures.cpp)
 target_link_libraries(tgvis_fixtures PRIVATE tg_vis)
 target_include_directories(tgvis_fixtures PRIVATE "${CMAKE_SOURCE_DIR}/core")
@@ -37,7 +38,7 @@ if(TG_NODE)
   set(_tgvis_fixtures "${CMAKE_BINARY_DIR}/tgvis-fixtures")
   add_test(NAME "web/tgvis-fixtures" COMMAND tgvis_fixtures "${_tgvis_fixtures}")
   set_tests_properties("web/tgvis-fixtures" PROPERTIES FIXTURES_SETUP tgvis_files TIMEOUT 60 LABELS web)
-  add_test(NAME "web/node" COMMAND "${TG_NODE}" --test "${CMAKE_SOURCE_DIR}/web/test/"
+  add_test(NAME "web/node" COMMAND "${TG_NODE}" --test "${CMAKE_SOURCE_DIR}/web/"
            WORKING_DIRECTORY "${CMAKE_SOURCE_DIR}")
   set_tests_properties("web/node" PROPERTIES FIXTURES_REQUIRED tgvis_files TIMEOUT 120 LABELS web
                        ENVIRONMENT "TGVIS_FIXTURES=${_tgvis_fixtures}")
