@@ -59,6 +59,15 @@ def main():
     check("main's result is the exit code", run(exe, ["run", "main7.tg"], d)[0] == 7)
     code, _, err = run(exe, ["run", "missing.tg"], d)
     check("missing file exits 2 with a message", code == 2 and "missing.tg" in err, err)
+    write(d, "prof.tg", 'import "math" as math;\ndouble s = 0.0;\nfor i from 0 to 1000 { s = s + math::sqrt(i * 1.0); }\nprint(s > 0.0);\nint z = 0;\nprint(1 / z);\n')
+    code, out, err = run(exe, ["run", "--profile-natives", "prof.tg"], d)
+    lines = err.splitlines()
+    sqrt_row = [l.split() for l in lines if l.strip().startswith("math::sqrt")]
+    check("run --profile-natives: program output first, then the error, then the split and the natives",
+          code == 1 and out == "true\n" and "tgValueError" in err and
+          any(l.startswith("profile: run ") and " natives " in l and " VM " in l for l in lines) and
+          err.index("tgValueError") < err.index("profile: run") and
+          len(sqrt_row) == 1 and sqrt_row[0][1] == "1000", err)
 
     # check --json
     code, out, _ = run(exe, ["check", "--json", "ce.tg"], d)
