@@ -249,6 +249,11 @@ else()
   message(WARNING "core/cli/ has no .cpp files yet: the tglang executable is not built")
 endif()
 
+# ---------------------------------------------------------------- the Studio's wasm engine
+if(EMSCRIPTEN)
+  add_subdirectory(wasm)
+endif()
+
 # ---------------------------------------------------------------- tests
 if(NOT EMSCRIPTEN)
   enable_testing()

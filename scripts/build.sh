@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Builds tgLang: native into build/native, WebAssembly into build/wasm.
+# Builds tgLang: native into build/native, WebAssembly into build/wasm (the CLI tglang.js,
+# and tglang_engine.mjs + .wasm, the Studio's engine: wasm/README.md).
 #   bash scripts/build.sh            both
 #   bash scripts/build.sh --native   native only
 #   bash scripts/build.sh --wasm     wasm only

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # THE test command: set-up, native + wasm builds, ctest (unit, conformance, listings),
-# the conformance suite again under Node on the wasm build, and a 60 s fuzz run.
+# the conformance suite again under Node on the wasm build, the Studio engine's API tests
+# (wasm/test/), and a 60 s fuzz run.
 # Every stage runs even if an earlier one failed; exit status is non-zero if any failed.
 # Environment: TG_FUZZ_SECONDS (per fuzz target, default 60).
 set -uo pipefail
@@ -39,6 +40,18 @@ run_ctest() {
 run_wasm_conformance() {
   [[ -f build/wasm/tglang.js ]] || { echo "build/wasm/tglang.js missing"; return 1; }
   python3 tests/run_tg_test.py --exe "node build/wasm/tglang.js" --all tests/conformance
+}
+
+# The Studio engine's API (wasm/engine.mjs on build/wasm/tglang_engine.*): node --test.
+run_engine_tests() {
+  [[ -f build/wasm/tglang_engine.wasm ]] || { echo "build/wasm/tglang_engine.wasm missing"; return 1; }
+  local out rc
+  out=$(node --test wasm/test/ 2>&1)
+  rc=$?
+  echo "$out"
+  echo "engine tests: $(sed -n 's/^# pass //p' <<<"$out") passed, $(sed -n 's/^# fail //p' <<<"$out") failed;" \
+    "$(grep -o 'stop latency: [0-9.]* ms' <<<"$out" | head -1)"
+  return $rc
 }
 
 run_fuzz() {
@@ -122,6 +135,8 @@ stage ctest run_ctest
 note 'tests passed|No tests were found|missing'
 stage wasm-conformance run_wasm_conformance
 note '^[0-9]+ passed, [0-9]+ failed$|missing'
+stage engine run_engine_tests
+note '^engine tests:|missing'
 stage fuzz run_fuzz
 note '^fuzz summary:|skipped'
 

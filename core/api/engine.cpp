@@ -376,6 +376,33 @@ Value argsCollection(const RunOptions& opts) {
   return c.value();
 }
 
+// main's result as the exit code (0 unless an int); an int outside 0..255 sets `bad` to
+// the error message (the OS keeps only the low 8 bits: 300 would exit with 44 and 256 with
+// "success").
+int exitCodeOfMain(const Value& r, std::string& bad) {
+  if (!r.isInt()) return 0;
+  if (r.asInt() < 0 || r.asInt() > 255) {
+    bad = "main returned " + std::to_string(r.asInt()) + ", but an exit code must be in 0..255";
+    return 1;
+  }
+  return static_cast<int>(r.asInt());
+}
+
+RunError runErrorOf(const ErrorObject& e, const Program& p) {
+  RunError r;
+  r.category = e.category;
+  r.message = e.message;
+  for (const TraceFrame& f : e.trace)
+    if (f.line > 0) {
+      r.file = f.file;
+      r.line = f.line;
+      r.col = f.col;
+      break;
+    }
+  r.text = VM::formatError(e, p);
+  return r;
+}
+
 }  // namespace
 
 int runProgram(const Program& program, const RunOptions& opts) {
@@ -392,15 +419,12 @@ int runProgram(const Program& program, const RunOptions& opts) {
       std::vector<Value> args;
       if (program.mainTakesArgs) args.push_back(argsCollection(opts));
       Value r = vm->call(program.mainFunction, std::move(args));
-      if (r.isInt()) {
-        // the OS keeps only the low 8 bits: 300 would exit with 44 and 256 with "success"
-        if (r.asInt() < 0 || r.asInt() > 255) {
-          vm->flushOutput();
-          err("tgRuntimeError: main returned " + std::to_string(r.asInt()) +
-              ", but an exit code must be in 0..255\n");
-          return 1;
-        }
-        code = static_cast<int>(r.asInt());
+      std::string bad;
+      code = exitCodeOfMain(r, bad);
+      if (!bad.empty()) {
+        vm->flushOutput();
+        err("tgRuntimeError: " + bad + "\n");
+        return 1;
       }
     }
   } catch (ThrownError& e) {
@@ -446,6 +470,92 @@ int runTests(const Program& program, const RunOptions& opts) {
   }
   out(std::to_string(passed) + " passed, " + std::to_string(failed) + " failed\n");
   return failed == 0 ? 0 : 1;
+}
+
+// ---------------------------------------------------------------- RunSession
+
+RunSession::RunSession(const Program& program, RunOptions opts) : opts_(std::move(opts)), err_(orStderr(opts_.err)) {
+  if (!opts_.interrupt) opts_.interrupt = &ownStop_;
+  try {
+    linked_ = linkProgram(program, registryOrStandard(opts_.registry));
+  } catch (const VerifyError& e) {
+    err_(std::string("invalid bytecode: ") + e.what() + "\n");
+    finish(2);
+    return;
+  } catch (std::exception& e) {
+    err_(std::string("error: ") + e.what() + "\n");
+    finish(1);
+    return;
+  }
+  VMOptions vo;
+  vo.threads = opts_.threads;
+  vo.out = orStdout(opts_.out);
+  vo.err = err_;
+  vo.scriptPath = opts_.args.empty() ? "" : opts_.args[0];
+  vo.interrupt = opts_.interrupt;
+  try {
+    vm_ = std::make_unique<VM>(linked_, vo);
+    vm_->start(linked_->program.scriptFunction, {});
+    phase_ = Phase::Script;
+  } catch (ThrownError& e) {
+    fail(runErrorOf(*e.error, linked_->program));
+  } catch (std::bad_alloc&) {
+    fail(RunError{"tgRuntimeError", "out of memory", "", 0, 0, "tgRuntimeError: out of memory\n"});
+  }
+}
+
+RunSession::~RunSession() = default;
+
+void RunSession::requestStop() { opts_.interrupt->store(true, std::memory_order_relaxed); }
+
+int64_t RunSession::ticks() const { return vm_ ? vm_->slicedTicks() : 0; }
+
+void RunSession::finish(int code) {
+  exitCode_ = code;
+  phase_ = Phase::Done;
+}
+
+void RunSession::fail(RunError e) {
+  if (vm_) vm_->flushOutput();
+  err_(e.text);
+  error_ = std::move(e);
+  hasError_ = true;
+  finish(1);
+}
+
+bool RunSession::step(int64_t budget) {
+  if (phase_ == Phase::Done) return true;
+  const Program& program = linked_->program;
+  try {
+    switch (vm_->resume(budget)) {
+      case RunState::Suspended:
+        return false;
+      case RunState::Failed:
+        fail(runErrorOf(*vm_->error(), program));
+        return true;
+      case RunState::Finished:
+        break;
+    }
+    if (phase_ == Phase::Script && program.mainFunction >= 0) {
+      std::vector<Value> args;
+      if (program.mainTakesArgs) args.push_back(argsCollection(opts_));
+      vm_->start(program.mainFunction, std::move(args));
+      phase_ = Phase::Main;
+      return false;
+    }
+    std::string bad;
+    const int code = phase_ == Phase::Main ? exitCodeOfMain(vm_->result(), bad) : 0;
+    if (!bad.empty()) {
+      fail(RunError{"tgRuntimeError", bad, "", 0, 0, "tgRuntimeError: " + bad + "\n"});
+      return true;
+    }
+    finish(code);
+  } catch (ThrownError& e) {  // start() of main: a frame that does not fit
+    fail(runErrorOf(*e.error, program));
+  } catch (std::bad_alloc&) {
+    fail(RunError{"tgRuntimeError", "out of memory", "", 0, 0, "tgRuntimeError: out of memory\n"});
+  }
+  return true;
 }
 
 }  // namespace tg

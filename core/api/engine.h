@@ -69,6 +69,57 @@ struct RunOptions {
 // Runs the top-level statements, then main if present. Returns the process exit code:
 // main's int result (0 otherwise), 1 after an uncaught error (reported on err).
 int runProgram(const Program& program, const RunOptions& opts);
+// The uncaught error a run ended with: the runtime's category and message, where it was
+// raised (the innermost frame with a source position; line 0 if none), and the text the
+// CLI prints for it (location, message, stack trace).
+struct RunError {
+  std::string category;  // "tgRuntimeError", "tgInterrupt", ...
+  std::string message;
+  std::string file;
+  int line = 0;
+  int col = 0;
+  std::string text;
+};
+
+class VM;
+
+// runProgram in slices, for a host that must stay responsive while a program runs (the
+// Studio's worker reads Stop and streams output between slices): the same statements,
+// output and exit codes, reported on opts.out/opts.err as the run goes.
+class RunSession {
+ public:
+  // Links the program; a link failure ends the session at once (exit code as runProgram's).
+  RunSession(const Program& program, RunOptions opts);
+  ~RunSession();
+  RunSession(const RunSession&) = delete;
+  RunSession& operator=(const RunSession&) = delete;
+
+  // Runs about `budget` ticks (loop back-edges and calls, counted 4096 at a time; <= 0: no
+  // limit). Returns true once the program has ended; then exitCode() and error() hold.
+  bool step(int64_t budget);
+  bool done() const { return phase_ == Phase::Done; }
+  // The next step ends the program with tgInterrupt "interrupted" at its next back-edge
+  // or call, with that position. Sets opts.interrupt when the host passed one.
+  void requestStop();
+  int exitCode() const { return exitCode_; }
+  const RunError* error() const { return hasError_ ? &error_ : nullptr; }
+  int64_t ticks() const;
+
+ private:
+  enum class Phase { Script, Main, Done };
+  void finish(int code);
+  void fail(RunError e);
+  std::shared_ptr<const LinkedProgram> linked_;
+  RunOptions opts_;
+  std::function<void(std::string_view)> err_;
+  std::atomic<bool> ownStop_{false};
+  std::unique_ptr<VM> vm_;
+  Phase phase_ = Phase::Done;
+  int exitCode_ = 0;
+  bool hasError_ = false;
+  RunError error_;
+};
+
 // Test mode: top-level statements, then each test block; prints PASS/FAIL per test and
 // "N passed, N failed". Returns 0 when all pass, 1 otherwise.
 int runTests(const Program& program, const RunOptions& opts);

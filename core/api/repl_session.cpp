@@ -83,6 +83,16 @@ bool declaresSomething(const std::string& input) {
 }  // namespace
 
 bool ReplSession::eval(const std::string& input, const std::function<void(std::string_view)>& err) {
+  if (!begin(input, err)) return false;
+  // in slices of 2^20 ticks, as VM::call runs (a new slice lets V8 move onto optimised code)
+  while (!step(int64_t{1} << 20)) {
+  }
+  return succeeded_;
+}
+
+bool ReplSession::begin(const std::string& input, const std::function<void(std::string_view)>& err) {
+  succeeded_ = false;
+  running_.reset();
   std::string src = isBareExpression(input) ? "print(" + input + ");" : input;
   BuildOptions bo;
   bo.registry = &registry_;
@@ -111,20 +121,50 @@ bool ReplSession::eval(const std::string& input, const std::function<void(std::s
     VMOptions vo;
     vo.threads = threads_;
     vo.out = out_;
+    vo.interrupt = &stop_;
     vm_ = std::make_unique<VM>(lp, vo);
   } else {
     vm_->replaceProgram(lp);
   }
   globals_ = r.globals;
   if (declaresSomething(input)) history_.push_back(SourceText{"<repl:" + std::to_string(++counter_) + ">", input});
+  stop_.store(false, std::memory_order_relaxed);
+  err_ = err;
+  running_ = lp;
   try {
-    vm_->call(lp->program.scriptFunction, {});
-    vm_->flushOutput();
+    vm_->start(lp->program.scriptFunction, {});
   } catch (ThrownError& e) {
     vm_->flushOutput();
-    err(VM::formatError(*e.error, lp->program));
+    err_(VM::formatError(*e.error, lp->program));
+    running_.reset();
     return false;
   }
+  return true;
+}
+
+bool ReplSession::step(int64_t budget) {
+  if (!running_) return true;
+  RunState st = vm_->resume(budget);
+  if (st == RunState::Suspended) return false;
+  if (st == RunState::Failed) err_(VM::formatError(*vm_->error(), running_->program));
+  succeeded_ = st == RunState::Finished;
+  running_.reset();
+  return true;
+}
+
+const char* ReplSession::helpText() {
+  return "  :help      this text\n"
+         "  :modules   library modules, their functions and constants\n"
+         "  :types     built-in types and their methods\n"
+         "  Statements end with ';'. An expression without ';' is printed. Unbalanced\n"
+         "  brackets continue the input on the next line.\n";
+}
+
+bool ReplSession::command(const std::string& line, std::string& out) const {
+  if (line == ":help") out = helpText();
+  else if (line == ":modules") out = describeModules(registry_);
+  else if (line == ":types") out = describeTypes(registry_);
+  else return false;
   return true;
 }
 

@@ -7,7 +7,6 @@
 
 #include "api/engine.h"
 #include "api/repl_session.h"
-#include "stdlib/stdlib.h"
 
 namespace {
 
@@ -20,20 +19,16 @@ const char* kBanner =
     "\n"
     "Interactive REPL mode. Type :help for commands, :q to exit.\n";
 
-const char* kHelp =
-    "  :help      this text\n"
-    "  :modules   library modules, their functions and constants\n"
-    "  :types     built-in types and their methods\n"
+// The terminal's own commands, after the session's (ReplSession::helpText).
+const char* kTerminalHelp =
     "  :q         quit (also :quit, end of input)\n"
-    "  !CMD       run CMD in the shell\n"
-    "  Statements end with ';'. An expression without ';' is printed. Unbalanced\n"
-    "  brackets continue the input on the next line.\n";
+    "  !CMD       run CMD in the shell\n";
 
 }  // namespace
 
 int runRepl(const std::vector<std::string>& args) {
   if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {
-    std::cout << "usage: tglang repl\n" << kHelp;
+    std::cout << "usage: tglang repl\n" << tg::ReplSession::helpText() << kTerminalHelp;
     return 0;
   }
   bool tty = isatty(0);
@@ -46,16 +41,9 @@ int runRepl(const std::vector<std::string>& args) {
     if (!tty) std::cout << line << "\n";
     if (line.empty()) continue;
     if (line == ":q" || line == ":quit" || line == ":exit") break;
-    if (line == ":help") {
-      std::cout << kHelp;
-      continue;
-    }
-    if (line == ":modules") {
-      std::cout << tg::describeModules(tg::standardRegistry());
-      continue;
-    }
-    if (line == ":types") {
-      std::cout << tg::describeTypes(tg::standardRegistry());
+    std::string reply;
+    if (session.command(line, reply)) {
+      std::cout << reply << (line == ":help" ? kTerminalHelp : "");
       continue;
     }
     if (line[0] == '!') {

@@ -448,21 +448,29 @@ TG_LOOP_ALIGN bool VM::execute(size_t entryDepth, int64_t* budget) {
 #define SAVE_IP() (f->ip = ip)
 #define SYNC() (sp_ = sp, f->ip = ip)
 
-  // Polls the interrupt flag and the slice budget at back-edges and calls.
-#define TICK()                                                                          \
+  // Polls the interrupt flag and the slice budget at back-edges and calls. An interrupt
+  // is reported at errIp (a back-edge: the jump, not the loop head it has jumped to,
+  // whose previous instruction may be the statement before the loop); it cannot be
+  // caught, so nothing resumes from there.
+#define TICK_AT(errIp)                                                                  \
   do {                                                                                  \
     if (TG_UNLIKELY(--tick <= 0)) {                                                     \
       tick = 4096;                                                                      \
-      if (opts_.interrupt && opts_.interrupt->load(std::memory_order_relaxed))          \
+      if (opts_.interrupt && opts_.interrupt->load(std::memory_order_relaxed)) {        \
+        ip = (errIp), SYNC();                                                           \
         throwError(errc::Interrupt, "interrupted");                                     \
-      if (opts_.maxTicks > 0 && (ticksUsed_ += 4096) > opts_.maxTicks)                  \
+      }                                                                                 \
+      if (opts_.maxTicks > 0 && (ticksUsed_ += 4096) > opts_.maxTicks) {                \
+        ip = (errIp), SYNC();                                                           \
         throwError(errc::Interrupt, "tick limit reached");                              \
+      }                                                                                 \
       if (budget && (*budget -= 4096) <= 0) {                                           \
         SYNC();                                                                         \
         return false;                                                                   \
       }                                                                                 \
     }                                                                                   \
   } while (0)
+#define TICK() TICK_AT(ip)
 
   const Program& P = prog_->program;
   std::vector<Value>& G = *globals_;
@@ -589,9 +597,10 @@ TG_LOOP_ALIGN bool VM::execute(size_t entryDepth, int64_t* budget) {
       CASE(JUMP) {
         FAST_FIRST();
         const int32_t* target = code + *ip;
+        const int32_t* jumpEnd = ip + 1;
         bool back = target < ip;
         ip = target;
-        if (back) TICK();
+        if (back) TICK_AT(jumpEnd);
         NEXT;
       }
 // Counted loops (slots: var, limit, step; double loops also start, k). The int step stops
@@ -628,8 +637,9 @@ TG_LOOP_ALIGN bool VM::execute(size_t entryDepth, int64_t* budget) {
     auto step = v[2].as##T();                                                           \
     FOR_STEP_##T                                                                        \
     if (run) {                                                                          \
+      const int32_t* loopEnd = ip + 2;                                                  \
       ip = code + ip[1];                                                                \
-      TICK();                                                                           \
+      TICK_AT(loopEnd);                                                                 \
     } else {                                                                            \
       ip += 2;                                                                          \
     }                                                                                   \
@@ -1092,6 +1102,8 @@ TG_LOOP_ALIGN bool VM::execute(size_t entryDepth, int64_t* budget) {
     }
   }
 #undef HANDLE_OR
+#undef TICK
+#undef TICK_AT
 #undef PICK_UP_FROM_FAST_PATH
 #undef CASE
 #undef NEXT

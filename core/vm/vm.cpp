@@ -333,8 +333,16 @@ void VM::start(int function, std::vector<Value> args) {
 }
 
 RunState VM::resume(int64_t budget) {
+  int64_t b = budget;
+  struct CountUsed {  // on every way out, thrown errors included
+    int64_t& total;
+    const int64_t budget;
+    const int64_t& left;
+    ~CountUsed() {
+      if (budget > 0) total += budget - left;
+    }
+  } countUsed{slicedTicks_, budget, b};
   try {
-    int64_t b = budget;
     bool done = execute(sliceDepth_, budget > 0 ? &b : nullptr);
     if (!done) {
       flushOutput();

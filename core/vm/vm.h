@@ -92,6 +92,8 @@ class VM final : public NativeContext {
   // Sliced execution of one function: start(), then resume() until it is not Suspended.
   void start(int function, std::vector<Value> args);
   RunState resume(int64_t budget);
+  // Budget the resume() calls have used so far (a host's "ticks run"; 4096 at a time).
+  int64_t slicedTicks() const { return slicedTicks_; }
   Value result() const { return result_; }
   const Ref<ErrorObject>& error() const { return error_; }
 
@@ -221,6 +223,7 @@ class VM final : public NativeContext {
   Ref<ErrorObject> error_;
   size_t sliceDepth_ = 0;
   int64_t ticksUsed_ = 0;  // towards opts_.maxTicks
+  int64_t slicedTicks_ = 0;
 };
 
 }  // namespace tg
