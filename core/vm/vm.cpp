@@ -295,6 +295,12 @@ Value VM::call(int function, std::vector<Value> args) {
 // convert: each argument is converted to its declared parameter type on the VM stack
 // (int -> double, collection -> array), as a call from tgLang code would.
 Value VM::invokeFromNative(int function, const Value* args, int nargs, bool convert) {
+  if (nativeDepth_ >= kMaxNativeDepth) stackOverflow();
+  struct Nested {  // however the call ends
+    int& depth;
+    explicit Nested(int& d) : depth(d) { ++depth; }
+    ~Nested() { --depth; }
+  } nested(nativeDepth_);
   Value* base = sp_;
   if (base + nargs + 16 > stackEnd_ && !growStack(base + nargs + 16)) throwError(errc::Runtime, "stack overflow");
   for (int i = 0; i < nargs; ++i) *sp_++ = args[i];

@@ -150,6 +150,18 @@ class VM final : public NativeContext {
   static constexpr int64_t kCallSlice = int64_t{1} << 20;  // budget per execute() entry in call() under wasm
   static constexpr size_t kStackMinSlots = size_t{1} << 12;  // the smallest stack (64 KiB)
   static constexpr size_t kStackChunk = size_t{1} << 8;       // slots zeroed up front (4 KiB: one page)
+  // A native calling back into the VM (callByName, callbacks) nests another execute()
+  // on the C++ stack, which maxFrames does not bound (one tgLang frame per level): past
+  // this depth it is a "stack overflow" error, not a crash (SIGSEGV natively; under V8
+  // its own stack limit, ~1 MB in Node and in workers, which unwinds wasm without its
+  // clean-up). Measured under Node's default stack: parallel::map recursing failed at
+  // 390 levels once V8 had optimised the interpreter loop (larger frames), so 200.
+#ifdef __EMSCRIPTEN__
+  static constexpr int kMaxNativeDepth = 200;
+#else
+  static constexpr int kMaxNativeDepth = 2000;
+#endif
+  int nativeDepth_ = 0;
   bool handleError(ThrownError& e, size_t entryDepth, Value*& sp);
   void captureTrace(ErrorObject& e);
   Value invokeFromNative(int function, const Value* args, int nargs, bool convert = false);

@@ -188,6 +188,19 @@ test('run: stack overflow is the runtime error, the engine stays usable', async 
   assert.match(r.error.message, /^stack overflow/);
   assert.equal(`${r.error.file}:${r.error.line}`, 'main.tg:2');
   assert.equal((await runSource('print("fine");\n')).stdout, 'fine\n');
+  // through a native that calls back (each level nests the VM on V8's own stack, ~1 MB)
+  const viaNative = await runSource([
+    'import "parallel" as par;',
+    'func deeper(int x) -> int {',
+    '  collection next = [[x + 1]];',
+    '  collection r = par::map("deeper", next);',
+    '  return r[0];',
+    '}',
+    'print(deeper(0));', ''].join('\n'));
+  assert.equal(viaNative.exitCode, 1);
+  assert.match(viaNative.error.message, /^stack overflow/);
+  assert.equal(`${viaNative.error.file}:${viaNative.error.line}`, 'main.tg:4');
+  assert.equal((await runSource('print("still fine");\n')).stdout, 'still fine\n');
 });
 
 test('stop: `while true {}` ends within 200 ms and the next run works', async () => {
