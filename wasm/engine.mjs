@@ -234,7 +234,7 @@ class Engine {
         diagnostics,
         ticks: this.#M._tg_run_ticks(),
         elapsedMs: now() - t0,
-        ...this.#memoryUse(),
+        ...this.#memoryUse(true),
       };
       this.#M._tg_run_end();
       return result;
@@ -317,8 +317,20 @@ class Engine {
     }
   }
 
-  #memoryUse() {
-    return { memoryBytes: this.#M._tg_heap_in_use(), heapBytes: this.#memory.buffer.byteLength };
+  // malloc's count walks every heap chunk (4 ms with a million live strings), so it is
+  // re-read only after 50 times its own cost has passed: at most 2% of a run's time, and
+  // fresh every slice for the small heaps of most programs.
+  #heapInUse = 0;
+  #heapReadAt = -Infinity;
+  #heapReadCost = 0;
+  #memoryUse(fresh = false) {
+    const t = now();
+    if (fresh || t - this.#heapReadAt >= 50 * this.#heapReadCost) {
+      this.#heapInUse = this.#M._tg_heap_in_use();
+      this.#heapReadAt = t;
+      this.#heapReadCost = now() - t;
+    }
+    return { memoryBytes: this.#heapInUse, heapBytes: this.#memory.buffer.byteLength };
   }
 
   // Hands the C++ side's buffered stdout/stderr to the callbacks.
