@@ -35,7 +35,7 @@ test('engine in a Chromium module worker', { skip: !chromium && 'chromium not in
   const profile = mkdtempSync(join(tmpdir(), 'tg-chromium-'));
   const url = `http://127.0.0.1:${server.address().port}/wasm/browser-check/page.html`;
   const browser = spawn(chromium, ['--headless=new', '--no-sandbox', '--disable-gpu', '--disable-background-networking',
-    '--disable-component-update', '--disable-sync', `--user-data-dir=${profile}`, url], { stdio: 'ignore' });
+    '--disable-component-update', '--disable-sync', `--user-data-dir=${profile}`, url], { stdio: 'ignore', detached: true });  // its own process group
   try {
     let timer;
     const r = await Promise.race([result, new Promise((_, no) => { timer = setTimeout(() => no(new Error('no result in 60 s')), 60000); })]);
@@ -54,9 +54,12 @@ test('engine in a Chromium module worker', { skip: !chromium && 'chromium not in
   } finally {
     const exited = browser.exitCode !== null || browser.signalCode !== null ? null
       : new Promise((r) => browser.once('exit', r));
-    browser.kill();
-    await exited;  // before its profile folder goes
+    try {
+      process.kill(-browser.pid);  // the browser and its renderer, GPU and helper processes
+    } catch {}
+    await exited;
     server.close();
-    rmSync(profile, { recursive: true, force: true });
+    // the helpers may still be writing the profile for a moment after the browser exits
+    rmSync(profile, { recursive: true, force: true, maxRetries: 20, retryDelay: 100 });
   }
 });
