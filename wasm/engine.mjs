@@ -18,7 +18,7 @@ const LIMIT_MAX_MEMORY_MB = 2048;    // the module's own maximum (-sMAXIMUM_MEMO
 const INITIAL_MEMORY_MB = 16;        // the module's declared minimum (-sINITIAL_MEMORY)
 const DEFAULT_SLICE_MS = 10;
 const MIN_BUDGET = 4096;             // the VM counts ticks 4096 at a time
-const MAX_BUDGET = 1 << 28;
+const MAX_BUDGET = 1 << 24;          // ~60 ms of the fastest loop (an empty `while true`)
 
 const isNode = typeof process === 'object' && typeof process.versions?.node === 'string' &&
   typeof window === 'undefined' && typeof importScripts !== 'function';
@@ -310,9 +310,10 @@ class Engine {
       options.onProgress?.({ elapsedMs: now() - t0, ticks: ticks ? ticks() : undefined, ...this.#memoryUse() });
       if (done) return;
       // aim at sliceMs per slice: the tick rate differs by program (a tick is a loop turn
-      // or a call, whatever work it does)
+      // or a call, whatever work it does) and over time (V8 swapping in optimised code, a
+      // busy machine: 100x swings were seen), so grow slowly (x2) and shrink at once
       if (fixedBudget === undefined)
-        budget = Math.min(MAX_BUDGET, Math.max(MIN_BUDGET, Math.round(budget * Math.min(4, sliceMs / Math.max(took, 0.05)))));
+        budget = Math.min(MAX_BUDGET, Math.max(MIN_BUDGET, Math.round(budget * Math.min(2, sliceMs / Math.max(took, 0.05)))));
       await this.#yield();
     }
   }

@@ -26,14 +26,16 @@ async function runSource(src, args = [], opts = {}) {
   return { ...r, stdout, stderr };
 }
 
-// Starts src and calls stop() after delayMs; resolves to the result and the stop latency.
+// Starts src and asks it to stop after delayMs; resolves to the result and the latency
+// from when the request was due (a timer, like a worker's Stop message, only runs between
+// slices: the wait for the slice in progress is part of the latency).
 async function stopAfter(eng, src, delayMs) {
   eng.writeFile('spin.tg', src);
-  let stoppedAt = 0;
   const running = eng.run('spin.tg', []);
-  setTimeout(() => { stoppedAt = performance.now(); eng.stop(); }, delayMs);
+  const due = performance.now() + delayMs;
+  setTimeout(() => eng.stop(), delayMs);
   const r = await running;
-  return { r, latencyMs: performance.now() - stoppedAt };
+  return { r, latencyMs: performance.now() - due };
 }
 
 test('files: write, read, list, remove', () => {
