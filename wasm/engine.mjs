@@ -214,7 +214,7 @@ class Engine {
   async run(path, args = [], options = {}) {
     this.#usable();
     if (!Array.isArray(args)) throw new TypeError('run: args must be an array of strings');
-    const flag = this.#checkFlag(options.interruptFlag);
+    const flag = this.#checkOptions(options);
     const io = this.#outputTo(options);
     return this.#exclusive('run', async () => {
       const t0 = now();
@@ -265,7 +265,7 @@ class Engine {
 
   async #replEval(input, options) {
     this.#usable();
-    const flag = this.#checkFlag(options.interruptFlag);
+    const flag = this.#checkOptions(options);
     let stdout = '', stderr = '';
     const io = this.#outputTo({
       onStdout: (s) => { stdout += s; options.onStdout?.(s); },
@@ -295,8 +295,6 @@ class Engine {
   // yield, and turn a stop request into the VM's interrupt before the next slice.
   async #slices(options, flag, io, t0, step, requestStop, ticks) {
     const fixedBudget = options.sliceBudget;
-    if (fixedBudget !== undefined && !(Number.isFinite(fixedBudget) && fixedBudget > 0))
-      throw new RangeError('sliceBudget must be a positive number of ticks');
     const sliceMs = options.sliceMs ?? DEFAULT_SLICE_MS;
     let budget = fixedBudget ?? 1 << 16;
     this.#stopRequested = false;
@@ -351,6 +349,15 @@ class Engine {
         this.#M._tg_output_clear();
       },
     };
+  }
+
+  // Checks the options a run or REPL input takes before anything starts; the flag or null.
+  #checkOptions({ interruptFlag, sliceBudget, sliceMs }) {
+    if (sliceBudget !== undefined && !(Number.isFinite(sliceBudget) && sliceBudget > 0))
+      throw new RangeError('sliceBudget must be a positive number of ticks');
+    if (sliceMs !== undefined && !(Number.isFinite(sliceMs) && sliceMs > 0))
+      throw new RangeError('sliceMs must be a positive number of milliseconds');
+    return this.#checkFlag(interruptFlag);
   }
 
   #checkFlag(flag) {

@@ -168,6 +168,8 @@ test('run: a fixed sliceBudget and its validation', async () => {
   assert.equal(r.stdout, '1000000\n');
   assert.ok(slices >= 10, `1M ticks in 64k-tick slices (${slices})`);
   await assert.rejects(engine.run('main.tg', [], { sliceBudget: 0 }), RangeError);
+  await assert.rejects(engine.run('main.tg', [], { sliceMs: -1 }), RangeError);
+  assert.equal((await runSource('print("unaffected");\n')).stdout, 'unaffected\n');
 });
 
 test('run: a runtime error comes back with file:line:col, the engine stays usable', async () => {
