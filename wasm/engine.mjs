@@ -70,10 +70,8 @@ export async function createEngine(options = {}) {
     throw new RangeError(`maxMemoryMB must be an integer in 32..${LIMIT_MAX_MEMORY_MB}, got ${maxMemoryMB}`);
   const moduleUrl = options.moduleUrl ?? new URL('../build/wasm/tglang_engine.mjs', import.meta.url).href;
   const { default: factory } = await import(moduleUrl);
-  const memory = new WebAssembly.Memory({
-    initial: (INITIAL_MEMORY_MB << 20) / WASM_PAGE,
-    maximum: (maxMemoryMB << 20) / WASM_PAGE,
-  });
+  const pagesPerMB = (1 << 20) / WASM_PAGE;  // (2048 << 20 overflows an int32)
+  const memory = new WebAssembly.Memory({ initial: INITIAL_MEMORY_MB * pagesPerMB, maximum: maxMemoryMB * pagesPerMB });
   let printTarget = null;  // C stdio (not the VM's streams) goes to the running call's stderr
   const moduleArgs = {
     wasmMemory: memory,
@@ -206,7 +204,9 @@ class Engine {
   //   onProgress({elapsedMs, ticks, memoryBytes, heapBytes}): after every slice;
   //   sliceMs (default 10): target time per slice, or sliceBudget: fixed ticks per slice;
   //   interruptFlag: an Int32Array (on a SharedArrayBuffer): when element 0 becomes
-  //   non-zero the program stops as by stop(); run() sets it to 0 when it starts.
+  //   non-zero the program stops as by stop(); run() sets it to 0 when it starts;
+  //   cwd: the program's working directory (default the project root): relative paths
+  //   in the program, PATH and the names in its messages are relative to it.
   // Resolves to {exitCode, error, stopped, diagnostics, ticks, elapsedMs, memoryBytes,
   //   heapBytes}: error is null or {category, message, file, line, column, text} (text as
   //   the CLI prints it, also sent to onStderr); diagnostics are the compile errors
@@ -216,7 +216,22 @@ class Engine {
     if (!Array.isArray(args)) throw new TypeError('run: args must be an array of strings');
     const flag = this.#checkOptions(options);
     const io = this.#outputTo(options);
+    const cwd = resolvePath(options.cwd ?? PROJECT);
+    this.#fsCall('run', options.cwd ?? '.', () => {
+      if (!this.#FS.isDir(this.#FS.stat(cwd).mode)) throw new EngineError(`run: cwd '${options.cwd}' is not a folder`);
+    });
     return this.#exclusive('run', async () => {
+      this.#FS.chdir(cwd);
+      try {
+        return await this.#runIn(path, args, options, flag, io);
+      } finally {
+        this.#FS.chdir(PROJECT);
+      }
+    });
+  }
+
+  async #runIn(path, args, options, flag, io) {
+    {
       const t0 = now();
       this.#M.ccall('tg_args_clear', null, [], []);
       for (const a of args) this.#M.ccall('tg_args_push', null, ['string'], [String(a)]);
@@ -238,7 +253,7 @@ class Engine {
       };
       this.#M._tg_run_end();
       return result;
-    });
+    }
   }
 
   // Ends the running program (or REPL input) at its next loop back-edge or call, as a
