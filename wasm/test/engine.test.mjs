@@ -129,6 +129,12 @@ test('run: args, exit code from main, result fields', async () => {
   assert.equal(r.error, null);
   assert.equal(r.stopped, false);
   assert.ok(r.elapsedMs >= 0 && r.memoryBytes > 0 && r.heapBytes >= r.memoryBytes);
+  engine.writeFile('sub/here.tg', 'print(args0());\nfunc args0() -> string { return "in sub"; }\n');
+  let out = '';
+  assert.equal((await engine.run('here.tg', [], { cwd: 'sub', onStdout: (s) => { out += s; } })).exitCode, 0);
+  assert.equal(out, 'in sub\n');
+  await assert.rejects(engine.run('here.tg', [], { cwd: 'nowhere' }), /run: 'nowhere': no such file or folder/);
+  await assert.rejects(engine.run('here.tg', [], { cwd: 'sub/here.tg' }), /is not a folder/);
   const bad = await runSource('func main() -> int { return 300; }\n');
   assert.equal(bad.exitCode, 1);
   assert.match(bad.stderr, /main returned 300, but an exit code must be in 0\.\.255/);
