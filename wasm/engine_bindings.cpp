@@ -30,8 +30,16 @@ struct Engine {
   std::string reply;  // the last JSON answer handed out
 };
 
+// V8's own stack (~1 MB in a worker, not adjustable) holds the wasm frames: printing
+// 10000 nested collections overflowed it near 9000 levels (measured in Node), so the
+// engine's limit is 4000, "nesting too deep" past it instead of a failed instance.
+constexpr size_t kEngineNestingLimit = 4000;
+
 Engine& engine() {
-  static Engine e;
+  static Engine e = [] {
+    tg::setNestingLimit(kEngineNestingLimit);
+    return Engine{};
+  }();
   return e;
 }
 

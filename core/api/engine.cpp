@@ -29,6 +29,7 @@
 #include "lang/parser.h"
 #include "object/errors.h"
 #include "object/format.h"
+#include "object/nesting_limit.h"
 #include "stdlib/stdlib.h"
 #include "vm/vm.h"
 
@@ -316,6 +317,8 @@ void installCrashHandlers() {
   for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) (void)sigaction(sig, &sa, nullptr);
 #endif
 }
+
+void setNestingLimit(size_t levels) { setMaxPrintDepth(levels); }
 
 int defaultThreadCount() {
 #if defined(TG_HAVE_THREADS) && TG_HAVE_THREADS == 0

@@ -134,6 +134,11 @@ uint64_t defaultMemoryCap(uint64_t ramBytes, uint64_t availableBytes);
 // so the lines printed before an internal crash are not lost. No-op in wasm.
 void installCrashHandlers();
 
+// Printing a value and keying a cached function's argument recurse in C++, a frame per
+// level of nesting; past this many levels they raise tgRuntimeError "nesting too deep"
+// (default 10000). A host on a smaller stack lowers it first thing (the Studio's engine).
+void setNestingLimit(size_t levels);
+
 // The worker count parfor uses by default: TG_THREADS if set, else the core count.
 int defaultThreadCount();
 

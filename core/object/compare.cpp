@@ -5,6 +5,7 @@
 
 #include "object/errors.h"
 #include "object/format.h"
+#include "object/nesting_limit.h"
 #include "object/objects.h"
 
 namespace tg {
@@ -127,9 +128,9 @@ void appendKeyAt(std::string& k, const Value& v, size_t depth) {
   k += static_cast<char>('a' + static_cast<int>(o->kind));
   const bool container = o->kind == ObjKind::Collection || o->kind == ObjKind::Table ||
                          o->kind == ObjKind::Special;
-  if (container && depth >= kMaxPrintDepth) {
+  if (container && depth >= maxPrintDepth()) {
     throwError(errc::Runtime, "nesting too deep for a cached function's argument (more than " +
-                                  std::to_string(kMaxPrintDepth) + " levels)");
+                                  std::to_string(maxPrintDepth()) + " levels)");
   }
   auto appendStr = [&k](const std::string& s) {
     appendRaw(k, static_cast<uint64_t>(s.size()));

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "object/errors.h"
+#include "object/nesting_limit.h"
 #include "util/string_escape.h"
 #include "object/objects.h"
 
@@ -57,14 +58,14 @@ std::string formatDouble(double d) {
 namespace {
 
 // Containers currently being printed on this thread (cycle guard). Printing recurses once
-// per level; past kMaxPrintDepth it raises a tgRuntimeError rather than overflow the C++
-// stack (about 200 bytes per level, so even wasm's smaller stack has room).
+// per level; past maxPrintDepth() it raises a tgRuntimeError rather than overflow the C++
+// stack (about 200 bytes per level natively; V8's ~1 MB holding wasm frames is the tight one).
 thread_local std::vector<const Object*> tActive;
 
 struct ActiveGuard {
   explicit ActiveGuard(const Object* o) {
-    if (tActive.size() >= kMaxPrintDepth) {
-      throwError(errc::Runtime, "nesting too deep to print (more than " + std::to_string(kMaxPrintDepth) +
+    if (tActive.size() >= maxPrintDepth()) {
+      throwError(errc::Runtime, "nesting too deep to print (more than " + std::to_string(maxPrintDepth()) +
                                     " levels)");
     }
     tActive.push_back(o);
@@ -170,6 +171,13 @@ void appendValue(std::string& out, const Value& v, bool nested) {
 }
 
 }  // namespace
+
+namespace {
+size_t gMaxPrintDepth = kMaxPrintDepth;
+}  // namespace
+
+size_t maxPrintDepth() { return gMaxPrintDepth; }
+void setMaxPrintDepth(size_t levels) { gMaxPrintDepth = levels; }
 
 std::string formatValue(const Value& v) {
   std::string out;

@@ -13,13 +13,13 @@ const root = fileURLToPath(new URL('../../tests/conformance', import.meta.url));
 // the folders that exercise what the engine adds (entry points, errors, imports, output,
 // slicing of loops and calls, files); the whole suite runs on the wasm CLI
 const FOLDERS = readdirSync(root).filter((f) => statSync(join(root, f)).isDirectory()).sort();
-// Known limit, not skipped silently: printing a value and a cached function's key recurse
-// in C++ up to 10000 levels of nesting, which needs more than V8's default ~1 MB stack
-// (a browser worker's; the wasm CLI re-runs Node with --stack-size=4000). Here the wasm
-// instance fails ("must be recreated"); wasm/README.md, "Limits".
+// Not skipped silently: printing a value and a cached function's key recurse in C++ per
+// level of nesting, and V8's default ~1 MB stack (a browser worker's) holds the wasm
+// frames, so the engine's "nesting too deep" limit is 4000 levels, not the suite's 10000
+// (the wasm CLI re-runs Node with --stack-size=4000). engine.test.mjs checks the limit.
 const NEEDS_BIG_STACK = {
   'edge_cases/cached_by_value.tg': 'a cached key of 20000 nested collections',
-  'edge_cases/deep_nesting.tg': 'printing 10000 nested collections',
+  'edge_cases/deep_nesting.tg': 'printing 9999 nested collections',
 };
 const DIRECTIVE = /^\s*\/\/\s*(mode|args|expect-exit|expect-stderr|expect-stdout-re|env|input|tgvis)\s*:(.*)$/;
 
@@ -57,7 +57,7 @@ for (const folder of FOLDERS) {
     const d = directives(readFileSync(join(dir, name), 'utf8'));
     const big = NEEDS_BIG_STACK[`${folder}/${name}`];
     const skip = d.mode !== 'run' ? `mode ${d.mode}` : d.unsupported.length ? `needs ${d.unsupported.join(', ')}`
-      : big ? `needs more than V8's default stack: ${big}` : false;
+      : big ? `past the engine's nesting limit (4000): ${big}` : false;
     test(`${folder}/${name}`, { skip }, async () => {
       const outFile = join(dir, name.replace(/\.tg$/, '.out'));
       const expected = existsSync(outFile) ? readFileSync(outFile, 'utf8').replace(/\r\n/g, '\n') : '';

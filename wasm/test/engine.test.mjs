@@ -213,6 +213,20 @@ test('run: stack overflow is the runtime error, the engine stays usable', async 
   assert.equal((await runSource('print("still fine");\n')).stdout, 'still fine\n');
 });
 
+test('deep nesting: printing past the engine\'s limit is the runtime error, not a failed instance', async () => {
+  const nested = (n) => `collection p;\nfor i from 0 to ${n} { collection d; d.append(p); p = d; }\n`;
+  const under = await runSource(nested(3990) + 'print(p);\n');
+  assert.equal(under.exitCode, 0, under.stderr);
+  assert.ok(under.stdout.startsWith('[[[[') && under.stdout.endsWith(']]]]\n'));
+  const over = await runSource(nested(20000) + 'print(p);\n');
+  assert.equal(over.exitCode, 1);
+  assert.equal(over.error.message, 'nesting too deep to print (more than 4000 levels)');
+  assert.equal(`${over.error.file}:${over.error.line}`, 'main.tg:3');
+  const key = await runSource(nested(20000) + 'func cached depth(collection c) -> int { return 1; }\nprint(depth(p));\n');
+  assert.equal(key.error.message, "nesting too deep for a cached function's argument (more than 4000 levels)");
+  assert.equal((await runSource('print("still here");\n')).stdout, 'still here\n');
+});
+
 test('stop: `while true {}` ends within 200 ms and the next run works', async () => {
   const { r, latencyMs } = await stopAfter(engine, 'int i = 0;\nwhile true {\n  i = i + 1;\n}\n', 150);
   console.log(`# stop latency: ${latencyMs.toFixed(1)} ms`);
