@@ -101,6 +101,8 @@ class VM final : public NativeContext {
   // Sliced execution of one function: start(), then resume() until it is not Suspended.
   void start(int function, std::vector<Value> args);
   RunState resume(int64_t budget);
+  // Budget the resume() calls have used so far (a host's "ticks run"; 4096 at a time).
+  int64_t slicedTicks() const { return slicedTicks_; }
   Value result() const { return result_; }
   const Ref<ErrorObject>& error() const { return error_; }
 
@@ -160,6 +162,18 @@ class VM final : public NativeContext {
   static constexpr int64_t kCallSlice = int64_t{1} << 20;  // budget per execute() entry in call() under wasm
   static constexpr size_t kStackMinSlots = size_t{1} << 12;  // the smallest stack (64 KiB)
   static constexpr size_t kStackChunk = size_t{1} << 8;       // slots zeroed up front (4 KiB: one page)
+  // A native calling back into the VM (callByName, callbacks) nests another execute()
+  // on the C++ stack, which maxFrames does not bound (one tgLang frame per level): past
+  // this depth it is a "stack overflow" error, not a crash (SIGSEGV natively; under V8
+  // its own stack limit, ~1 MB in Node and in workers, which unwinds wasm without its
+  // clean-up). Measured under Node's default stack: parallel::map recursing failed at
+  // 390 levels once V8 had optimised the interpreter loop (larger frames), so 200.
+#ifdef __EMSCRIPTEN__
+  static constexpr int kMaxNativeDepth = 200;
+#else
+  static constexpr int kMaxNativeDepth = 2000;
+#endif
+  int nativeDepth_ = 0;
   bool handleError(ThrownError& e, size_t entryDepth, Value*& sp);
   void captureTrace(ErrorObject& e);
   Value invokeFromNative(int function, const Value* args, int nargs, bool convert = false);
@@ -233,6 +247,7 @@ class VM final : public NativeContext {
   Ref<ErrorObject> error_;
   size_t sliceDepth_ = 0;
   int64_t ticksUsed_ = 0;  // towards opts_.maxTicks
+  int64_t slicedTicks_ = 0;
   std::vector<NativeTime> nativeTimes_;  // profileNatives
   Value callNativeProfiled(int k, Value* args, int n);
 };
