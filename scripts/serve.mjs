@@ -1,0 +1,53 @@
+// A small static server for build/web with the headers the Studio needs:
+// Cross-Origin-Opener-Policy + Cross-Origin-Embedder-Policy make the page cross-origin
+// isolated, so SharedArrayBuffer exists and Stop is a flag the worker reads between slices.
+//
+//   node scripts/serve.mjs [--port N] [--host H] [--root DIR]    (PORT env also works)
+import http from 'node:http';
+import fs from 'node:fs';
+import path from 'node:path';
+import zlib from 'node:zlib';
+import { fileURLToPath } from 'node:url';
+
+const argv = process.argv.slice(2);
+const opt = (name, dflt) => { const i = argv.indexOf(name); return i >= 0 ? argv[i + 1] : dflt; };
+const here = path.dirname(fileURLToPath(import.meta.url));
+const root = path.resolve(opt('--root', path.join(here, '../build/web')));
+const port = Number(opt('--port', process.env.PORT ?? 8080));
+const host = opt('--host', '127.0.0.1');
+
+const TYPES = {
+  '.html': 'text/html; charset=utf-8', '.js': 'text/javascript; charset=utf-8', '.mjs': 'text/javascript; charset=utf-8',
+  '.css': 'text/css; charset=utf-8', '.json': 'application/json', '.wasm': 'application/wasm', '.ttf': 'font/ttf',
+  '.svg': 'image/svg+xml', '.png': 'image/png', '.stl': 'application/octet-stream', '.map': 'application/json',
+};
+const COMPRESSIBLE = new Set(['.html', '.js', '.mjs', '.css', '.json', '.wasm', '.svg', '.map']);
+
+const server = http.createServer((req, res) => {
+  const common = {
+    'Cross-Origin-Opener-Policy': 'same-origin',
+    'Cross-Origin-Embedder-Policy': 'require-corp',
+    'Cross-Origin-Resource-Policy': 'same-origin',
+    'X-Content-Type-Options': 'nosniff',
+  };
+  let url;
+  try { url = decodeURIComponent(new URL(req.url, 'http://x').pathname); } catch { res.writeHead(400, common).end('bad path'); return; }
+  let file = path.normalize(path.join(root, url));
+  if (!file.startsWith(root)) { res.writeHead(403, common).end('forbidden'); return; }
+  if (fs.existsSync(file) && fs.statSync(file).isDirectory()) file = path.join(file, 'index.html');
+  fs.readFile(file, (err, body) => {
+    if (err) { res.writeHead(404, { ...common, 'Content-Type': 'text/plain' }).end('not found'); return; }
+    const ext = path.extname(file);
+    const headers = { ...common, 'Content-Type': TYPES[ext] ?? 'application/octet-stream', 'Cache-Control': 'no-cache' };
+    if (COMPRESSIBLE.has(ext) && /\bgzip\b/.test(req.headers['accept-encoding'] ?? '')) {
+      headers['Content-Encoding'] = 'gzip';
+      headers.Vary = 'Accept-Encoding';
+      body = zlib.gzipSync(body, { level: 6 });
+    }
+    res.writeHead(200, headers).end(req.method === 'HEAD' ? undefined : body);
+  });
+});
+server.listen(port, host, () => {
+  const { port: p } = server.address();
+  console.log(`tgLang Studio: http://${host === '0.0.0.0' ? 'localhost' : host}:${p}/`);
+});

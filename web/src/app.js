@@ -1,0 +1,635 @@
+// tgLang Studio: the page. Loads in stages: this module (toolbar, files, terminal, engine
+// worker) makes the page usable with a plain text editor; Monaco (monaco_editor.js) replaces
+// it when it has loaded; the engine's wasm compiles in its worker meanwhile.
+import './app.css';
+import { EngineClient } from './engine_client.js';
+import { createTerminal, ansi } from './terminal.js';
+import { createViewerPanel } from './viewer_panel.js';
+import * as project from './project.js';
+import { UserError, isText, extension, checkPath } from './project.js';
+
+const $ = (id) => document.getElementById(id);
+const timings = { start: performance.now() };
+const CHECK_DELAY_MS = 350;
+const SAVE_DELAY_MS = 250;
+
+const DEFAULT_FILES = new Map([
+  ['main.tg', `// Welcome to tgLang Studio. Ctrl/Cmd+Enter runs, Esc stops.
+import "lib.tg" as lib;
+
+for i from 1 through 5 {
+    print(i, "squared is", lib::square(i));
+}
+`],
+  ['lib.tg', `// A second file: main.tg imports it.
+func square(int x) -> int {
+    return x * x;
+}
+`],
+]);
+
+// ---------------------------------------------------------------- state
+const state = {
+  files: new Map(),       // path -> string (text) | Uint8Array (binary input)
+  open: [],               // tab order
+  active: null,           // the shown file
+  outputs: new Map(),     // path -> {data: Uint8Array, size} of the last run
+  theme: localStorage.getItem('tglang-theme') ?? 'dark',
+  camera: null,           // from a share link: applied to the first scene shown
+};
+let editor = null;        // the Monaco wrapper once loaded
+let lastRun = null;
+
+const client = new EngineClient(new URL('engine.worker.js', document.baseURI));
+const terminal = createTerminal($('terminal'), {
+  onLink: (file, line, col) => openFile(file, { line, col }),
+  isFile: (p) => state.files.has(p),
+  replEval: (input) => replEval(input),
+  replComplete: (text) => client.replComplete(text).catch(() => true),
+  onInterrupt: () => stop(),
+}, { theme: state.theme });
+const viewerPromise = fetch('build-info.json').then((r) => r.json()).catch(() => ({}))
+  .then((info) => createViewerPanel($('viewer'), { hasViewer: !!info.hasViewer }));
+
+function setStatus(text) { $('status').textContent = text; }
+function showBanner(text) {
+  $('banner').textContent = text;
+  $('banner').hidden = !text;
+}
+// Every user-facing failure goes through here: a message, never a broken page.
+function report(e, what) {
+  const message = e instanceof UserError ? e.message : `${what}: ${e?.message ?? e}`;
+  terminal.write(ansi('31', message) + '\r\n');
+  setStatus(message);
+  return message;
+}
+
+// ---------------------------------------------------------------- autosave
+let saveTimer = null;
+function scheduleSave() {
+  clearTimeout(saveTimer);
+  $('save-state').textContent = 'editing…';
+  saveTimer = setTimeout(saveNow, SAVE_DELAY_MS);
+}
+async function saveNow() {
+  clearTimeout(saveTimer);
+  try {
+    await project.save({ files: [...state.files], open: state.open, active: state.active, savedAt: Date.now() });
+    $('save-state').textContent = 'saved';
+  } catch (e) {
+    $('save-state').textContent = 'not saved';
+    report(e, 'autosave failed (the project is only in this tab)');
+  }
+}
+addEventListener('pagehide', saveNow);
+document.addEventListener('visibilitychange', () => { if (document.visibilityState === 'hidden') saveNow(); });
+
+// ---------------------------------------------------------------- files and tabs
+function setProject(files, { open, active } = {}) {
+  for (const p of state.open) editor?.close(p);
+  state.files = files;
+  const tg = [...files.keys()].filter((p) => isText(p));
+  state.open = (open ?? tg.slice(0, 4)).filter((p) => files.has(p) && isText(p));
+  state.active = files.has(active) && isText(active) ? active : state.open[0] ?? null;
+  if (state.active && !state.open.includes(state.active)) state.open.push(state.active);
+  state.outputs.clear();
+  renderOutputs();
+  renderFiles();
+  renderTabs();
+  showActive();
+}
+
+function renderFiles() {
+  const list = $('file-list');
+  list.replaceChildren();
+  for (const [path, data] of [...state.files].sort(([a], [b]) => a.localeCompare(b))) {
+    const li = document.createElement('li');
+    li.dataset.path = path;
+    li.className = path === state.active ? 'current' : '';
+    const name = Object.assign(document.createElement('span'), { className: 'name', textContent: path, title: path });
+    const size = Object.assign(document.createElement('span'), { className: 'size', textContent: typeof data === 'string' ? '' : formatBytes(data.byteLength) });
+    const rename = Object.assign(document.createElement('button'), { textContent: '✎', title: `Rename ${path}`, className: 'rename' });
+    const del = Object.assign(document.createElement('button'), { textContent: '✕', title: `Delete ${path}`, className: 'delete' });
+    li.append(name, size, rename, del);
+    li.onclick = (e) => { if (e.target === li || e.target === name) { if (isText(path)) openFile(path); } };
+    rename.onclick = () => inlineName(li, path, (to) => renameFile(path, to));
+    del.onclick = () => {
+      // two clicks: a stray click does not lose a file
+      if (del.dataset.armed) { deleteFile(path); return; }
+      del.dataset.armed = '1';
+      del.textContent = 'delete?';
+      setTimeout(() => { delete del.dataset.armed; del.textContent = '✕'; }, 3000);
+    };
+    list.append(li);
+  }
+}
+
+// An inline name field (no window.prompt: it blocks the page and tests cannot type in it).
+function inlineName(li, initial, commit) {
+  const input = Object.assign(document.createElement('input'), { value: initial, className: 'name-input' });
+  li.replaceChildren(input);
+  input.focus();
+  input.select();
+  let done = false;
+  const finish = (ok) => {
+    if (done) return;
+    done = true;
+    if (ok && input.value.trim() && input.value.trim() !== initial) {
+      try { commit(input.value); } catch (e) { report(e, 'name'); }
+    }
+    renderFiles();
+  };
+  input.onkeydown = (e) => { if (e.key === 'Enter') finish(true); if (e.key === 'Escape') finish(false); };
+  input.onblur = () => finish(true);
+}
+
+function newFile() {
+  const li = document.createElement('li');
+  $('file-list').prepend(li);
+  let n = 1;
+  while (state.files.has(`new${n}.tg`)) n++;
+  inlineName(li, '', (name) => {
+    const path = checkPath(name.includes('.') ? name : `${name}.tg`);
+    if (state.files.has(path)) throw new UserError(`'${path}' exists already`);
+    state.files.set(path, '');
+    openFile(path);
+    scheduleSave();
+  });
+  li.querySelector('input').placeholder = `new${n}.tg`;
+}
+
+function renameFile(from, toName) {
+  const to = checkPath(toName);
+  if (state.files.has(to)) throw new UserError(`'${to}' exists already`);
+  if (isText(from) !== isText(to)) throw new UserError(`'${from}' -> '${to}': keep the kind of file (text or binary)`);
+  state.files.set(to, state.files.get(from));
+  state.files.delete(from);
+  editor?.close(from);
+  state.open = state.open.map((p) => (p === from ? to : p));
+  if (state.active === from) state.active = to;
+  renderFiles();
+  renderTabs();
+  showActive();
+  scheduleSave();
+}
+
+function deleteFile(path) {
+  state.files.delete(path);
+  editor?.close(path);
+  closeTab(path);
+  renderFiles();
+  terminal.info(`deleted ${path}`);
+  scheduleSave();
+}
+
+function renderTabs() {
+  const tabs = $('tabs');
+  tabs.replaceChildren();
+  for (const path of state.open) {
+    const tab = Object.assign(document.createElement('div'), { className: `tab${path === state.active ? ' current' : ''}`, textContent: path });
+    tab.dataset.path = path;
+    tab.setAttribute('role', 'tab');
+    const close = Object.assign(document.createElement('span'), { className: 'close', textContent: '×', title: 'Close tab' });
+    close.onclick = (e) => { e.stopPropagation(); closeTab(path); };
+    tab.append(close);
+    tab.onclick = () => openFile(path);
+    tabs.append(tab);
+  }
+}
+
+function closeTab(path) {
+  const i = state.open.indexOf(path);
+  if (i < 0) return;
+  state.open.splice(i, 1);
+  if (state.active === path) state.active = state.open[Math.min(i, state.open.length - 1)] ?? null;
+  renderTabs();
+  renderFiles();
+  showActive();
+  scheduleSave();
+}
+
+function openFile(path, position) {
+  if (!state.files.has(path) || !isText(path)) return;
+  if (!state.open.includes(path)) state.open.push(path);
+  state.active = path;
+  renderTabs();
+  renderFiles();
+  showActive();
+  if (position && editor) editor.reveal(position.line, position.col);
+  scheduleSave();
+}
+
+// The active file in Monaco, or in the plain textarea until Monaco has loaded.
+function showActive() {
+  const text = state.active ? state.files.get(state.active) : null;
+  if (editor) {
+    if (state.active) editor.open(state.active, text);
+    else editor.editor.setModel(null);
+  } else {
+    const ta = $('plain-editor');
+    ta.value = text ?? '';
+    ta.disabled = !state.active;
+  }
+  if (state.active?.endsWith('.tg')) scheduleCheck();
+}
+
+function onEdit(path, text) {
+  if (state.files.get(path) === text) return;
+  state.files.set(path, text);
+  scheduleSave();
+  scheduleCheck();
+}
+$('plain-editor').addEventListener('input', (e) => { if (state.active && !editor) onEdit(state.active, e.target.value); });
+
+// ---------------------------------------------------------------- diagnostics while typing
+let checkTimer = null;
+let checkGeneration = 0;
+let markedFiles = new Set();
+function scheduleCheck() {
+  clearTimeout(checkTimer);
+  checkTimer = setTimeout(checkNow, CHECK_DELAY_MS);
+}
+async function checkNow() {
+  const path = state.active;
+  if (!path?.endsWith('.tg')) return;
+  const generation = ++checkGeneration;
+  let diagnostics;
+  try {
+    diagnostics = await client.check(state.files, path);
+  } catch (e) {
+    if (!e.terminated) setStatus(`check failed: ${e.message}`);
+    return;
+  }
+  if (generation !== checkGeneration) return;   // an older answer: a newer check is coming
+  showDiagnostics(path, diagnostics, 'tglang-check');
+}
+function showDiagnostics(path, diagnostics, owner) {
+  const byFile = new Map([[path, []]]);
+  for (const f of markedFiles) byFile.set(f, []);
+  for (const d of diagnostics) {
+    const file = d.file && state.files.has(d.file) ? d.file : path;
+    if (!byFile.has(file)) byFile.set(file, []);
+    byFile.get(file).push(d);
+  }
+  markedFiles = new Set([...byFile].filter(([, l]) => l.length).map(([f]) => f));
+  editor?.setMarkers(owner, byFile);
+  window.studio.diagnostics = diagnostics;
+  if (!client.busy) setStatus(diagnostics.length ? `${diagnostics.length} problem${diagnostics.length > 1 ? 's' : ''}: ${diagnostics[0].file}:${diagnostics[0].line}:${diagnostics[0].column} ${diagnostics[0].message}` : 'ready');
+}
+
+// ---------------------------------------------------------------- run and stop
+function runTarget() {
+  if (state.active?.endsWith('.tg')) return state.active;
+  return state.files.has('main.tg') ? 'main.tg' : [...state.files.keys()].find((p) => p.endsWith('.tg'));
+}
+
+function setRunning(on) {
+  $('run').disabled = on;
+  $('stop').disabled = !on;
+  editor?.setRunning(on);
+}
+
+async function run() {
+  if (client.busy) return;
+  if (terminal.replMode) toggleRepl();
+  const path = runTarget();
+  if (!path) { report(new UserError('no .tg file to run: create one with "+ file"'), 'run'); return; }
+  editor?.clearMarkers('tglang-run');
+  terminal.write(ansi('2', `\r\n$ tglang run ${path}`) + '\r\n');
+  setRunning(true);
+  setStatus(`running ${path}…`);
+  const t0 = performance.now();
+  let result;
+  try {
+    result = await client.run(state.files, path, [], {
+      onStdout: (t) => terminal.write(t),
+      onStderr: (t) => terminal.writeError(t),
+      onProgress: (p) => showProgress(p),
+    });
+  } catch (e) {
+    setRunning(false);
+    report(e, 'run failed');
+    return;
+  }
+  setRunning(false);
+  lastRun = { ...result, wallMs: performance.now() - t0 };
+  window.studio.lastRun = lastRun;
+  showProgress(result, true);
+  if (result.diagnostics?.length) {
+    showDiagnostics(path, result.diagnostics, 'tglang-check');
+    setStatus(`${path} does not compile: ${result.diagnostics.length} problem(s)`);
+  } else if (result.stopped) {
+    setStatus(`stopped${stopLatency !== null ? ` in ${stopLatency.toFixed(0)} ms` : ''}`);
+    terminal.write(ansi('33', result.killed ? 'stopped (the engine was restarted)' : 'stopped') + '\r\n');
+  } else if (result.error) {
+    const e = result.error;
+    if (e.file && state.files.has(e.file) && e.line > 0) {
+      editor?.setMarkers('tglang-run', new Map([[e.file, [{ category: e.category, message: e.message, line: e.line, column: e.column }]]]));
+    }
+    setStatus(`${e.category}: ${e.message}${e.line ? ` (${e.file}:${e.line}:${e.column})` : ''}`);
+  } else {
+    setStatus(`exit code ${result.exitCode} in ${formatMs(result.elapsedMs)}`);
+  }
+  showOutputs(result.outputs ?? []);
+}
+
+let stopLatency = null;
+async function stop() {
+  if (!client.busy) return;
+  const t0 = performance.now();
+  stopLatency = null;
+  setStatus('stopping…');
+  await client.stop();
+  stopLatency = performance.now() - t0;
+  window.studio.stopLatencyMs = stopLatency;
+}
+
+function showProgress(p, final = false) {
+  const parts = [final ? 'done' : 'running', formatMs(p.elapsedMs)];
+  if (p.ticks !== undefined) parts.push(`${p.ticks.toLocaleString('en')} ticks`);
+  if (p.memoryBytes !== undefined) parts.push(`memory ${formatBytes(p.memoryBytes)} (heap ${formatBytes(p.heapBytes)})`);
+  if (final && p.exitCode !== undefined) parts.push(`exit ${p.exitCode}`);
+  $('progress').textContent = parts.join(' · ');
+}
+
+client.onReplaced = (reason) => {
+  terminal.write(ansi('33', reason) + '\r\n');
+  if (terminal.replMode) terminal.info('(the REPL session starts afresh)');
+};
+
+// ---------------------------------------------------------------- outputs and the viewer
+function showOutputs(outputs) {
+  state.outputs = new Map(outputs.map((o) => [o.path, o]));
+  renderOutputs();
+  const scenes = outputs.filter((o) => o.path.endsWith('.tgvis'));
+  if (scenes.length) viewScene(scenes[scenes.length - 1].path);
+}
+
+function renderOutputs() {
+  const list = $('output-list');
+  list.replaceChildren();
+  if (!state.outputs.size) { list.append(Object.assign(document.createElement('li'), { className: 'empty', textContent: 'none yet' })); return; }
+  for (const [path, o] of state.outputs) {
+    const li = document.createElement('li');
+    li.dataset.path = path;
+    const name = Object.assign(document.createElement('span'), { className: 'name', textContent: path, title: path });
+    const size = Object.assign(document.createElement('span'), { className: 'size', textContent: formatBytes(o.size) });
+    const dl = Object.assign(document.createElement('button'), { textContent: '⭳', title: `Download ${path}`, className: 'download' });
+    dl.onclick = (e) => { e.stopPropagation(); downloadBytes(o.data, path.split('/').pop()); };
+    li.append(name, size, dl);
+    if (path.endsWith('.tgvis')) {
+      const view = Object.assign(document.createElement('button'), { textContent: 'view', title: `Show ${path} in the viewer`, className: 'view' });
+      view.onclick = (e) => { e.stopPropagation(); viewScene(path); };
+      li.append(view);
+    }
+    list.append(li);
+  }
+}
+
+async function viewScene(path) {
+  const o = state.outputs.get(path);
+  if (!o) return;
+  const viewer = await viewerPromise;
+  try {
+    const bytes = o.data.buffer.slice(o.data.byteOffset, o.data.byteOffset + o.data.byteLength);
+    viewer.show(path, bytes, { keepCamera: true });
+    if (state.camera) { viewer.setCamera(state.camera); state.camera = null; }
+  } catch (e) {
+    report(e, `${path} cannot be shown`);
+  }
+}
+
+// ---------------------------------------------------------------- REPL
+function toggleRepl() {
+  const on = !terminal.replMode;
+  $('repl').classList.toggle('active', on);
+  terminal.setReplMode(on);
+}
+async function replEval(input) {
+  setRunning(true);
+  try {
+    await client.repl(input, { onStdout: (t) => terminal.replOutput(t, false), onStderr: (t) => terminal.replOutput(t, true) });
+  } catch (e) {
+    if (!e.terminated) report(e, 'REPL');
+  } finally {
+    setRunning(false);
+  }
+}
+
+// ---------------------------------------------------------------- upload, download, drop
+async function addUploads(fileList) {
+  for (const f of fileList) {
+    try {
+      if (f.size > project.MAX_PROJECT_BYTES) throw new UserError(`'${f.name}' is ${formatBytes(f.size)}: larger than the ${project.MAX_PROJECT_BYTES >> 20} MB a project may hold`);
+      const bytes = new Uint8Array(await f.arrayBuffer());
+      if (extension(f.name) === '.zip') {
+        const files = project.readProjectZip(bytes);
+        await project.save({ files: [...state.files], open: state.open, active: state.active }, 'before-upload');
+        setProject(files, {});
+        terminal.info(`opened ${f.name}: ${files.size} files (the previous project is kept in the browser as 'before-upload')`);
+      } else if (isText(f.name)) {
+        const path = checkPath(f.name);
+        if (bytes.byteLength > project.MAX_FILE_BYTES) throw new UserError(`'${f.name}' is larger than ${project.MAX_FILE_BYTES >> 20} MB`);
+        state.files.set(path, project.decodeText(bytes, path));
+        openFile(path);
+        terminal.info(`added ${path}`);
+      } else {
+        const problem = project.checkMeshFile(f.name, bytes);
+        if (problem) throw new UserError(problem);
+        const path = checkPath(f.name);
+        state.files.set(path, bytes);
+        terminal.info(`added ${path} (${formatBytes(bytes.byteLength)}): load it with sm::load("${path}")`);
+      }
+    } catch (e) {
+      report(e, `upload of '${f.name}' failed`);
+    }
+  }
+  renderFiles();
+  scheduleSave();
+}
+
+function downloadBytes(bytes, name) {
+  const url = URL.createObjectURL(new Blob([bytes]));
+  const a = Object.assign(document.createElement('a'), { href: url, download: name });
+  document.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 10000);
+}
+
+let dragDepth = 0;
+addEventListener('dragenter', (e) => { if (e.dataTransfer?.types.includes('Files')) { dragDepth++; $('drop-overlay').hidden = false; } });
+addEventListener('dragleave', () => { if (--dragDepth <= 0) { dragDepth = 0; $('drop-overlay').hidden = true; } });
+addEventListener('dragover', (e) => e.preventDefault());
+addEventListener('drop', (e) => {
+  e.preventDefault();
+  dragDepth = 0;
+  $('drop-overlay').hidden = true;
+  if (e.dataTransfer?.files?.length) addUploads(e.dataTransfer.files);
+});
+
+// ---------------------------------------------------------------- share links
+async function share() {
+  const viewer = await viewerPromise;
+  try {
+    const fragment = project.shareFragment({ files: state.files, main: runTarget(), active: state.active, camera: viewer.camera() });
+    const url = `${location.origin}${location.pathname}#${fragment}`;
+    $('share-link').value = url;
+    $('share-box').hidden = false;
+    const binary = [...state.files.values()].filter((d) => typeof d !== 'string').length;
+    $('share-note').textContent = `${Math.round(url.length / 1024 * 10) / 10} kB${binary ? `; ${binary} binary file(s) not included (share a zip for those)` : ''}`;
+    try { await navigator.clipboard.writeText(url); $('share-note').textContent += ' — copied'; } catch { /* no clipboard permission: the field is there */ }
+  } catch (e) {
+    report(e, 'share');
+  }
+}
+
+// A shared project replaces the one in the tab (kept as 'before-share'). It is never run
+// here: the user reads it and presses Run.
+async function openShareLink() {
+  let shared;
+  try {
+    shared = project.parseShareFragment(location.hash);
+  } catch (e) {
+    showBanner(e.message);
+    report(e, 'share link');
+    history.replaceState(null, '', location.pathname);
+    return false;
+  }
+  if (!shared) return false;
+  const saved = await project.loadSaved().catch(() => null);
+  if (saved) await project.save(saved, 'before-share').catch(() => {});
+  setProject(shared.files, { active: shared.active });
+  state.camera = shared.camera;
+  history.replaceState(null, '', location.pathname);   // a reload keeps the edits, not the link
+  terminal.write(ansi('36', `Opened a shared project (${shared.files.size} file${shared.files.size > 1 ? 's' : ''}). Nothing has run: read it, then press Run.`) + '\r\n');
+  scheduleSave();
+  return true;
+}
+addEventListener('hashchange', () => { if (location.hash.startsWith('#share=')) openShareLink(); });
+
+// ---------------------------------------------------------------- examples gallery
+let examples = null;
+async function loadExamples() {
+  if (examples) return examples;
+  const r = await fetch('examples.json');
+  if (!r.ok) throw new Error(`examples.json: HTTP ${r.status}`);
+  examples = await r.json();
+  const select = $('examples');
+  for (const ex of examples) {
+    const opt = Object.assign(document.createElement('option'), {
+      value: ex.name, textContent: `${ex.name}${ex.kinds.length ? ` (${ex.kinds.join(', ')})` : ''}`, title: ex.description,
+    });
+    select.append(opt);
+  }
+  return examples;
+}
+async function openExample(name) {
+  const ex = (await loadExamples()).find((e) => e.name === name);
+  if (!ex) return;
+  try {
+    for (const d of ex.data) {
+      if (state.files.has(d)) continue;
+      const r = await fetch(`examples/${d}`);
+      if (!r.ok) throw new Error(`examples/${d}: HTTP ${r.status}`);
+      state.files.set(d, new Uint8Array(await r.arrayBuffer()));
+    }
+    state.files.set(ex.file, ex.source);
+    openFile(ex.file);
+    renderFiles();
+    terminal.info(`example ${ex.file}: ${ex.description}`);
+    scheduleSave();
+  } catch (e) {
+    report(e, `example ${name}`);
+  }
+}
+
+// ---------------------------------------------------------------- theme
+function applyTheme(t) {
+  state.theme = t;
+  document.body.className = t;
+  localStorage.setItem('tglang-theme', t);
+  editor?.setTheme(t);
+  terminal.setTheme(t);
+}
+
+// ---------------------------------------------------------------- wiring
+$('run').onclick = run;
+$('stop').onclick = stop;
+$('theme').onclick = () => applyTheme(state.theme === 'dark' ? 'light' : 'dark');
+$('repl').onclick = toggleRepl;
+$('new-file').onclick = newFile;
+$('upload').onclick = () => $('upload-input').click();
+$('upload-input').onchange = (e) => { addUploads([...e.target.files]); e.target.value = ''; };
+$('download-zip').onclick = () => downloadBytes(project.projectZip(state.files), 'tglang-project.zip');
+$('share').onclick = share;
+$('share-close').onclick = () => { $('share-box').hidden = true; };
+$('share-copy').onclick = () => { $('share-link').select(); navigator.clipboard?.writeText($('share-link').value).catch(() => document.execCommand('copy')); };
+$('examples').onfocus = () => loadExamples().catch((e) => report(e, 'examples'));
+$('examples').onchange = (e) => { const n = e.target.value; e.target.value = ''; if (n) openExample(n); };
+addEventListener('keydown', (e) => {
+  if ((e.ctrlKey || e.metaKey) && e.key === 'Enter') { e.preventDefault(); run(); }
+  else if (e.key === 'Escape' && client.busy) { e.preventDefault(); stop(); }
+});
+
+function formatBytes(n) {
+  if (n === undefined) return '';
+  if (n < 1024) return `${n} B`;
+  if (n < 1 << 20) return `${(n / 1024).toFixed(1)} kB`;
+  return `${(n / (1 << 20)).toFixed(1)} MB`;
+}
+function formatMs(ms) { return ms < 1000 ? `${ms.toFixed(0)} ms` : `${(ms / 1000).toFixed(2)} s`; }
+
+// for the e2e tests and the console: read-only views of the state
+window.studio = {
+  state, timings, client,
+  get monacoLoaded() { return editor !== null; },
+  markerCount: () => editor?.markerCount() ?? 0,
+  get editor() { return editor; },
+};
+
+// ---------------------------------------------------------------- start-up
+async function start() {
+  applyTheme(state.theme);
+  const fromShare = location.hash.startsWith('#share=') && await openShareLink();
+  if (!fromShare) {
+    let saved = null;
+    try { saved = await project.loadSaved(); } catch (e) { report(e, 'the saved project cannot be read'); }
+    if (saved?.files?.length) setProject(new Map(saved.files), saved);
+    else setProject(new Map(DEFAULT_FILES), { open: ['main.tg', 'lib.tg'], active: 'main.tg' });
+  }
+  timings.shell = performance.now();
+  client.ready.then((info) => {
+    timings.engine = performance.now();
+    $('run').disabled = false;
+    setStatus(`ready (engine ${formatMs(timings.engine - timings.start)}; stop via ${client.stopMode})`);
+    scheduleCheck();
+    if (client.hasServices) editor?.enableServices();
+  }, (e) => {
+    setStatus('the engine did not load');
+    report(e, 'the engine did not load');
+  });
+  loadExamples().catch(() => {});
+  // stage 2: Monaco after the shell has painted
+  await new Promise((r) => requestAnimationFrame(() => setTimeout(r, 0)));
+  try {
+    const link = Object.assign(document.createElement('link'), { rel: 'stylesheet', href: 'monaco_editor.css' });
+    document.head.append(link);
+    // by URL, so the bundler keeps Monaco (and its CSS) out of this first bundle
+    const { createEditor } = await import(new URL('monaco_editor.js', document.baseURI).href);
+    const container = $('editor');
+    const plain = $('plain-editor');
+    if (state.active && !plain.disabled) onEdit(state.active, plain.value);   // typed before Monaco arrived
+    plain.remove();
+    editor = createEditor(container, {
+      onChange: onEdit, onRun: run, onStop: stop, onOpen: (file) => openFile(file),
+      ask: (kind, path, line, col) => client.services(state.files, kind, path, line, col).catch(() => null),
+    }, { theme: state.theme });
+    if (client.hasServices) editor.enableServices();
+    timings.monaco = performance.now();
+    showActive();
+  } catch (e) {
+    report(e, 'the full editor did not load; the plain editor stays');
+  }
+}
+start();

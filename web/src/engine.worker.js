@@ -1,0 +1,121 @@
+// The tgLang engine in its own Web Worker: the compiler and VM (WebAssembly) never block the
+// page, and a program that does not stop can be ended by terminating this worker.
+//
+// Messages in:  init {flag?}; files {write:[{path,data}], remove:[path]}; check {id,path};
+//   run {id,path,args}; stop; repl {id,input}; replReset; replComplete {id,text};
+//   services {id,kind,path,line,col}; read {id,path}
+// Messages out: ready {services}; stdout/stderr {id,text}; progress {id,...};
+//   reply {id, ok, value | error}; broken {message} (the wasm instance failed: replace me)
+import { createEngine } from '../../wasm/engine.mjs';   // bundled in; it loads the module below
+
+let engine = null;
+let interruptFlag = null;   // Int32Array on a SharedArrayBuffer from the page, or null
+let repl = null;
+const projectFiles = new Set();  // paths the page wrote (sources and inputs); others are outputs
+let queue = Promise.resolve();   // messages that use the engine run one after another
+
+const post = (msg, transfer) => self.postMessage(msg, transfer ?? []);
+
+// A handler's answer whose buffers move to the page instead of being copied.
+class Transfer {
+  constructor(value, buffers) { this.value = value; this.buffers = buffers; }
+}
+
+function reply(id, fn) {
+  return Promise.resolve().then(fn).then(
+    (value) => (value instanceof Transfer
+      ? post({ type: 'reply', id, ok: true, value: value.value }, value.buffers)
+      : post({ type: 'reply', id, ok: true, value })),
+    (e) => {
+      const message = e?.message ?? String(e);
+      post({ type: 'reply', id, ok: false, error: message });
+      if (/must be recreated/.test(message)) post({ type: 'broken', message });
+    });
+}
+
+// Files a run made (anything the page did not write), with their bytes for the page.
+function collectOutputs() {
+  const outputs = [];
+  const transfer = [];
+  for (const { path, size } of engine.listFiles()) {
+    if (projectFiles.has(path)) continue;
+    const bytes = engine.readFile(path);
+    outputs.push({ path, size, data: bytes });
+    transfer.push(bytes.buffer);
+  }
+  return { outputs, transfer };
+}
+
+const handlers = {
+  async init(msg) {
+    interruptFlag = msg.flag ? new Int32Array(msg.flag) : null;
+    engine = await createEngine({
+      moduleUrl: new URL('./engine/tglang_engine.mjs', import.meta.url).href,
+      maxMemoryMB: msg.maxMemoryMB ?? 1024,
+    });
+    repl = engine.repl();
+    return { services: typeof engine.services === 'function', crossOriginIsolated: self.crossOriginIsolated === true };
+  },
+  files(msg) {
+    for (const path of msg.remove ?? []) {
+      projectFiles.delete(path);
+      try { engine.removeFile(path); } catch { /* already gone */ }
+    }
+    for (const { path, data } of msg.write ?? []) {
+      engine.writeFile(path, data);
+      projectFiles.add(path);
+    }
+    return null;
+  },
+  check(msg) {
+    return engine.check(msg.path);
+  },
+  async run(msg) {
+    // Outputs of an earlier run go first, so the list after this run is this run's own.
+    for (const { path } of engine.listFiles()) if (!projectFiles.has(path)) engine.removeFile(path);
+    const id = msg.id;
+    const result = await engine.run(msg.path, msg.args ?? [], {
+      interruptFlag: interruptFlag ?? undefined,
+      onStdout: (text) => post({ type: 'stdout', id, text }),
+      onStderr: (text) => post({ type: 'stderr', id, text }),
+      onProgress: (p) => post({ type: 'progress', id, ...p }),
+    });
+    const { outputs, transfer } = collectOutputs();
+    return new Transfer({ ...result, outputs }, transfer);
+  },
+  async repl(msg) {
+    const id = msg.id;
+    return repl.eval(msg.input, {
+      interruptFlag: interruptFlag ?? undefined,
+      onStdout: (text) => post({ type: 'stdout', id, text }),
+      onStderr: (text) => post({ type: 'stderr', id, text }),
+    });
+  },
+  replReset() { repl.reset(); return null; },
+  replComplete(msg) { return repl.isComplete(msg.text); },
+  services(msg) {
+    if (typeof engine.services !== 'function') throw new Error('language services are not in this engine build');
+    const answer = engine.services(msg.kind, msg.path, msg.line, msg.col);
+    return typeof answer === 'string' ? JSON.parse(answer) : answer;
+  },
+  read(msg) {
+    const bytes = engine.readFile(msg.path);
+    return new Transfer(bytes, [bytes.buffer]);
+  },
+};
+
+self.onmessage = (event) => {
+  const msg = event.data;
+  if (msg.type === 'stop') {   // not queued: it must reach a run in progress
+    engine?.stop();
+    return;
+  }
+  const handler = handlers[msg.type];
+  if (!handler) { post({ type: 'reply', id: msg.id, ok: false, error: `unknown message ${msg.type}` }); return; }
+  // init first; everything else waits for the one before (a check never interleaves a run)
+  queue = queue.then(() => reply(msg.id, () => {
+    if (!engine && msg.type !== 'init') throw new Error('the engine is not loaded');
+    return handler(msg);
+  }));
+  if (msg.type === 'init') queue = queue.then(() => engine && post({ type: 'ready' }));
+};

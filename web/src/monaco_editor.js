@@ -1,0 +1,112 @@
+// The Monaco editor, loaded after the page is up (app.js imports this module once the
+// shell works, so Run and the terminal do not wait for Monaco's 3 MB).
+import * as monaco from 'monaco-editor/editor/editor.api.js';
+import { monarch, languageConfiguration, registerProviders } from './tglang_language.js';
+
+self.MonacoEnvironment = {
+  getWorker: () => new Worker(new URL('editor.worker.js', document.baseURI), { type: 'module' }),
+};
+
+monaco.languages.register({ id: 'tglang', extensions: ['.tg'], aliases: ['tgLang'] });
+monaco.languages.setMonarchTokensProvider('tglang', monarch);
+monaco.languages.setLanguageConfiguration('tglang', languageConfiguration);
+
+const rules = (dark) => [
+  { token: 'keyword', foreground: dark ? 'C586C0' : 'AF00DB' },
+  { token: 'keyword.contextual', foreground: dark ? '9CDCFE' : '0070C1' },
+  { token: 'type', foreground: dark ? '4EC9B0' : '267F99' },
+  { token: 'namespace', foreground: dark ? '4EC9B0' : '267F99', fontStyle: 'italic' },
+  { token: 'constant', foreground: dark ? '569CD6' : '0000FF' },
+  { token: 'string.invalid', foreground: 'F44747' },
+];
+monaco.editor.defineTheme('tglang-dark', { base: 'vs-dark', inherit: true, rules: rules(true), colors: {} });
+monaco.editor.defineTheme('tglang-light', { base: 'vs', inherit: true, rules: rules(false), colors: {} });
+
+const uriOf = (path) => monaco.Uri.from({ scheme: 'file', path: '/' + path });
+const pathOf = (model) => model.uri.path.slice(1);
+const SEVERITY = (category) => (/warning/i.test(category) ? monaco.MarkerSeverity.Warning : monaco.MarkerSeverity.Error);
+
+// host: { onChange(path, text), onRun(), onStop(), onOpen(path) (a definition elsewhere),
+//         ask(kind, path, line, col) (language services or null) }
+export function createEditor(container, host, { theme }) {
+  const editor = monaco.editor.create(container, {
+    model: null, theme: theme === 'light' ? 'tglang-light' : 'tglang-dark', automaticLayout: true,
+    fontSize: 14, minimap: { enabled: false }, scrollBeyondLastLine: false, tabSize: 4,
+    fixedOverflowWidgets: true,
+  });
+  const viewStates = new Map();
+  editor.addCommand(monaco.KeyMod.CtrlCmd | monaco.KeyCode.Enter, () => host.onRun());
+  // Esc stops a run, but keeps its editor meaning (closing the suggest widget) otherwise
+  editor.addCommand(monaco.KeyCode.Escape, () => host.onStop(), '!suggestWidgetVisible && !findWidgetVisible && !parameterHintsVisible && tgRunning');
+  const running = editor.createContextKey('tgRunning', false);
+
+  let providers = null;
+  const api = {
+    monaco,
+    editor,
+    setRunning(on) { running.set(on); },
+    enableServices() {
+      if (providers) return;
+      providers = registerProviders(monaco, host.ask, pathOf, (file) => { host.onOpen(file); return uriOf(file); });
+    },
+    // a model per project file; the tab bar (app.js) says which one is shown
+    open(path, text) {
+      let model = monaco.editor.getModel(uriOf(path));
+      if (!model) {
+        model = monaco.editor.createModel(text, path.endsWith('.tg') ? 'tglang' : 'plaintext', uriOf(path));
+        model.onDidChangeContent(() => {
+          monaco.editor.setModelMarkers(model, 'tglang-run', []);   // a runtime error is about the old text
+          host.onChange(path, model.getValue());
+        });
+      } else if (model.getValue() !== text) {
+        model.setValue(text);
+      }
+      const current = editor.getModel();
+      if (current === model) return;
+      if (current) viewStates.set(pathOf(current), editor.saveViewState());
+      editor.setModel(model);
+      const state = viewStates.get(path);
+      if (state) editor.restoreViewState(state);
+      editor.focus();
+    },
+    close(path) {
+      const model = monaco.editor.getModel(uriOf(path));
+      if (editor.getModel() === model) editor.setModel(null);
+      model?.dispose();
+      viewStates.delete(path);
+    },
+    // diagnostics: [{category, message, file, line, column, endLine, endColumn}]
+    setMarkers(owner, byFile) {
+      for (const [file, list] of byFile) {
+        const model = monaco.editor.getModel(uriOf(file));
+        if (!model) continue;
+        monaco.editor.setModelMarkers(model, owner, list.map((d) => {
+          const line = Math.max(1, d.line || 1);
+          const col = Math.max(1, d.column || 1);
+          let endLine = d.endLine || line;
+          let endCol = d.endColumn || col;
+          if (endLine === line && endCol <= col) {
+            const word = model.getWordAtPosition({ lineNumber: line, column: col });
+            endCol = word ? word.endColumn : Math.min(col + 1, model.getLineMaxColumn(Math.min(line, model.getLineCount())));
+          }
+          return { severity: SEVERITY(d.category), message: `${d.category}: ${d.message}`, startLineNumber: line,
+            startColumn: col, endLineNumber: endLine, endColumn: endCol, source: 'tglang' };
+        }));
+      }
+    },
+    clearMarkers(owner) {
+      for (const model of monaco.editor.getModels()) monaco.editor.setModelMarkers(model, owner, []);
+    },
+    markerCount() {
+      return monaco.editor.getModelMarkers({}).length;
+    },
+    reveal(line, column) {
+      const pos = { lineNumber: Math.max(1, line), column: Math.max(1, column || 1) };
+      editor.setPosition(pos);
+      editor.revealPositionInCenter(pos);
+      editor.focus();
+    },
+    setTheme(t) { monaco.editor.setTheme(t === 'light' ? 'tglang-light' : 'tglang-dark'); },
+  };
+  return api;
+}
