@@ -585,6 +585,12 @@ window.studio = {
   state, timings, client,
   get monacoLoaded() { return editor !== null; },
   markerCount: () => editor?.markerCount() ?? 0,
+  terminalText: () => {
+    const b = terminal.term.buffer.active;
+    const lines = [];
+    for (let i = 0; i < b.length; i++) lines.push(b.getLine(i)?.translateToString(true) ?? '');
+    return lines.join('\n');
+  },
   get editor() { return editor; },
 };
 

@@ -1,0 +1,200 @@
+// End-to-end tests of tgLang Studio in headless Chromium (Debian's /usr/bin/chromium driven
+// by playwright-core), against the production build in build/web served with COOP/COEP by
+// scripts/serve.mjs. Run: node e2e/run.mjs (npm run test:e2e; stage e2e of scripts/test.sh).
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { chromium } from 'playwright-core';
+import { spawn } from 'node:child_process';
+import { fileURLToPath } from 'node:url';
+import path from 'node:path';
+import fs from 'node:fs';
+
+const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
+let server;
+let base;
+let browser;
+let context;
+let page;
+const pageErrors = [];
+
+async function openStudio(url = base) {
+  page = await context.newPage();
+  page.on('pageerror', (e) => pageErrors.push(e.message));
+  await page.goto(url);
+  await page.waitForFunction(() => !document.getElementById('run').disabled, null, { timeout: 30000 });
+  await page.waitForFunction(() => window.studio.monacoLoaded, null, { timeout: 30000 });
+  return page;
+}
+
+// Replaces the active file's text through Monaco (as typing would: a content change).
+async function setSource(text) {
+  await page.evaluate((t) => window.studio.editor.editor.getModel().setValue(t), text);
+}
+
+async function runAndWait(timeout = 30000) {
+  await page.evaluate(() => { window.studio.lastRun = null; });
+  await page.click('#run');
+  await page.waitForFunction(() => window.studio.lastRun, null, { timeout });
+  return page.evaluate(() => window.studio.lastRun);
+}
+
+const terminalText = () => page.evaluate(() => window.studio.terminalText());
+
+before(async () => {
+  for (const f of ['build/web/index.html', 'build/web/engine/tglang_engine.wasm'])
+    if (!fs.existsSync(path.join(root, f))) throw new Error(`${f} is missing: run npm run build:web first`);
+  server = spawn(process.execPath, ['scripts/serve.mjs', '--port', '0'], { cwd: root, stdio: ['ignore', 'pipe', 'inherit'] });
+  base = await new Promise((resolve, reject) => {
+    server.stdout.on('data', (d) => { const m = /http:\/\/\S+/.exec(String(d)); if (m) resolve(m[0]); });
+    server.on('exit', (c) => reject(new Error(`server exited ${c}`)));
+  });
+  browser = await chromium.launch({
+    executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
+    args: ['--no-sandbox', '--disable-background-networking', '--disable-component-update', '--disable-sync',
+      '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
+  });
+  context = await browser.newContext({ acceptDownloads: true });
+});
+
+after(async () => {
+  await browser?.close();
+  server?.kill();
+});
+
+test('the page loads in stages, cross-origin isolated, without errors', async () => {
+  const t0 = Date.now();
+  await openStudio();
+  const t = await page.evaluate(() => ({ ...window.studio.timings, isolated: self.crossOriginIsolated }));
+  console.log(`# time to interactive (Run enabled): ${(t.engine - t.start).toFixed(0)} ms after the script started, ` +
+    `shell ${(t.shell - t.start).toFixed(0)} ms, Monaco ${(t.monaco - t.start).toFixed(0)} ms; page.goto to Monaco ${Date.now() - t0} ms`);
+  assert.equal(t.isolated, true);
+  assert.ok(t.shell < t.monaco, 'the shell is up before Monaco');
+  assert.deepEqual(pageErrors, []);
+  assert.match(await page.locator('#status').textContent(), /ready/);
+});
+
+test('edit and run: output streams into the terminal, imports between tabs work', async () => {
+  await setSource('import "lib.tg" as lib;\nprint("e2e says", lib::square(12));\n');
+  const r = await runAndWait();
+  assert.equal(r.exitCode, 0);
+  assert.match(await terminalText(), /e2e says 144/);
+  assert.equal(await page.locator('#tabs .tab').count(), 2);
+});
+
+test('a syntax error shows a marker while typing', async () => {
+  await setSource('int x = ;\nprint(x);\n');
+  await page.waitForFunction(() => window.studio.markerCount() > 0, null, { timeout: 10000 });
+  await page.waitForSelector('.squiggly-error', { timeout: 5000 });
+  const d = await page.evaluate(() => window.studio.diagnostics);
+  assert.equal(d[0].line, 1);
+  await setSource('print("fixed");\n');
+  await page.waitForFunction(() => window.studio.markerCount() === 0, null, { timeout: 10000 });
+});
+
+test('Stop (Esc) ends `while true {}` within 200 ms and a second run works', async () => {
+  await setSource('int i = 0;\nwhile true {\n    i = i + 1;\n}\n');
+  await page.evaluate(() => { window.studio.lastRun = null; window.studio.stopLatencyMs = undefined; });
+  await page.click('#run');
+  await page.waitForFunction(() => !document.getElementById('stop').disabled);
+  await page.waitForTimeout(400);
+  await page.keyboard.press('Escape');
+  await page.waitForFunction(() => window.studio.lastRun, null, { timeout: 5000 });
+  const { latency, run } = await page.evaluate(() => ({ latency: window.studio.stopLatencyMs, run: window.studio.lastRun }));
+  console.log(`# stop latency: ${latency.toFixed(1)} ms (stop via ${await page.evaluate(() => window.studio.client.stopMode)})`);
+  assert.equal(run.stopped, true);
+  assert.ok(!run.killed, 'stopped by the engine, not by replacing the worker');
+  assert.ok(latency < 200, `stopped after ${latency} ms`);
+  await setSource('print("second run");\n');
+  const r = await runAndWait();
+  assert.equal(r.exitCode, 0);
+  assert.match(await terminalText(), /second run/);
+});
+
+test('out of memory and stack overflow are runtime errors with a marker; the page survives', async () => {
+  await setSource('import "data/array" as arrays;\narray<double,1> big = arrays::zeros("double", [400000000]);\nprint(big.size());\n');
+  let r = await runAndWait();
+  assert.equal(r.error.category, 'tgRuntimeError');
+  assert.match(r.error.message, /out of memory/);
+  assert.equal(r.error.line, 2);
+  await page.waitForFunction(() => window.studio.markerCount() > 0);
+  assert.match(await terminalText(), /out of memory/);
+  await setSource('func down(int n) -> int {\n    return down(n - 1) - 1;\n}\nprint(down(0));\n');
+  r = await runAndWait();
+  assert.match(r.error.message, /stack overflow/);
+  await setSource('print("alive");\n');
+  r = await runAndWait();
+  assert.equal(r.exitCode, 0);
+  assert.match(await terminalText(), /alive/);
+  assert.deepEqual(pageErrors, []);
+});
+
+test('a .tgvis output is listed, downloadable and reaches the viewer panel', async () => {
+  await setSource([
+    'curveNetwork c;', 'c.addNode(0.0, 0.0, 0.0);', 'c.addNode(1.0, 0.0, 0.0);', 'c.addNode(1.0, 1.0, 0.0);',
+    'c.addEdge(0, 1);', 'c.addEdge(1, 2);', 'plot p("e2e scene");', 'p.addCurveNetwork("path", c);',
+    'p.save("scene.tgvis");', ''].join('\n'));
+  const r = await runAndWait();
+  assert.equal(r.exitCode, 0, JSON.stringify(r.error));
+  await page.waitForSelector('#output-list li[data-path="scene.tgvis"]');
+  await page.waitForFunction(() => document.querySelector('.viewer-title')?.dataset.scene === 'scene.tgvis');
+  const hasViewer = await page.evaluate(() => !!document.querySelector('#viewer canvas'));
+  if (!hasViewer) assert.match(await page.locator('#viewer').textContent(), /path.*curveNetwork.*3 nodes, 2 edges/s);
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#output-list li[data-path="scene.tgvis"] .download')]);
+  assert.equal(download.suggestedFilename(), 'scene.tgvis');
+});
+
+test('autosave: an edit survives a reload', async () => {
+  await setSource('// kept across reloads\nprint("persisted");\n');
+  await page.waitForFunction(() => document.getElementById('save-state').textContent === 'saved');
+  await page.reload();
+  await page.waitForFunction(() => window.studio?.monacoLoaded, null, { timeout: 30000 });
+  const text = await page.evaluate(() => window.studio.editor.editor.getModel().getValue());
+  assert.equal(text, '// kept across reloads\nprint("persisted");\n');
+});
+
+test('share link round trip opens the files and does not run them', async () => {
+  await setSource('print("shared program ran");\n');
+  await page.click('#share');
+  const link = await page.inputValue('#share-link');
+  assert.match(link, /#share=[A-Za-z0-9_-]+$/);
+  const before = page;
+  await openStudio(link);
+  const text = await page.evaluate(() => window.studio.editor.editor.getModel().getValue());
+  assert.equal(text, 'print("shared program ran");\n');
+  const term = await terminalText();
+  assert.match(term, /Nothing has run/);
+  assert.doesNotMatch(term, /shared program ran/);
+  assert.equal(await page.evaluate(() => window.studio.lastRun ?? null), null);
+  assert.equal(await page.evaluate(() => location.hash), '');
+  await before.close();
+  // a damaged link: a clear message, the page works
+  await page.goto(`${base}#share=AAAA-not-a-project`);
+  await page.waitForFunction(() => !document.getElementById('banner').hidden);
+  assert.match(await page.locator('#banner').textContent(), /damaged|not a tgLang/);
+  await page.waitForFunction(() => !document.getElementById('run').disabled, null, { timeout: 30000 });
+});
+
+test('examples gallery: the mesh example loads its data, runs and shows its scene', async () => {
+  await page.waitForFunction(() => window.studio.monacoLoaded, null, { timeout: 30000 });
+  await page.waitForFunction(() => document.querySelectorAll('#examples option').length > 4);
+  await page.selectOption('#examples', 'mesh_curvature');
+  await page.waitForFunction(() => window.studio.state.active === 'mesh_curvature.tg' && window.studio.state.files.has('data/manga.stl'));
+  const r = await runAndWait(60000);
+  assert.equal(r.exitCode, 0, JSON.stringify(r.error));
+  const expected = fs.readFileSync(path.join(root, 'examples/mesh_curvature.out'), 'utf8').trim().split('\n')[0];
+  assert.ok((await terminalText()).includes(expected), `terminal shows "${expected}"`);
+  await page.waitForFunction(() => document.querySelector('.viewer-title')?.dataset.scene === 'mesh_curvature.tgvis');
+});
+
+test('bad uploads get a clear message', async () => {
+  await page.setInputFiles('#upload-input', [
+    { name: 'broken.stl', mimeType: 'application/octet-stream', buffer: Buffer.from('this is no mesh') },
+    { name: 'project.zip', mimeType: 'application/zip', buffer: Buffer.from('PK garbage garbage garbage') },
+    { name: 'good.off', mimeType: 'text/plain', buffer: Buffer.from('OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n') },
+  ]);
+  await page.waitForFunction(() => window.studio.state.files.has('good.off'));
+  const term = await terminalText();
+  assert.match(term, /broken\.stl' is neither a binary STL/);
+  assert.match(term, /zip cannot be read|not a zip/);
+  assert.deepEqual(pageErrors, []);
+});
