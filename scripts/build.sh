@@ -4,18 +4,20 @@
 #   bash scripts/build.sh            both
 #   bash scripts/build.sh --native   native only
 #   bash scripts/build.sh --wasm     wasm only
+#   bash scripts/build.sh --engine   the Studio's engine only (wasm target tglang_engine)
 # Extra: --debug (native CMAKE_BUILD_TYPE=Debug), -jN (default -j2).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
-native=0 wasm=0 jobs=2 btype=Release
+native=0 wasm=0 jobs=2 btype=Release wasm_target=()
 for a in "$@"; do
   case "$a" in
     --native) native=1 ;;
     --wasm) wasm=1 ;;
+    --engine) wasm=1; wasm_target=(--target tglang_engine) ;;
     --debug) btype=Debug ;;
     -j*) jobs="${a#-j}" ;;
-    -h|--help) sed -n '2,6p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,7p' "$0"; exit 0 ;;
     *) echo "build.sh: unknown argument $a" >&2; exit 2 ;;
   esac
 done
@@ -33,5 +35,5 @@ if ((wasm)); then
   echo "== wasm build (build/wasm)"
   export NODE_PATH=/usr/share/nodejs   # Emscripten 3.1.6's linker needs Debian's acorn
   emcmake cmake -S . -B build/wasm -DCMAKE_BUILD_TYPE=Release
-  cmake --build build/wasm -j"$jobs"
+  cmake --build build/wasm -j"$jobs" "${wasm_target[@]}"
 fi

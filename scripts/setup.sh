@@ -11,6 +11,7 @@ APT_PACKAGES=(
   emscripten node-acorn             # WebAssembly build (Emscripten 3.1.6)
   libeigen3-dev nlohmann-json3-dev libnanoflann-dev   # header-only (geometry kernels)
   lua5.4 python3 python3-numpy
+  chromium                          # headless browser for the Studio's e2e tests (playwright-core)
 )
 
 missing=()

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # THE test command: set-up, native + wasm builds, ctest (unit, conformance, listings),
 # the conformance suite again under Node on the wasm build, the Studio engine's API tests
-# (wasm/test/), and a 60 s fuzz run.
+# (wasm/test/), the Studio's browser tests (e2e/, headless Chromium), and a 60 s fuzz run.
 # Every stage runs even if an earlier one failed; exit status is non-zero if any failed.
 # Environment: TG_FUZZ_SECONDS (per fuzz target, default 60).
 set -uo pipefail
@@ -52,6 +52,15 @@ run_engine_tests() {
   echo "engine tests: $(sed -n 's/^# pass //p' <<<"$out") passed, $(sed -n 's/^# fail //p' <<<"$out") failed;" \
     "$(grep -o 'stop latency: [0-9.]* ms' <<<"$out" | head -1)"
   return $rc
+}
+
+# tgLang Studio in headless Chromium: the production bundle (build/web), then e2e/run.mjs.
+run_e2e() {
+  [[ -f build/wasm/tglang_engine.wasm ]] || { echo "build/wasm/tglang_engine.wasm missing"; return 1; }
+  [[ -x /usr/bin/chromium ]] || { echo "/usr/bin/chromium missing (scripts/setup.sh installs it)"; return 1; }
+  [[ -d node_modules/playwright-core ]] || { echo "node_modules missing (scripts/setup.sh runs npm ci)"; return 1; }
+  node scripts/build_web.mjs || return 1
+  node e2e/run.mjs
 }
 
 run_fuzz() {
@@ -137,6 +146,8 @@ stage wasm-conformance run_wasm_conformance
 note '^[0-9]+ passed, [0-9]+ failed$|missing'
 stage engine run_engine_tests
 note '^engine tests:|missing'
+stage e2e run_e2e
+note '^e2e tests:|missing'
 stage fuzz run_fuzz
 note '^fuzz summary:|skipped'
 
