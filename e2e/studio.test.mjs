@@ -186,6 +186,28 @@ test('examples gallery: the mesh example loads its data, runs and shows its scen
   await page.waitForFunction(() => document.querySelector('.viewer-title')?.dataset.scene === 'mesh_curvature.tgvis');
 });
 
+test('Stop during a long native call replaces the worker with the warm spare; the next run works', async () => {
+  // one native call of about a second (no back-edge to stop at): the watchdog's case
+  await setSource('import "geometry/surface_mesh" as sm;\nimport "geometry/pointcloud" as pct;\n' +
+    'surfaceMesh m = sm::load("data/manga.stl");\npointCloud pc = pct::sampleSurface(m, 8000000, 1);\nprint(pc.size());\n');
+  await page.evaluate(() => { window.studio.lastRun = null; });
+  await page.click('#run');
+  await page.waitForTimeout(400);
+  await page.keyboard.press('Escape');
+  await page.waitForFunction(() => window.studio.lastRun, null, { timeout: 10000 });
+  const { latency, run } = await page.evaluate(() => ({ latency: window.studio.stopLatencyMs, run: window.studio.lastRun }));
+  console.log(`# stop latency with a worker restart: ${latency.toFixed(1)} ms`);
+  assert.equal(run.killed, true);
+  assert.ok(latency < 500, `ended after ${latency} ms`);
+  assert.match(await terminalText(), /did not stop within 300 ms/);
+  await setSource('print("after the restart");\n');
+  const t0 = Date.now();
+  const r = await runAndWait();
+  console.log(`# first run on the spare worker: ${Date.now() - t0} ms`);
+  assert.equal(r.exitCode, 0);
+  assert.match(await terminalText(), /after the restart/);
+});
+
 test('bad uploads get a clear message', async () => {
   await page.setInputFiles('#upload-input', [
     { name: 'broken.stl', mimeType: 'application/octet-stream', buffer: Buffer.from('this is no mesh') },
