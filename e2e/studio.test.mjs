@@ -208,6 +208,23 @@ test('Stop during a long native call replaces the worker with the warm spare; th
   assert.match(await terminalText(), /after the restart/);
 });
 
+test('REPL mode: inputs see earlier ones, :help answers, history with the up arrow', async () => {
+  await page.click('#repl');
+  await page.click('#terminal');
+  await page.keyboard.type('int k = 20;');
+  await page.keyboard.press('Enter');
+  await page.keyboard.type('k + 22');
+  await page.keyboard.press('Enter');
+  await page.waitForFunction(() => /^42$/m.test(window.studio.terminalText()), null, { timeout: 10000 });
+  await page.keyboard.press('ArrowUp');
+  await page.keyboard.press('Enter');
+  await page.waitForFunction(() => (window.studio.terminalText().match(/^42$/gm) ?? []).length === 2, null, { timeout: 10000 });
+  await page.keyboard.type(':help');
+  await page.keyboard.press('Enter');
+  await page.waitForFunction(() => /:modules/.test(window.studio.terminalText().split(':help').pop()), null, { timeout: 10000 });
+  await page.click('#repl');
+});
+
 test('bad uploads get a clear message', async () => {
   await page.setInputFiles('#upload-input', [
     { name: 'broken.stl', mimeType: 'application/octet-stream', buffer: Buffer.from('this is no mesh') },

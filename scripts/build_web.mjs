@@ -7,12 +7,13 @@
 //   app.js              the page shell: toolbar, files, terminal, engine client (loads first)
 //   monaco_editor.js    Monaco + the tgLang language, imported by app.js after first paint
 //   editor.worker.js    Monaco's own worker
-//   engine.worker.js    the tgLang engine's worker (imports engine/engine.mjs at run time)
+//   engine.worker.js    the tgLang engine's worker (wasm/engine.mjs bundled in; loads engine/tglang_engine.mjs)
 //   viewer/viewer.js    the three.js viewer, only when web/viewer/viewer.js exists
 // and copies index.html, the engine module (build/wasm/tglang_engine.{mjs,wasm})
 // and the examples gallery (examples/*.tg and the data they load) as examples.json.
 import { build } from 'esbuild';
 import fs from 'node:fs';
+import zlib from 'node:zlib';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 
@@ -85,3 +86,25 @@ for (const name of fs.readdirSync(exDir).filter((f) => f.endsWith('.tg')).sort()
 fs.writeFileSync(path.join(out, 'examples.json'), JSON.stringify(examples));
 fs.writeFileSync(path.join(out, 'build-info.json'), JSON.stringify({ hasViewer, builtAt: new Date().toISOString() }));
 console.log(`build_web: build/web in ${Date.now() - t0} ms (${examples.length} examples, viewer: ${hasViewer ? 'web/viewer/viewer.js' : 'placeholder'})`);
+
+// The load budget, in the order the page fetches things (gzip -9, what a compressing server
+// sends): stage 1 makes the page usable, the engine loads in its worker in parallel,
+// Monaco follows as stage 2.
+const gz = (f) => zlib.gzipSync(fs.readFileSync(path.join(out, f)), { level: 9 }).length;
+const chunksOf = (f) => [...fs.readFileSync(path.join(out, f), 'utf8').matchAll(/chunks\/chunk-[A-Z0-9]+\.js/g)].map((m) => m[0]);
+const stages = {
+  'page (index.html, app.js, app.css)': ['index.html', 'app.js', 'app.css', ...chunksOf('app.js')],
+  'engine (worker, tglang_engine.mjs + .wasm)': ['engine.worker.js', 'engine/tglang_engine.mjs', 'engine/tglang_engine.wasm'],
+  'editor (Monaco, its CSS and worker)': ['monaco_editor.js', 'monaco_editor.css', 'editor.worker.js',
+    ...new Set([...chunksOf('monaco_editor.js'), ...chunksOf('editor.worker.js')].filter((c) => !chunksOf('app.js').includes(c)))],
+};
+if (hasViewer) stages['viewer (three.js)'] = ['viewer/viewer.js', ...chunksOf('viewer/viewer.js')];
+const kB = (n) => `${(n / 1000).toFixed(1)} kB`;
+const budget = {};
+for (const [stage, files] of Object.entries(stages)) {
+  const raw = files.reduce((a, f) => a + fs.statSync(path.join(out, f)).size, 0);
+  const zipped = files.reduce((a, f) => a + gz(f), 0);
+  budget[stage] = { raw, gzip: zipped };
+  console.log(`  ${stage.padEnd(46)} ${kB(raw).padStart(10)} raw ${kB(zipped).padStart(10)} gzip`);
+}
+fs.writeFileSync(path.join(out, 'load-budget.json'), JSON.stringify(budget, null, 1));

@@ -66,9 +66,16 @@ export function createTerminal(container, host, { theme }) {
     if (cursor < line.length) term.write(`${ESC}${line.length - cursor}D`);
   };
 
-  term.onData(async (data) => {
+  // Keys are handled one after another: what is typed while an input runs is kept and
+  // applied after it (type-ahead), except Ctrl+C, which stops the input at once.
+  let keys = Promise.resolve();
+  term.onData((data) => {
     if (!replOn) return;
-    if (evaluating) { if (data === '\x03') host.onInterrupt(); return; }
+    if (evaluating && data === '\x03') { host.onInterrupt(); return; }
+    keys = keys.then(() => onKey(data)).catch(() => {});
+  });
+  async function onKey(data) {
+    if (!replOn) return;
     if (data === '\r') {
       term.write('\r\n');
       const text = pending + line;
@@ -82,6 +89,11 @@ export function createTerminal(container, host, { theme }) {
       if (replOn) redraw();
       return;
     }
+    for (const ch of data.length > 1 && !data.startsWith(ESC) && data.includes('\r') ? data : []) {
+      // a paste with line breaks: one key at a time
+      await onKey(ch);
+    }
+    if (data.length > 1 && !data.startsWith(ESC) && data.includes('\r')) return;
     if (data === '\x7f') { if (cursor > 0) { line = line.slice(0, cursor - 1) + line.slice(cursor); cursor--; } }
     else if (data === '\x03') { pending = ''; line = ''; cursor = 0; term.write('^C\r\n'); }
     else if (data === `${ESC}A`) { if (historyIndex > 0) { line = history[--historyIndex]; cursor = line.length; } }
@@ -98,7 +110,7 @@ export function createTerminal(container, host, { theme }) {
       cursor += printable.length;
     }
     redraw();
-  });
+  }
 
   return {
     term,
