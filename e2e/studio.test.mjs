@@ -186,6 +186,22 @@ test('examples gallery: the mesh example loads its data, runs and shows its scen
   await page.waitForFunction(() => document.querySelector('.viewer-title')?.dataset.scene === 'mesh_curvature.tgvis');
 });
 
+test('examples gallery: every example prints exactly its .out (as ctest example/NAME does)', async () => {
+  const names = await page.evaluate(() => [...document.querySelectorAll('#examples option')].map((o) => o.value).filter(Boolean));
+  const onDisk = fs.readdirSync(path.join(root, 'examples')).filter((f) => f.endsWith('.tg')).map((f) => f.slice(0, -3)).sort();
+  assert.deepEqual([...names].sort(), onDisk);
+  const kinds = await page.evaluate(() => [...document.querySelectorAll('#examples option')].map((o) => o.textContent).join(' '));
+  for (const k of ['surfaceMesh', 'pointCloud', 'curveNetwork', 'plot']) assert.match(kinds, new RegExp(k), `an example uses ${k}`);
+  for (const name of names) {
+    await page.selectOption('#examples', name);
+    await page.waitForFunction((n) => window.studio.state.active === `${n}.tg`, name);
+    const r = await runAndWait(60000);
+    const expected = fs.readFileSync(path.join(root, `examples/${name}.out`), 'utf8');
+    assert.equal(r.stdout, expected, `${name}: stdout differs from examples/${name}.out`);
+    assert.equal(r.exitCode, 0, `${name}: ${JSON.stringify(r.error)}`);
+  }
+});
+
 test('Stop during a long native call replaces the worker with the warm spare; the next run works', async () => {
   // one native call of about a second (no back-edge to stop at): the watchdog's case
   await setSource('import "geometry/surface_mesh" as sm;\nimport "geometry/pointcloud" as pct;\n' +

@@ -300,9 +300,10 @@ async function run() {
   setStatus(`running ${path}…`);
   const t0 = performance.now();
   let result;
+  let stdout = '';   // kept with the result (window.studio.lastRun) for tests and the console
   try {
     result = await client.run(state.files, path, [], {
-      onStdout: (t) => terminal.write(t),
+      onStdout: (t) => { stdout += t; terminal.write(t); },
       onStderr: (t) => terminal.writeError(t),
       onProgress: (p) => showProgress(p),
     });
@@ -312,7 +313,7 @@ async function run() {
     return;
   }
   setRunning(false);
-  lastRun = { ...result, wallMs: performance.now() - t0 };
+  lastRun = { ...result, stdout, wallMs: performance.now() - t0, outputs: undefined };
   window.studio.lastRun = lastRun;
   showProgress(result, true);
   if (result.diagnostics?.length) {
