@@ -118,6 +118,18 @@ test('out of memory and stack overflow are runtime errors with a marker; the pag
   assert.equal(r.error.line, 2);
   await page.waitForFunction(() => window.studio.markerCount() > 0);
   assert.match(await terminalText(), /out of memory/);
+  // the error's main.tg:2:N in the terminal is a link to that line
+  await page.evaluate(() => window.studio.editor.editor.setPosition({ lineNumber: 1, column: 1 }));
+  const cell = await page.evaluate(() => {
+    const lines = window.studio.terminalText().split('\n');
+    const row = lines.findLastIndex((l) => /main\.tg:2:\d+: tgRuntimeError/.test(l));
+    return window.studio.terminalCell(row, lines[row].indexOf('main.tg') + 2);
+  });
+  assert.ok(cell.visible);
+  await page.mouse.move(cell.x, cell.y);
+  await page.waitForTimeout(300);   // xterm finds links on hover
+  await page.mouse.click(cell.x, cell.y);
+  await page.waitForFunction(() => window.studio.editor.editor.getPosition().lineNumber === 2, null, { timeout: 5000 });
   await setSource('func down(int n) -> int {\n    return down(n - 1) - 1;\n}\nprint(down(0));\n');
   r = await runAndWait();
   assert.match(r.error.message, /stack overflow/);

@@ -51,7 +51,11 @@ const terminal = createTerminal($('terminal'), {
 const viewerPromise = fetch('build-info.json').then((r) => r.json()).catch(() => ({}))
   .then((info) => createViewerPanel($('viewer'), { hasViewer: !!info.hasViewer }));
 
-function setStatus(text) { $('status').textContent = text; }
+let statusFromCheck = false;   // the status line shows the checker's problems (a check may replace it)
+function setStatus(text, fromCheck = false) {
+  $('status').textContent = text;
+  statusFromCheck = fromCheck;
+}
 function showBanner(text) {
   $('banner').textContent = text;
   $('banner').hidden = !text;
@@ -274,7 +278,13 @@ function showDiagnostics(path, diagnostics, owner) {
   markedFiles = new Set([...byFile].filter(([, l]) => l.length).map(([f]) => f));
   editor?.setMarkers(owner, byFile);
   window.studio.diagnostics = diagnostics;
-  if (!client.busy) setStatus(diagnostics.length ? `${diagnostics.length} problem${diagnostics.length > 1 ? 's' : ''}: ${diagnostics[0].file}:${diagnostics[0].line}:${diagnostics[0].column} ${diagnostics[0].message}` : 'ready');
+  if (client.busy) return;
+  if (diagnostics.length) {
+    const d = diagnostics[0];
+    setStatus(`${diagnostics.length} problem${diagnostics.length > 1 ? 's' : ''}: ${d.file}:${d.line}:${d.column} ${d.message}`, true);
+  } else if (statusFromCheck) {
+    setStatus('no problems');
+  }
 }
 
 // ---------------------------------------------------------------- run and stop
@@ -318,7 +328,7 @@ async function run() {
   showProgress(result, true);
   if (result.diagnostics?.length) {
     showDiagnostics(path, result.diagnostics, 'tglang-check');
-    setStatus(`${path} does not compile: ${result.diagnostics.length} problem(s)`);
+    setStatus(`${path} does not compile: ${result.diagnostics.length} problem(s)`, true);
   } else if (result.stopped) {
     setStatus(`stopped${stopLatency !== null ? ` in ${stopLatency.toFixed(0)} ms` : ''}`);
     terminal.write(ansi('33', result.killed ? 'stopped (the engine was restarted)' : 'stopped') + '\r\n');
@@ -369,7 +379,7 @@ function showOutputs(outputs) {
 function renderOutputs() {
   const list = $('output-list');
   list.replaceChildren();
-  if (!state.outputs.size) { list.append(Object.assign(document.createElement('li'), { className: 'empty', textContent: 'none yet' })); return; }
+  if (!state.outputs.size) { list.append(Object.assign(document.createElement('li'), { className: 'empty', textContent: lastRun ? 'none' : 'none yet' })); return; }
   for (const [path, o] of state.outputs) {
     const li = document.createElement('li');
     li.dataset.path = path;
@@ -586,6 +596,13 @@ window.studio = {
   state, timings, client,
   get monacoLoaded() { return editor !== null; },
   markerCount: () => editor?.markerCount() ?? 0,
+  // where a terminal text cell is on the screen (for clicking links in tests)
+  terminalCell: (row, col) => {
+    const t = terminal.term;
+    const r = document.querySelector('#terminal .xterm-screen').getBoundingClientRect();
+    const y = row - t.buffer.active.viewportY;
+    return { x: r.left + (col + 0.5) * (r.width / t.cols), y: r.top + (y + 0.5) * (r.height / t.rows), visible: y >= 0 && y < t.rows };
+  },
   terminalText: () => {
     const b = terminal.term.buffer.active;
     const lines = [];

@@ -12,7 +12,8 @@ let engine = null;
 let interruptFlag = null;   // Int32Array on a SharedArrayBuffer from the page, or null
 let repl = null;
 const projectFiles = new Set();  // paths the page wrote (sources and inputs); others are outputs
-let queue = Promise.resolve();   // messages that use the engine run one after another
+let queue = Promise.resolve();
+const PROGRESS_MS = 100;   // messages that use the engine run one after another
 
 const post = (msg, transfer) => self.postMessage(msg, transfer ?? []);
 
@@ -74,11 +75,19 @@ const handlers = {
     // Outputs of an earlier run go first, so the list after this run is this run's own.
     for (const { path } of engine.listFiles()) if (!projectFiles.has(path)) engine.removeFile(path);
     const id = msg.id;
+    // Progress at most every PROGRESS_MS, not every 10 ms slice: each message is work for
+    // the page, and a page busy with them answers Stop late.
+    let lastProgress = 0;
     const result = await engine.run(msg.path, msg.args ?? [], {
       interruptFlag: interruptFlag ?? undefined,
       onStdout: (text) => post({ type: 'stdout', id, text }),
       onStderr: (text) => post({ type: 'stderr', id, text }),
-      onProgress: (p) => post({ type: 'progress', id, ...p }),
+      onProgress: (p) => {
+        const t = performance.now();
+        if (t - lastProgress < PROGRESS_MS) return;
+        lastProgress = t;
+        post({ type: 'progress', id, ...p });
+      },
     });
     const { outputs, transfer } = collectOutputs();
     return new Transfer({ ...result, outputs }, transfer);
