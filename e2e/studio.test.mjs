@@ -258,10 +258,25 @@ test('bad uploads get a clear message', async () => {
     { name: 'broken.stl', mimeType: 'application/octet-stream', buffer: Buffer.from('this is no mesh') },
     { name: 'project.zip', mimeType: 'application/zip', buffer: Buffer.from('PK garbage garbage garbage') },
     { name: 'good.off', mimeType: 'text/plain', buffer: Buffer.from('OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n') },
+    { name: 'fake.tgvis', mimeType: 'application/octet-stream', buffer: Buffer.from('not a scene at all') },
+    { name: 'notes.docx', mimeType: 'application/octet-stream', buffer: Buffer.from('PK') },
   ]);
   await page.waitForFunction(() => window.studio.state.files.has('good.off'));
   const term = await terminalText();
   assert.match(term, /broken\.stl' is neither a binary STL/);
   assert.match(term, /zip cannot be read|not a zip/);
+  assert.match(term, /notes\.docx': not an input mesh/);
+  // the OFF file is usable: a program loads it
+  await page.click('#new-file');
+  await page.keyboard.type('off_check.tg');
+  await page.keyboard.press('Enter');
+  await page.waitForFunction(() => window.studio.state.active === 'off_check.tg');
+  await setSource('import "geometry/surface_mesh" as sm;\nsurfaceMesh m = sm::load("good.off");\nprint(m.faceCount());\n');
+  const r = await runAndWait();
+  assert.equal(r.stdout, '1\n');
+  // a garbage .tgvis from the file list: the viewer says what is wrong, the page stays
+  await page.click('#file-list li[data-path="fake.tgvis"] .view');
+  await page.waitForSelector('.viewer-error');
+  assert.match(await page.locator('.viewer-error').textContent(), /.+/);
   assert.deepEqual(pageErrors, []);
 });

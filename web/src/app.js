@@ -115,6 +115,11 @@ function renderFiles() {
     const rename = Object.assign(document.createElement('button'), { textContent: '✎', title: `Rename ${path}`, className: 'rename' });
     const del = Object.assign(document.createElement('button'), { textContent: '✕', title: `Delete ${path}`, className: 'delete' });
     li.append(name, size, rename, del);
+    if (path.endsWith('.tgvis')) {
+      const view = Object.assign(document.createElement('button'), { textContent: 'view', title: `Show ${path} in the viewer`, className: 'view' });
+      view.onclick = (e) => { e.stopPropagation(); viewBytes(path, data); };
+      li.insertBefore(view, rename);
+    }
     li.onclick = (e) => { if (e.target === li || e.target === name) { if (isText(path)) openFile(path); } };
     rename.onclick = () => inlineName(li, path, (to) => renameFile(path, to));
     del.onclick = () => {
@@ -399,10 +404,12 @@ function renderOutputs() {
 
 async function viewScene(path) {
   const o = state.outputs.get(path);
-  if (!o) return;
+  if (o) await viewBytes(path, o.data);
+}
+async function viewBytes(path, data) {
   const viewer = await viewerPromise;
   try {
-    const bytes = o.data.buffer.slice(o.data.byteOffset, o.data.byteOffset + o.data.byteLength);
+    const bytes = data.buffer.slice(data.byteOffset, data.byteOffset + data.byteLength);
     viewer.show(path, bytes, { keepCamera: true });
     if (state.camera) { viewer.setCamera(state.camera); state.camera = null; }
   } catch (e) {
@@ -432,6 +439,8 @@ async function addUploads(fileList) {
   for (const f of fileList) {
     try {
       if (f.size > project.MAX_PROJECT_BYTES) throw new UserError(`'${f.name}' is ${formatBytes(f.size)}: larger than the ${project.MAX_PROJECT_BYTES >> 20} MB a project may hold`);
+      if (extension(f.name) !== '.zip' && f.size > project.MAX_FILE_BYTES)
+        throw new UserError(`'${f.name}' is ${formatBytes(f.size)}: input files are limited to ${project.MAX_FILE_BYTES >> 20} MB`);
       const bytes = new Uint8Array(await f.arrayBuffer());
       if (extension(f.name) === '.zip') {
         const files = project.readProjectZip(bytes);
@@ -440,7 +449,7 @@ async function addUploads(fileList) {
         terminal.info(`opened ${f.name}: ${files.size} files (the previous project is kept in the browser as 'before-upload')`);
       } else if (isText(f.name)) {
         const path = checkPath(f.name);
-        if (bytes.byteLength > project.MAX_FILE_BYTES) throw new UserError(`'${f.name}' is larger than ${project.MAX_FILE_BYTES >> 20} MB`);
+        if (bytes.byteLength > project.MAX_TEXT_BYTES) throw new UserError(`'${f.name}' is ${formatBytes(bytes.byteLength)}: text files are limited to ${project.MAX_TEXT_BYTES >> 20} MB (the editor holds them)`);
         state.files.set(path, project.decodeText(bytes, path));
         openFile(path);
         terminal.info(`added ${path}`);
@@ -619,8 +628,14 @@ async function start() {
   if (!fromShare) {
     let saved = null;
     try { saved = await project.loadSaved(); } catch (e) { report(e, 'the saved project cannot be read'); }
-    if (saved?.files?.length) setProject(new Map(saved.files), saved);
-    else setProject(new Map(DEFAULT_FILES), { open: ['main.tg', 'lib.tg'], active: 'main.tg' });
+    let restored = false;
+    if (Array.isArray(saved?.files) && saved.files.length) {
+      try {
+        const files = new Map(saved.files.filter(([p, d]) => typeof p === 'string' && (typeof d === 'string' || d instanceof Uint8Array)));
+        if (files.size) { setProject(files, saved); restored = true; }
+      } catch (e) { report(e, 'the saved project is damaged; starting with the default one'); }
+    }
+    if (!restored) setProject(new Map(DEFAULT_FILES), { open: ['main.tg', 'lib.tg'], active: 'main.tg' });
   }
   timings.shell = performance.now();
   client.ready.then((info) => {

@@ -5,6 +5,7 @@ import { zipSync, unzipSync, deflateSync, inflateSync, strToU8, strFromU8 } from
 export const TEXT_EXTENSIONS = ['.tg', '.txt', '.csv', '.md', '.json'];
 export const MESH_EXTENSIONS = ['.stl', '.obj', '.off', '.ply', '.xyz'];
 export const MAX_FILE_BYTES = 256 << 20;       // per input file: the engine's heap is 1 GB
+export const MAX_TEXT_BYTES = 4 << 20;         // an editor tab; larger text is data, not a program
 export const MAX_PROJECT_BYTES = 512 << 20;
 const MAX_SHARE_CHARS = 64 * 1024;             // a longer URL is often cut by chat apps and servers
 
@@ -147,7 +148,8 @@ export function parseShareFragment(hash) {
 // reason (the engine's readers check everything else when a program loads the file).
 export function checkMeshFile(name, bytes) {
   const ext = extension(name);
-  if (!MESH_EXTENSIONS.includes(ext)) return `'${name}': not an input mesh (${MESH_EXTENSIONS.join(', ')}) or a text file (${TEXT_EXTENSIONS.join(', ')})`;
+  if (ext === '.tgvis') return bytes.byteLength > MAX_FILE_BYTES ? `'${name}' is larger than ${MAX_FILE_BYTES >> 20} MB` : null;  // checked in full when viewed
+  if (!MESH_EXTENSIONS.includes(ext)) return `'${name}': not an input mesh (${MESH_EXTENSIONS.join(', ')}), a scene (.tgvis), a text file (${TEXT_EXTENSIONS.join(', ')}) or a project .zip`;
   if (bytes.byteLength === 0) return `'${name}' is empty`;
   if (bytes.byteLength > MAX_FILE_BYTES) return `'${name}' is larger than ${MAX_FILE_BYTES >> 20} MB`;
   const head = new TextDecoder('latin1').decode(bytes.subarray(0, 512));
