@@ -49,7 +49,7 @@ const terminal = createTerminal($('terminal'), {
   onInterrupt: () => stop(),
 }, { theme: state.theme });
 const viewerPromise = fetch('build-info.json').then((r) => r.json()).catch(() => ({}))
-  .then((info) => createViewerPanel($('viewer'), { hasViewer: !!info.hasViewer }));
+  .then((info) => createViewerPanel($('viewer'), { hasViewer: !!info.hasViewer, theme: state.theme }));
 
 let statusFromCheck = false;   // the status line shows the checker's problems (a check may replace it)
 function setStatus(text, fromCheck = false) {
@@ -390,7 +390,7 @@ function renderOutputs() {
     li.dataset.path = path;
     const name = Object.assign(document.createElement('span'), { className: 'name', textContent: path, title: path });
     const size = Object.assign(document.createElement('span'), { className: 'size', textContent: formatBytes(o.size) });
-    const dl = Object.assign(document.createElement('button'), { textContent: '⭳', title: `Download ${path}`, className: 'download' });
+    const dl = Object.assign(document.createElement('button'), { textContent: 'save', title: `Download ${path}`, className: 'download' });
     dl.onclick = (e) => { e.stopPropagation(); downloadBytes(o.data, path.split('/').pop()); };
     li.append(name, size, dl);
     if (path.endsWith('.tgvis')) {
@@ -571,6 +571,7 @@ function applyTheme(t) {
   localStorage.setItem('tglang-theme', t);
   editor?.setTheme(t);
   terminal.setTheme(t);
+  viewerPromise?.then((v) => v.setTheme(t));
 }
 
 // ---------------------------------------------------------------- wiring

@@ -1,10 +1,11 @@
 // The viewer panel: the three.js viewer (web/viewer/viewer.js, built by another branch,
-// interface createViewer(el) -> {showScene(arrayBuffer, {keepCamera}), clear(), dispose()})
+// interface createViewer(el, {theme}) -> {showScene(arrayBuffer, {keepCamera}) -> {ok, error},
+// clear(), dispose(), setTheme(t), cameraWorld(), setCameraWorld(camera)})
 // when the build has it, else a plain list of the scene's structures read by tgvis.js, so a
 // program's plot output is visible and checked either way.
 import { parseTgvis, TgvisError } from '../tgvis.js';
 
-export async function createViewerPanel(container, { hasViewer }) {
+export async function createViewerPanel(container, { hasViewer, theme }) {
   const title = document.createElement('div');
   title.className = 'viewer-title';
   title.textContent = 'Viewer: no scene yet (programs that plot write .tgvis files)';
@@ -18,7 +19,7 @@ export async function createViewerPanel(container, { hasViewer }) {
     try {
       // a URL the bundler leaves alone: viewer.js is its own bundle (three.js inside)
       const { createViewer } = await import(new URL('viewer/viewer.js', document.baseURI).href);
-      viewer = createViewer(body);
+      viewer = createViewer(body, { theme });
     } catch (e) {
       viewerError = `3-D viewer failed to load (${e.message}); showing the scene's structures instead`;
     }
@@ -37,8 +38,14 @@ export async function createViewerPanel(container, { hasViewer }) {
 
   return {
     get hasViewer() { return viewer !== null; },
-    camera() { return viewer?.getCamera?.() ?? null; },
-    setCamera(camera) { viewer?.setCamera?.(camera); },
+    // {position, target, up, fov} in scene coordinates (what a share link carries)
+    camera() { return viewer?.cameraWorld?.() ?? null; },
+    setCamera(camera) {
+      const ok = camera && ['position', 'target', 'up'].every((k) => Array.isArray(camera[k]) && camera[k].length === 3 &&
+        camera[k].every(Number.isFinite)) && Number.isFinite(camera.fov);
+      if (ok) viewer?.setCameraWorld?.(camera);   // a link's camera is untrusted input too
+    },
+    setTheme(t) { viewer?.setTheme?.(t); },
     // bytes: ArrayBuffer of a .tgvis file. Throws TgvisError for a malformed file.
     show(name, bytes, { keepCamera = true } = {}) {
       let scene;
@@ -55,7 +62,8 @@ export async function createViewerPanel(container, { hasViewer }) {
       title.textContent = `Viewer: ${name}${scene.title ? ` — ${scene.title}` : ''}`;
       title.dataset.scene = name;
       if (viewer) {
-        viewer.showScene(bytes, { keepCamera });
+        const shown = viewer.showScene(bytes, { keepCamera });
+        if (shown && shown.ok === false) throw new TgvisError(shown.error ?? 'the viewer could not show the scene');
         return scene;
       }
       const list = document.createElement('ul');
