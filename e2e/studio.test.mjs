@@ -162,6 +162,11 @@ test('autosave: an edit survives a reload', async () => {
   await page.waitForFunction(() => window.studio?.monacoLoaded, null, { timeout: 30000 });
   const text = await page.evaluate(() => window.studio.editor.editor.getModel().getValue());
   assert.equal(text, '// kept across reloads\nprint("persisted");\n');
+  // typed and reloaded at once, before the autosave's delay has passed
+  await page.evaluate(() => { const m = window.studio.editor.editor.getModel(); m.setValue(m.getValue() + '// the last keystroke\n'); });
+  await page.reload();
+  await page.waitForFunction(() => window.studio?.monacoLoaded, null, { timeout: 30000 });
+  assert.match(await page.evaluate(() => window.studio.editor.editor.getModel().getValue()), /the last keystroke\n$/);
 });
 
 test('share link round trip opens the files and does not run them', async () => {

@@ -47,6 +47,15 @@ const server = http.createServer((req, res) => {
     res.writeHead(200, headers).end(req.method === 'HEAD' ? undefined : body);
   });
 });
+server.on('error', (e) => {
+  console.error(e.code === 'EADDRINUSE' ? `serve: port ${port} is in use: pass --port N (or PORT=N), or stop what uses it`
+    : `serve: ${e.message}`);
+  process.exit(1);
+});
+if (!fs.existsSync(path.join(root, 'index.html'))) {
+  console.error(`serve: ${root}/index.html is missing: build the Studio first (npm run build:web)`);
+  process.exit(1);
+}
 server.listen(port, host, () => {
   const { port: p } = server.address();
   console.log(`tgLang Studio: http://${host === '0.0.0.0' ? 'localhost' : host}:${p}/`);

@@ -80,12 +80,32 @@ async function saveNow() {
   try {
     await project.save({ files: [...state.files], open: state.open, active: state.active, savedAt: Date.now() });
     $('save-state').textContent = 'saved';
+    localStorage.removeItem(PENDING_KEY);
   } catch (e) {
     $('save-state').textContent = 'not saved';
     report(e, 'autosave failed (the project is only in this tab)');
   }
 }
-addEventListener('pagehide', saveNow);
+// IndexedDB is asynchronous and a closing page may not finish a write: the text files also go
+// to localStorage synchronously when the page goes away, and win at start-up if newer.
+const PENDING_KEY = 'tglang-pending-edits';
+function savePendingSync() {
+  if ($('save-state').textContent === 'saved') return;
+  try {
+    const text = [...state.files].filter(([, d]) => typeof d === 'string');
+    localStorage.setItem(PENDING_KEY, JSON.stringify({ savedAt: Date.now(), files: text, active: state.active, open: state.open }));
+  } catch { /* over the quota: IndexedDB's copy is what there is */ }
+}
+function takePending(saved) {
+  let pending = null;
+  try { pending = JSON.parse(localStorage.getItem(PENDING_KEY) ?? 'null'); } catch { /* damaged: ignore */ }
+  localStorage.removeItem(PENDING_KEY);
+  if (!pending || !Array.isArray(pending.files) || !(pending.savedAt > (saved?.savedAt ?? 0))) return saved;
+  const files = new Map(saved?.files ?? []);
+  for (const [p, d] of pending.files) if (typeof p === 'string' && typeof d === 'string') files.set(p, d);
+  return { ...saved, files: [...files], active: pending.active, open: pending.open, savedAt: pending.savedAt };
+}
+addEventListener('pagehide', () => { savePendingSync(); saveNow(); });
 document.addEventListener('visibilitychange', () => { if (document.visibilityState === 'hidden') saveNow(); });
 
 // ---------------------------------------------------------------- files and tabs
@@ -629,6 +649,7 @@ async function start() {
   if (!fromShare) {
     let saved = null;
     try { saved = await project.loadSaved(); } catch (e) { report(e, 'the saved project cannot be read'); }
+    saved = takePending(saved);
     let restored = false;
     if (Array.isArray(saved?.files) && saved.files.length) {
       try {

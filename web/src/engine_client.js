@@ -139,20 +139,25 @@ export class EngineClient {
   replComplete(text) { return this.#active.request('replComplete', { text }); }
   replReset() { return this.#active.request('replReset'); }
 
+  // One run or REPL input at a time; `busy` is taken before any await, so two Run presses
+  // in the same moment (a key binding and a button) start one run.
   async #exclusive(kind, fn) {
     if (this.#busy) throw new Error(`the engine is busy with a ${this.#busy.kind}`);
-    await this.#active.ready;
-    const handle = this.#active;
     let finish;
     const ended = new Promise((resolve) => { finish = resolve; });
-    const work = fn(handle);
+    const busy = { kind, finish, handle: null, promise: null };
+    this.#busy = busy;
+    const work = this.#active.ready.then(() => {
+      busy.handle = this.#active;
+      if (busy.stopRequested) busy.handle.stop();
+      return fn(busy.handle);
+    });
     // a run the watchdog ended resolves through `ended` instead of the dead worker
-    const promise = Promise.race([work, ended]);
-    this.#busy = { kind, promise, finish, handle };
+    busy.promise = Promise.race([work, ended]);
     try {
-      return await promise;
+      return await busy.promise;
     } finally {
-      if (this.#busy?.promise === promise) this.#busy = null;
+      if (this.#busy === busy) this.#busy = null;
     }
   }
 
@@ -160,7 +165,8 @@ export class EngineClient {
   stop() {
     const busy = this.#busy;
     if (!busy) return Promise.resolve();
-    busy.handle.stop();
+    if (busy.handle) busy.handle.stop();
+    else busy.stopRequested = true;   // still waiting for the engine to load
     const timer = setTimeout(() => {
       if (this.#busy !== busy) return;
       this.#replace(`the engine did not stop within ${STOP_GRACE_MS} ms; it was restarted`);
