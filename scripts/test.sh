@@ -3,7 +3,8 @@
 # the conformance suite again under Node on the wasm build, the Studio engine's API tests
 # (wasm/test/), the Studio's browser tests (e2e/, headless Chromium), and a 60 s fuzz run.
 # Every stage runs even if an earlier one failed; exit status is non-zero if any failed.
-# Environment: TG_FUZZ_SECONDS (per fuzz target, default 60).
+# Environment: TG_FUZZ_SECONDS (per fuzz target, default 60); TG_STAGES="setup e2e" runs only
+# the stages named (default: all).
 set -uo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 ROOT=$PWD
@@ -14,11 +15,14 @@ export NODE_PATH=/usr/share/nodejs
 command -v ninja >/dev/null 2>&1 && export CMAKE_GENERATOR="${CMAKE_GENERATOR:-Ninja}"
 
 names=() results=() times=() notes=()
+last_skipped=0
 overall=0
 
 # stage NAME COMMAND...   runs COMMAND, output teed to build/logs/NAME.log; exit 77 = SKIP
 stage() {
   local name=$1; shift
+  last_skipped=0
+  if [[ -n ${TG_STAGES:-} && " $TG_STAGES " != *" $name "* ]]; then last_skipped=1; return 0; fi
   local log="$LOGDIR/$name.log" t0=$SECONDS rc
   echo
   echo "==================== $name"
@@ -30,7 +34,7 @@ stage() {
   names+=("$name") results+=("$status") times+=("$((SECONDS - t0))s") notes+=("")
 }
 # note PATTERN: the last line of the last stage's log matching PATTERN goes to the summary
-note() { notes[${#notes[@]}-1]=$(grep -E "$1" "$LOGDIR/${names[${#names[@]}-1]}.log" | tail -1); }
+note() { ((!last_skipped)) || return 0; notes[${#notes[@]}-1]=$(grep -E "$1" "$LOGDIR/${names[${#names[@]}-1]}.log" | tail -1); }
 
 run_ctest() {
   [[ -x build/native/tglang ]] || { echo "build/native/tglang missing"; return 1; }
