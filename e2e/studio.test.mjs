@@ -110,6 +110,22 @@ test('Stop (Esc) ends `while true {}` within 200 ms and a second run works', asy
   assert.match(await terminalText(), /second run/);
 });
 
+test('an endless print loop: the page stays responsive, Stop within 200 ms, skipped output is noted', async () => {
+  await setSource('int i = 0;\nwhile true {\n    print("line", i, "of an endless flood of output");\n    i = i + 1;\n}\n');
+  await page.evaluate(() => { window.studio.lastRun = null; });
+  await page.click('#run');
+  await page.waitForTimeout(2500);
+  const frame = await page.evaluate(() => new Promise((r) => { const t = performance.now(); requestAnimationFrame(() => r(performance.now() - t)); }));
+  await page.keyboard.press('Escape');
+  await page.waitForFunction(() => window.studio.lastRun, null, { timeout: 5000 });
+  const latency = await page.evaluate(() => window.studio.stopLatencyMs);
+  console.log(`# stop latency under an output flood: ${latency.toFixed(1)} ms; a frame took ${frame.toFixed(0)} ms while it ran`);
+  assert.ok(latency < 200, `stopped after ${latency} ms`);
+  assert.ok(frame < 500, `the page drew a frame in ${frame} ms`);
+  await page.waitForFunction(() => /bytes of output not shown/.test(window.studio.terminalText()), null, { timeout: 5000 });
+  assert.deepEqual(pageErrors, []);
+});
+
 test('out of memory and stack overflow are runtime errors with a marker; the page survives', async () => {
   await setSource('import "data/array" as arrays;\narray<double,1> big = arrays::zeros("double", [400000000]);\nprint(big.size());\n');
   let r = await runAndWait();

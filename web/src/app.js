@@ -336,9 +336,10 @@ async function run() {
   const t0 = performance.now();
   let result;
   let stdout = '';   // kept with the result (window.studio.lastRun) for tests and the console
+  const STDOUT_KEPT = 1 << 20;
   try {
     result = await client.run(state.files, path, [], {
-      onStdout: (t) => { stdout += t; terminal.write(t); },
+      onStdout: (t) => { if (stdout.length < STDOUT_KEPT) stdout += t; terminal.write(t); },
       onStderr: (t) => terminal.writeError(t),
       onProgress: (p) => showProgress(p),
     });

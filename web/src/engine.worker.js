@@ -13,7 +13,35 @@ let interruptFlag = null;   // Int32Array on a SharedArrayBuffer from the page, 
 let repl = null;
 const projectFiles = new Set();  // paths the page wrote (sources and inputs); others are outputs
 let queue = Promise.resolve();
-const PROGRESS_MS = 100;   // messages that use the engine run one after another
+const PROGRESS_MS = 100;
+
+// A program can print faster than any terminal shows (a print loop makes ~50 MB/s): output
+// goes to the page through a token bucket (bursts of OUTPUT_BURST bytes, OUTPUT_RATE bytes a
+// second); beyond it, output is counted and dropped, and the page is told how much was left
+// out, so the page stays responsive (and Stop stays fast) whatever the program prints.
+const OUTPUT_BURST = 2 << 20;
+const OUTPUT_RATE = 1 << 20;
+function outputGate(id) {
+  let tokens = OUTPUT_BURST;
+  let last = performance.now();
+  let skipped = 0;
+  const notice = () => {
+    const text = `\n[... ${skipped.toLocaleString('en')} bytes of output not shown: more than the terminal can take ...]\n`;
+    skipped = 0;
+    return text;
+  };
+  return {
+    send(type, text) {
+      const t = performance.now();
+      tokens = Math.min(OUTPUT_BURST, tokens + (t - last) * OUTPUT_RATE / 1000);
+      last = t;
+      if (text.length > tokens) { skipped += text.length; return; }
+      tokens -= text.length;
+      post({ type, id, text: skipped ? notice() + text : text });
+    },
+    end() { if (skipped) post({ type: 'stderr', id, text: notice() }); },
+  };
+}   // messages that use the engine run one after another
 
 const post = (msg, transfer) => self.postMessage(msg, transfer ?? []);
 
@@ -78,10 +106,11 @@ const handlers = {
     // Progress at most every PROGRESS_MS, not every 10 ms slice: each message is work for
     // the page, and a page busy with them answers Stop late.
     let lastProgress = 0;
+    const gate = outputGate(id);
     const result = await engine.run(msg.path, msg.args ?? [], {
       interruptFlag: interruptFlag ?? undefined,
-      onStdout: (text) => post({ type: 'stdout', id, text }),
-      onStderr: (text) => post({ type: 'stderr', id, text }),
+      onStdout: (text) => gate.send('stdout', text),
+      onStderr: (text) => gate.send('stderr', text),
       onProgress: (p) => {
         const t = performance.now();
         if (t - lastProgress < PROGRESS_MS) return;
@@ -89,16 +118,21 @@ const handlers = {
         post({ type: 'progress', id, ...p });
       },
     });
+    gate.end();
     const { outputs, transfer } = collectOutputs();
     return new Transfer({ ...result, outputs }, transfer);
   },
   async repl(msg) {
     const id = msg.id;
-    return repl.eval(msg.input, {
+    const gate = outputGate(id);
+    const r = await repl.eval(msg.input, {
       interruptFlag: interruptFlag ?? undefined,
-      onStdout: (text) => post({ type: 'stdout', id, text }),
-      onStderr: (text) => post({ type: 'stderr', id, text }),
+      onStdout: (text) => gate.send('stdout', text),
+      onStderr: (text) => gate.send('stderr', text),
     });
+    gate.end();
+    // the page has had the output already; the copies in r could be megabytes
+    return { ok: r.ok, stopped: r.stopped };
   },
   replReset() { repl.reset(); return null; },
   replComplete(msg) { return repl.isComplete(msg.text); },

@@ -112,10 +112,22 @@ export function createTerminal(container, host, { theme }) {
     redraw();
   }
 
+  // xterm parses a few MB a second; what is waiting beyond PENDING_LIMIT is dropped with a
+  // note (the worker already limits the rate; this guards the page if rendering is slow)
+  const PENDING_LIMIT = 4 << 20;
+  let unparsed = 0;   // characters handed to xterm and not parsed yet
+  let dropped = 0;
+  const write = (text) => {
+    if (unparsed > PENDING_LIMIT) { dropped += text.length; return; }
+    if (dropped) { text = ansi('2', `\n[... ${dropped.toLocaleString('en')} bytes not shown ...]\n`) + text; dropped = 0; }
+    unparsed += text.length;
+    term.write(text, () => { unparsed -= text.length; });
+  };
+
   return {
     term,
-    write: (text) => term.write(text),
-    writeError: (text) => term.write(colourErrors(text)),
+    write,
+    writeError: (text) => write(colourErrors(text)),
     info: (text) => term.write(ansi('2', text) + '\r\n'),
     clear: () => { term.clear(); term.write(`\r${ESC}2K`); },
     setTheme: (t) => { term.options.theme = THEMES[t] ?? THEMES.dark; },
@@ -132,7 +144,7 @@ export function createTerminal(container, host, { theme }) {
       }
     },
     // output arriving while the prompt is shown goes above it
-    replOutput(text, isError) { term.write((isError ? colourErrors(text) : text)); },
+    replOutput(text, isError) { write(isError ? colourErrors(text) : text); },
     refit,
   };
 }
