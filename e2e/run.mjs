@@ -9,6 +9,6 @@ const r = spawnSync(process.execPath, ['--test', '--test-concurrency=1', '--test
 process.stdout.write(r.stdout);
 const num = (k) => r.stdout.match(new RegExp(`^# ${k} (\\d+)`, 'm'))?.[1] ?? '?';
 const stop = r.stdout.match(/# stop latency: [0-9.]+ ms/)?.[0].slice(2) ?? '';
-const tti = r.stdout.match(/# time to interactive \(Run enabled\): (\d+) ms/)?.[1];
-console.log(`e2e tests: ${num('pass')} passed, ${num('fail')} failed;${stop ? ` ${stop};` : ''}${tti ? ` interactive ${tti} ms` : ''}`);
+const tti = r.stdout.match(/Run enabled \(engine loaded\) (\d+) ms/)?.[1];
+console.log(`e2e tests: ${num('pass')} passed, ${num('fail')} failed;${stop ? ` ${stop};` : ''}${tti ? ` Run enabled after ${tti} ms` : ''}`);
 process.exit(r.status ?? 1);

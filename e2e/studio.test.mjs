@@ -65,8 +65,9 @@ test('the page loads in stages, cross-origin isolated, without errors', async ()
   const t0 = Date.now();
   await openStudio();
   const t = await page.evaluate(() => ({ ...window.studio.timings, isolated: self.crossOriginIsolated }));
-  console.log(`# time to interactive (Run enabled): ${(t.engine - t.start).toFixed(0)} ms after the script started, ` +
-    `shell ${(t.shell - t.start).toFixed(0)} ms, Monaco ${(t.monaco - t.start).toFixed(0)} ms; page.goto to Monaco ${Date.now() - t0} ms`);
+  // performance.now() counts from the navigation's start
+  console.log(`# time to interactive: shell ${t.shell.toFixed(0)} ms, Run enabled (engine loaded) ${t.engine.toFixed(0)} ms, ` +
+    `Monaco ${t.monaco.toFixed(0)} ms after navigation start (page.goto to Monaco ${Date.now() - t0} ms, browser start-up included)`);
   assert.equal(t.isolated, true);
   assert.ok(t.shell < t.monaco, 'the shell is up before Monaco');
   assert.deepEqual(pageErrors, []);
@@ -175,7 +176,9 @@ test('autosave: an edit survives a reload', async () => {
   await setSource('// kept across reloads\nprint("persisted");\n');
   await page.waitForFunction(() => document.getElementById('save-state').textContent === 'saved');
   await page.reload();
-  await page.waitForFunction(() => window.studio?.monacoLoaded, null, { timeout: 30000 });
+  await page.waitForFunction(() => window.studio?.monacoLoaded && window.studio.timings.engine, null, { timeout: 30000 });
+  const t = await page.evaluate(() => window.studio.timings);
+  console.log(`# reload (warm cache): shell ${t.shell.toFixed(0)} ms, Run enabled ${t.engine.toFixed(0)} ms, Monaco ${t.monaco.toFixed(0)} ms`);
   const text = await page.evaluate(() => window.studio.editor.editor.getModel().getValue());
   assert.equal(text, '// kept across reloads\nprint("persisted");\n');
   // typed and reloaded at once, before the autosave's delay has passed

@@ -33,20 +33,33 @@ const server = http.createServer((req, res) => {
   let url;
   try { url = decodeURIComponent(new URL(req.url, 'http://x').pathname); } catch { res.writeHead(400, common).end('bad path'); return; }
   let file = path.normalize(path.join(root, url));
-  if (!file.startsWith(root)) { res.writeHead(403, common).end('forbidden'); return; }
+  if (file !== root && !file.startsWith(root + path.sep)) { res.writeHead(403, common).end('forbidden'); return; }
   if (fs.existsSync(file) && fs.statSync(file).isDirectory()) file = path.join(file, 'index.html');
-  fs.readFile(file, (err, body) => {
-    if (err) { res.writeHead(404, { ...common, 'Content-Type': 'text/plain' }).end('not found'); return; }
+  fs.stat(file, (err, st) => {
+    if (err || !st.isFile()) { res.writeHead(404, { ...common, 'Content-Type': 'text/plain' }).end('not found'); return; }
     const ext = path.extname(file);
-    const headers = { ...common, 'Content-Type': TYPES[ext] ?? 'application/octet-stream', 'Cache-Control': 'no-cache' };
-    if (COMPRESSIBLE.has(ext) && /\bgzip\b/.test(req.headers['accept-encoding'] ?? '')) {
-      headers['Content-Encoding'] = 'gzip';
-      headers.Vary = 'Accept-Encoding';
-      body = zlib.gzipSync(body, { level: 6 });
-    }
+    // no-cache + an ETag: the browser revalidates (a rebuilt Studio is seen at once) and gets
+    // 304 for what did not change, which also lets it reuse its compiled-wasm cache
+    const etag = `"${st.size.toString(16)}-${Math.floor(st.mtimeMs).toString(16)}"`;
+    const headers = { ...common, 'Content-Type': TYPES[ext] ?? 'application/octet-stream', 'Cache-Control': 'no-cache', ETag: etag };
+    if (req.headers['if-none-match'] === etag) { res.writeHead(304, headers).end(); return; }
+    const gzip = COMPRESSIBLE.has(ext) && /\bgzip\b/.test(req.headers['accept-encoding'] ?? '');
+    let body;
+    try { body = gzip ? gzipped(file, etag) : fs.readFileSync(file); } catch { res.writeHead(500, common).end('read error'); return; }
+    if (gzip) { headers['Content-Encoding'] = 'gzip'; headers.Vary = 'Accept-Encoding'; }
     res.writeHead(200, headers).end(req.method === 'HEAD' ? undefined : body);
   });
 });
+
+// gzip once per file version, not per request (the engine's wasm is 3 MB)
+const gzipCache = new Map();
+function gzipped(file, etag) {
+  const hit = gzipCache.get(file);
+  if (hit?.etag === etag) return hit.body;
+  const body = zlib.gzipSync(fs.readFileSync(file), { level: 6 });
+  gzipCache.set(file, { etag, body });
+  return body;
+}
 server.on('error', (e) => {
   console.error(e.code === 'EADDRINUSE' ? `serve: port ${port} is in use: pass --port N (or PORT=N), or stop what uses it`
     : `serve: ${e.message}`);
