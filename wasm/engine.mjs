@@ -18,7 +18,7 @@ const LIMIT_MAX_MEMORY_MB = 2048;    // the module's own maximum (-sMAXIMUM_MEMO
 const INITIAL_MEMORY_MB = 16;        // the module's declared minimum (-sINITIAL_MEMORY)
 const DEFAULT_SLICE_MS = 10;
 const MIN_BUDGET = 4096;             // the VM counts ticks 4096 at a time
-const MAX_BUDGET = 1 << 28;
+const MAX_BUDGET = 1 << 24;          // ~60 ms of the fastest loop (an empty `while true`)
 
 const isNode = typeof process === 'object' && typeof process.versions?.node === 'string' &&
   typeof window === 'undefined' && typeof importScripts !== 'function';
@@ -70,10 +70,8 @@ export async function createEngine(options = {}) {
     throw new RangeError(`maxMemoryMB must be an integer in 32..${LIMIT_MAX_MEMORY_MB}, got ${maxMemoryMB}`);
   const moduleUrl = options.moduleUrl ?? new URL('../build/wasm/tglang_engine.mjs', import.meta.url).href;
   const { default: factory } = await import(moduleUrl);
-  const memory = new WebAssembly.Memory({
-    initial: (INITIAL_MEMORY_MB << 20) / WASM_PAGE,
-    maximum: (maxMemoryMB << 20) / WASM_PAGE,
-  });
+  const pagesPerMB = (1 << 20) / WASM_PAGE;  // (2048 << 20 overflows an int32)
+  const memory = new WebAssembly.Memory({ initial: INITIAL_MEMORY_MB * pagesPerMB, maximum: maxMemoryMB * pagesPerMB });
   let printTarget = null;  // C stdio (not the VM's streams) goes to the running call's stderr
   const moduleArgs = {
     wasmMemory: memory,
@@ -206,7 +204,9 @@ class Engine {
   //   onProgress({elapsedMs, ticks, memoryBytes, heapBytes}): after every slice;
   //   sliceMs (default 10): target time per slice, or sliceBudget: fixed ticks per slice;
   //   interruptFlag: an Int32Array (on a SharedArrayBuffer): when element 0 becomes
-  //   non-zero the program stops as by stop(); run() sets it to 0 when it starts.
+  //   non-zero the program stops as by stop(); run() sets it to 0 when it starts;
+  //   cwd: the program's working directory (default the project root): relative paths
+  //   in the program, PATH and the names in its messages are relative to it.
   // Resolves to {exitCode, error, stopped, diagnostics, ticks, elapsedMs, memoryBytes,
   //   heapBytes}: error is null or {category, message, file, line, column, text} (text as
   //   the CLI prints it, also sent to onStderr); diagnostics are the compile errors
@@ -214,9 +214,24 @@ class Engine {
   async run(path, args = [], options = {}) {
     this.#usable();
     if (!Array.isArray(args)) throw new TypeError('run: args must be an array of strings');
-    const flag = this.#checkFlag(options.interruptFlag);
+    const flag = this.#checkOptions(options);
     const io = this.#outputTo(options);
+    const cwd = resolvePath(options.cwd ?? PROJECT);
+    this.#fsCall('run', options.cwd ?? '.', () => {
+      if (!this.#FS.isDir(this.#FS.stat(cwd).mode)) throw new EngineError(`run: cwd '${options.cwd}' is not a folder`);
+    });
     return this.#exclusive('run', async () => {
+      this.#FS.chdir(cwd);
+      try {
+        return await this.#runIn(path, args, options, flag, io);
+      } finally {
+        this.#FS.chdir(PROJECT);
+      }
+    });
+  }
+
+  async #runIn(path, args, options, flag, io) {
+    {
       const t0 = now();
       this.#M.ccall('tg_args_clear', null, [], []);
       for (const a of args) this.#M.ccall('tg_args_push', null, ['string'], [String(a)]);
@@ -238,7 +253,7 @@ class Engine {
       };
       this.#M._tg_run_end();
       return result;
-    });
+    }
   }
 
   // Ends the running program (or REPL input) at its next loop back-edge or call, as a
@@ -265,7 +280,7 @@ class Engine {
 
   async #replEval(input, options) {
     this.#usable();
-    const flag = this.#checkFlag(options.interruptFlag);
+    const flag = this.#checkOptions(options);
     let stdout = '', stderr = '';
     const io = this.#outputTo({
       onStdout: (s) => { stdout += s; options.onStdout?.(s); },
@@ -295,8 +310,6 @@ class Engine {
   // yield, and turn a stop request into the VM's interrupt before the next slice.
   async #slices(options, flag, io, t0, step, requestStop, ticks) {
     const fixedBudget = options.sliceBudget;
-    if (fixedBudget !== undefined && !(Number.isFinite(fixedBudget) && fixedBudget > 0))
-      throw new RangeError('sliceBudget must be a positive number of ticks');
     const sliceMs = options.sliceMs ?? DEFAULT_SLICE_MS;
     let budget = fixedBudget ?? 1 << 16;
     this.#stopRequested = false;
@@ -310,9 +323,10 @@ class Engine {
       options.onProgress?.({ elapsedMs: now() - t0, ticks: ticks ? ticks() : undefined, ...this.#memoryUse() });
       if (done) return;
       // aim at sliceMs per slice: the tick rate differs by program (a tick is a loop turn
-      // or a call, whatever work it does)
+      // or a call, whatever work it does) and over time (V8 swapping in optimised code, a
+      // busy machine: 100x swings were seen), so grow slowly (x2) and shrink at once
       if (fixedBudget === undefined)
-        budget = Math.min(MAX_BUDGET, Math.max(MIN_BUDGET, Math.round(budget * Math.min(4, sliceMs / Math.max(took, 0.05)))));
+        budget = Math.min(MAX_BUDGET, Math.max(MIN_BUDGET, Math.round(budget * Math.min(2, sliceMs / Math.max(took, 0.05)))));
       await this.#yield();
     }
   }
@@ -350,6 +364,15 @@ class Engine {
         this.#M._tg_output_clear();
       },
     };
+  }
+
+  // Checks the options a run or REPL input takes before anything starts; the flag or null.
+  #checkOptions({ interruptFlag, sliceBudget, sliceMs }) {
+    if (sliceBudget !== undefined && !(Number.isFinite(sliceBudget) && sliceBudget > 0))
+      throw new RangeError('sliceBudget must be a positive number of ticks');
+    if (sliceMs !== undefined && !(Number.isFinite(sliceMs) && sliceMs > 0))
+      throw new RangeError('sliceMs must be a positive number of milliseconds');
+    return this.#checkFlag(interruptFlag);
   }
 
   #checkFlag(flag) {

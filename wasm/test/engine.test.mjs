@@ -26,14 +26,16 @@ async function runSource(src, args = [], opts = {}) {
   return { ...r, stdout, stderr };
 }
 
-// Starts src and calls stop() after delayMs; resolves to the result and the stop latency.
+// Starts src and asks it to stop after delayMs; resolves to the result and the latency
+// from when the request was due (a timer, like a worker's Stop message, only runs between
+// slices: the wait for the slice in progress is part of the latency).
 async function stopAfter(eng, src, delayMs) {
   eng.writeFile('spin.tg', src);
-  let stoppedAt = 0;
   const running = eng.run('spin.tg', []);
-  setTimeout(() => { stoppedAt = performance.now(); eng.stop(); }, delayMs);
+  const due = performance.now() + delayMs;
+  setTimeout(() => eng.stop(), delayMs);
   const r = await running;
-  return { r, latencyMs: performance.now() - stoppedAt };
+  return { r, latencyMs: performance.now() - due };
 }
 
 test('files: write, read, list, remove', () => {
@@ -127,6 +129,12 @@ test('run: args, exit code from main, result fields', async () => {
   assert.equal(r.error, null);
   assert.equal(r.stopped, false);
   assert.ok(r.elapsedMs >= 0 && r.memoryBytes > 0 && r.heapBytes >= r.memoryBytes);
+  engine.writeFile('sub/here.tg', 'print(args0());\nfunc args0() -> string { return "in sub"; }\n');
+  let out = '';
+  assert.equal((await engine.run('here.tg', [], { cwd: 'sub', onStdout: (s) => { out += s; } })).exitCode, 0);
+  assert.equal(out, 'in sub\n');
+  await assert.rejects(engine.run('here.tg', [], { cwd: 'nowhere' }), /run: 'nowhere': no such file or folder/);
+  await assert.rejects(engine.run('here.tg', [], { cwd: 'sub/here.tg' }), /is not a folder/);
   const bad = await runSource('func main() -> int { return 300; }\n');
   assert.equal(bad.exitCode, 1);
   assert.match(bad.stderr, /main returned 300, but an exit code must be in 0\.\.255/);
@@ -166,6 +174,8 @@ test('run: a fixed sliceBudget and its validation', async () => {
   assert.equal(r.stdout, '1000000\n');
   assert.ok(slices >= 10, `1M ticks in 64k-tick slices (${slices})`);
   await assert.rejects(engine.run('main.tg', [], { sliceBudget: 0 }), RangeError);
+  await assert.rejects(engine.run('main.tg', [], { sliceMs: -1 }), RangeError);
+  assert.equal((await runSource('print("unaffected");\n')).stdout, 'unaffected\n');
 });
 
 test('run: a runtime error comes back with file:line:col, the engine stays usable', async () => {
