@@ -74,6 +74,26 @@ test('the page loads in stages, cross-origin isolated, without errors', async ()
   assert.match(await page.locator('#status').textContent(), /ready/);
 });
 
+test('the page is usable before Monaco arrives: plain editor, Run, then Monaco keeps the text', async () => {
+  const ctx = await browser.newContext();
+  const early = await ctx.newPage();
+  let release;
+  const held = new Promise((r) => { release = r; });
+  await early.route('**/monaco_editor.js', async (route) => { await held; await route.continue(); });
+  early.on('pageerror', (e) => pageErrors.push(e.message));
+  await early.goto(base);
+  await early.waitForFunction(() => !document.getElementById('run').disabled, null, { timeout: 30000 });
+  assert.equal(await early.evaluate(() => window.studio.monacoLoaded), false);
+  await early.fill('#plain-editor', 'print("typed before Monaco");\n');
+  await early.click('#run');
+  await early.waitForFunction(() => window.studio.lastRun, null, { timeout: 30000 });
+  assert.equal(await early.evaluate(() => window.studio.lastRun.stdout), 'typed before Monaco\n');
+  release();
+  await early.waitForFunction(() => window.studio.monacoLoaded, null, { timeout: 30000 });
+  assert.equal(await early.evaluate(() => window.studio.editor.editor.getModel().getValue()), 'print("typed before Monaco");\n');
+  await ctx.close();
+});
+
 test('edit and run: output streams into the terminal, imports between tabs work', async () => {
   await setSource('import "lib.tg" as lib;\nprint("e2e says", lib::square(12));\n');
   const r = await runAndWait();
