@@ -167,6 +167,15 @@ test('out of memory and stack overflow are runtime errors with a marker; the pag
   await page.waitForTimeout(300);   // xterm finds links on hover
   await page.mouse.click(cell.x, cell.y);
   await page.waitForFunction(() => window.studio.editor.editor.getPosition().lineNumber === 2, null, { timeout: 5000 });
+  // out of memory after growing to the 1 GB cap: the worker is swapped to give the memory back
+  const swapsBefore = await page.evaluate(() => window.studio.client.replacements);
+  await setSource('import "data/array" as arrays;\ncollection keep;\nwhile true {\n    keep.append(arrays::zeros("double", [4000000]));\n}\n');
+  r = await runAndWait(60000);
+  assert.match(r.error.message, /out of memory/);
+  assert.equal(r.error.line, 4);
+  assert.ok(r.heapBytes > 512 << 20, `heap ${r.heapBytes}`);
+  assert.equal(r.recycled, true);
+  assert.equal(await page.evaluate(() => window.studio.client.replacements), swapsBefore + 1);
   await setSource('func down(int n) -> int {\n    return down(n - 1) - 1;\n}\nprint(down(0));\n');
   r = await runAndWait();
   assert.match(r.error.message, /stack overflow/);

@@ -7,6 +7,9 @@
 // instance), the worker is terminated and a spare one, started and loaded in advance, takes
 // over with the project's files: the next run does not wait for a wasm compile.
 const STOP_GRACE_MS = 300;
+// A wasm memory never shrinks: after a run that grew it past this, the worker is swapped for
+// the warm spare so that the tab gives the memory back (an OOM run leaves ~1 GB behind).
+const RECYCLE_HEAP_BYTES = 384 << 20;
 
 class WorkerHandle {
   constructor(workerUrl) {
@@ -125,12 +128,20 @@ export class EngineClient {
   }
 
   // Resolves to the engine's run result plus {outputs: [{path, size, data}]}.
-  run(files, path, args, callbacks) {
-    return this.#exclusive('run', async (handle) => {
+  async run(files, path, args, callbacks) {
+    const result = await this.#exclusive('run', async (handle) => {
       await this.sync(files);
       return handle.request('run', { path, args }, callbacks);
     });
+    if (result.heapBytes > RECYCLE_HEAP_BYTES && !result.killed) {
+      this.#replace(`the run left the engine holding ${Math.round(result.heapBytes / (1 << 20))} MB; it was swapped for a fresh one to free it`);
+      result.recycled = true;
+    }
+    return result;
   }
+
+  // How many times the worker was replaced (watchdog, failure, memory).
+  replacements = 0;
 
   repl(input, callbacks) {
     return this.#exclusive('repl', (handle) => handle.request('repl', { input }, callbacks));
@@ -180,6 +191,7 @@ export class EngineClient {
 
   // Terminates the active worker and promotes the spare (its files re-sent).
   #replace(reason) {
+    this.replacements++;
     const old = this.#active;
     this.#active = this.#spare ?? this.#start();
     this.#spare = null;
