@@ -306,6 +306,39 @@ test('REPL mode: inputs see earlier ones, :help answers, history with the up arr
   await page.click('#repl');
 });
 
+test('files: rename and delete in the panel, a mesh dropped on the page, the project zip round trip', async () => {
+  // rename lib.tg -> util.tg (the import in main.tg then reports it missing: a marker)
+  await page.click('#file-list li[data-path="lib.tg"] .rename');
+  await page.fill('#file-list input.name-input', 'util.tg');
+  await page.keyboard.press('Enter');
+  await page.waitForFunction(() => window.studio.state.files.has('util.tg') && !window.studio.state.files.has('lib.tg'));
+  assert.ok(await page.locator('#tabs .tab[data-path="util.tg"]').count() <= 1);
+  // delete takes two clicks
+  await page.click('#file-list li[data-path="util.tg"] .delete');
+  assert.ok(await page.evaluate(() => window.studio.state.files.has('util.tg')));
+  await page.click('#file-list li[data-path="util.tg"] .delete');
+  await page.waitForFunction(() => !window.studio.state.files.has('util.tg'));
+  // drag and drop of an ASCII STL onto the page
+  await page.evaluate(() => {
+    const dt = new DataTransfer();
+    dt.items.add(new File(['solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n'], 'dropped.stl'));
+    window.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+  });
+  await page.waitForFunction(() => window.studio.state.files.has('dropped.stl'));
+  // download the zip, change the project, upload the zip: the project comes back
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#download-zip')]);
+  const zipPath = await download.path();
+  const before = await page.evaluate(() => [...window.studio.state.files.keys()].sort());
+  await page.click('#file-list li[data-path="dropped.stl"] .delete');
+  await page.click('#file-list li[data-path="dropped.stl"] .delete');
+  await page.waitForFunction(() => !window.studio.state.files.has('dropped.stl'));
+  assert.equal(download.suggestedFilename(), 'tglang-project.zip');
+  await page.setInputFiles('#upload-input', { name: 'tglang-project.zip', mimeType: 'application/zip', buffer: fs.readFileSync(zipPath) });
+  await page.waitForFunction(() => window.studio.state.files.has('dropped.stl'));
+  assert.deepEqual(await page.evaluate(() => [...window.studio.state.files.keys()].sort()), before);
+  assert.ok(await page.evaluate(() => window.studio.state.files.get('dropped.stl') instanceof Uint8Array));
+});
+
 test('bad uploads get a clear message', async () => {
   await page.setInputFiles('#upload-input', [
     { name: 'broken.stl', mimeType: 'application/octet-stream', buffer: Buffer.from('this is no mesh') },
