@@ -241,8 +241,9 @@ test('share link round trip opens the files and does not run them', async () => 
 
 test('examples gallery: the mesh example loads its data, runs and shows its scene', async () => {
   await page.waitForFunction(() => window.studio.monacoLoaded, null, { timeout: 30000 });
-  await page.waitForFunction(() => document.querySelectorAll('#examples option').length > 4);
-  await page.selectOption('#examples', 'mesh_curvature');
+  await page.click('#examples');
+  await page.click('#gallery .example-card[data-example="mesh_curvature"]');
+  assert.equal(await page.locator('#gallery').isHidden(), true);
   await page.waitForFunction(() => window.studio.state.active === 'mesh_curvature.tg' && window.studio.state.files.has('data/manga.stl'));
   const r = await runAndWait(60000);
   assert.equal(r.exitCode, 0, JSON.stringify(r.error));
@@ -252,13 +253,14 @@ test('examples gallery: the mesh example loads its data, runs and shows its scen
 });
 
 test('examples gallery: every example prints exactly its .out (as ctest example/NAME does)', async () => {
-  const names = await page.evaluate(() => [...document.querySelectorAll('#examples option')].map((o) => o.value).filter(Boolean));
+  const names = await page.evaluate(() => [...document.querySelectorAll('#gallery .example-card')].map((c) => c.dataset.example));
   const onDisk = fs.readdirSync(path.join(root, 'examples')).filter((f) => f.endsWith('.tg')).map((f) => f.slice(0, -3)).sort();
   assert.deepEqual([...names].sort(), onDisk);
-  const kinds = await page.evaluate(() => [...document.querySelectorAll('#examples option')].map((o) => o.textContent).join(' '));
+  const kinds = await page.evaluate(() => [...document.querySelectorAll('#gallery .badge')].map((b) => b.textContent).join(' '));
   for (const k of ['surfaceMesh', 'pointCloud', 'curveNetwork', 'plot']) assert.match(kinds, new RegExp(k), `an example uses ${k}`);
   for (const name of names) {
-    await page.selectOption('#examples', name);
+    await page.click('#examples');
+    await page.click(`#gallery .example-card[data-example="${name}"]`);
     await page.waitForFunction((n) => window.studio.state.active === `${n}.tg`, name);
     const r = await runAndWait(60000);
     const expected = fs.readFileSync(path.join(root, `examples/${name}.out`), 'utf8');

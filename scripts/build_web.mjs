@@ -71,8 +71,10 @@ const examples = [];
 const exDir = path.join(root, 'examples');
 for (const name of fs.readdirSync(exDir).filter((f) => f.endsWith('.tg')).sort()) {
   const source = fs.readFileSync(path.join(exDir, name), 'utf8');
-  const description = source.split('\n').filter((l) => l.startsWith('//')).slice(0, 3)
-    .map((l) => l.replace(/^\/\/\s?/, '')).join(' ');
+  // the file's leading comment block says what the example shows
+  const lines = source.split('\n');
+  const lead = lines.slice(0, Math.max(0, lines.findIndex((l) => !l.startsWith('//'))));
+  const description = lead.map((l) => l.replace(/^\/\/\s?/, '')).join(' ');
   // string literals naming a file under examples/ (data/manga.stl), not module names (data/array)
   const data = [...source.matchAll(/"(data\/[^"]+)"/g)].map((m) => m[1])
     .filter((p, i, a) => a.indexOf(p) === i && fs.existsSync(path.join(exDir, p)) && fs.statSync(path.join(exDir, p)).isFile());

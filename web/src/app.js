@@ -556,14 +556,25 @@ async function loadExamples() {
   const r = await fetch('examples.json');
   if (!r.ok) throw new Error(`examples.json: HTTP ${r.status}`);
   examples = await r.json();
-  const select = $('examples');
+  const gallery = $('gallery');
   for (const ex of examples) {
-    const opt = Object.assign(document.createElement('option'), {
-      value: ex.name, textContent: `${ex.name}${ex.kinds.length ? ` (${ex.kinds.join(', ')})` : ''}`, title: ex.description,
-    });
-    select.append(opt);
+    const card = Object.assign(document.createElement('div'), { className: 'example-card', tabIndex: 0, title: `Open ${ex.file}` });
+    card.dataset.example = ex.name;
+    const h = Object.assign(document.createElement('h3'), { textContent: ex.file });
+    const kinds = document.createElement('div');
+    for (const k of ex.kinds) kinds.append(Object.assign(document.createElement('span'), { className: 'badge', textContent: k }));
+    card.append(h, kinds, Object.assign(document.createElement('p'), { textContent: ex.description }));
+    const open = () => { showGallery(false); openExample(ex.name); };
+    card.onclick = open;
+    card.onkeydown = (e) => { if (e.key === 'Enter' || e.key === ' ') { e.preventDefault(); open(); } };
+    gallery.append(card);
   }
   return examples;
+}
+function showGallery(on) {
+  $('gallery').hidden = !on;
+  $('examples').setAttribute('aria-expanded', String(on));
+  if (on) $('gallery').querySelector('.example-card')?.focus();
 }
 async function openExample(name) {
   const ex = (await loadExamples()).find((e) => e.name === name);
@@ -607,11 +618,17 @@ $('download-zip').onclick = () => downloadBytes(project.projectZip(state.files),
 $('share').onclick = share;
 $('share-close').onclick = () => { $('share-box').hidden = true; };
 $('share-copy').onclick = () => { $('share-link').select(); navigator.clipboard?.writeText($('share-link').value).catch(() => document.execCommand('copy')); };
-$('examples').onfocus = () => loadExamples().catch((e) => report(e, 'examples'));
-$('examples').onchange = (e) => { const n = e.target.value; e.target.value = ''; if (n) openExample(n); };
+$('examples').onclick = async () => {
+  if (!$('gallery').hidden) { showGallery(false); return; }
+  try { await loadExamples(); showGallery(true); } catch (e) { report(e, 'examples'); }
+};
+addEventListener('pointerdown', (e) => {
+  if (!$('gallery').hidden && !e.target.closest('#gallery, #examples')) showGallery(false);
+});
 addEventListener('keydown', (e) => {
   if ((e.ctrlKey || e.metaKey) && e.key === 'Enter') { e.preventDefault(); run(); }
   else if (e.key === 'Escape' && client.busy) { e.preventDefault(); stop(); }
+  else if (e.key === 'Escape' && !$('gallery').hidden) showGallery(false);
 });
 
 function formatBytes(n) {
