@@ -99,6 +99,13 @@ test('edit and run: output streams into the terminal, imports between tabs work'
   const r = await runAndWait();
   assert.equal(r.exitCode, 0);
   assert.match(await terminalText(), /e2e says 144/);
+  // program arguments, quoted as on a command line
+  await setSource('func main(collection args) -> int {\n    for (i, a) : enumerate(args) when (i > 0) { print(i, a); }\n    return 0;\n}\n');
+  await page.fill('#args', 'one "two words" 3');
+  const withArgs = await runAndWait();
+  await page.fill('#args', '');
+  assert.equal(withArgs.exitCode, 0, JSON.stringify(withArgs.error));
+  assert.equal(withArgs.stdout, '1 one\n2 two words\n3 3\n');
   assert.equal(await page.locator('#tabs .tab').count(), 2);
 });
 

@@ -78,7 +78,7 @@ function scheduleSave() {
 async function saveNow() {
   clearTimeout(saveTimer);
   try {
-    await project.save({ files: [...state.files], open: state.open, active: state.active, savedAt: Date.now() });
+    await project.save({ files: [...state.files], open: state.open, active: state.active, args: $('args').value, savedAt: Date.now() });
     $('save-state').textContent = 'saved';
     localStorage.removeItem(PENDING_KEY);
   } catch (e) {
@@ -318,6 +318,15 @@ function runTarget() {
   return state.files.has('main.tg') ? 'main.tg' : [...state.files.keys()].find((p) => p.endsWith('.tg'));
 }
 
+// `a "b c" 'd'` -> ['a', 'b c', 'd'] (the quoting of the conformance driver's args lines)
+function splitArgs(text) {
+  const args = [];
+  const re = /"([^"]*)"|'([^']*)'|(\S+)/g;
+  let m;
+  while ((m = re.exec(text))) args.push(m[1] ?? m[2] ?? m[3]);
+  return args;
+}
+
 function setRunning(on) {
   $('run').disabled = on;
   $('stop').disabled = !on;
@@ -330,7 +339,7 @@ async function run() {
   const path = runTarget();
   if (!path) { report(new UserError('no .tg file to run: create one with "+ file"'), 'run'); return; }
   editor?.clearMarkers('tglang-run');
-  terminal.write(ansi('2', `\r\n$ tglang run ${path}`) + '\r\n');
+  terminal.write(ansi('2', `\r\n$ tglang run ${path}${$('args').value.trim() ? ' ' + $('args').value.trim() : ''}`) + '\r\n');
   setRunning(true);
   setStatus(`running ${path}…`);
   const t0 = performance.now();
@@ -338,7 +347,7 @@ async function run() {
   let stdout = '';   // kept with the result (window.studio.lastRun) for tests and the console
   const STDOUT_KEPT = 1 << 20;
   try {
-    result = await client.run(state.files, path, [], {
+    result = await client.run(state.files, path, splitArgs($('args').value), {
       onStdout: (t) => { if (stdout.length < STDOUT_KEPT) stdout += t; terminal.write(t); },
       onStderr: (t) => terminal.writeError(t),
       onProgress: (p) => showProgress(p),
@@ -608,6 +617,8 @@ function applyTheme(t) {
 
 // ---------------------------------------------------------------- wiring
 $('run').onclick = run;
+$('args').oninput = scheduleSave;
+$('args').onkeydown = (e) => { if (e.key === 'Enter') run(); };
 $('stop').onclick = stop;
 $('theme').onclick = () => applyTheme(state.theme === 'dark' ? 'light' : 'dark');
 $('repl').onclick = toggleRepl;
@@ -673,6 +684,7 @@ async function start() {
       try {
         const files = new Map(saved.files.filter(([p, d]) => typeof p === 'string' && (typeof d === 'string' || d instanceof Uint8Array)));
         if (files.size) { setProject(files, saved); restored = true; }
+        if (typeof saved.args === 'string') $('args').value = saved.args;
       } catch (e) { report(e, 'the saved project is damaged; starting with the default one'); }
     }
     if (!restored) setProject(new Map(DEFAULT_FILES), { open: ['main.tg', 'lib.tg'], active: 'main.tg' });
