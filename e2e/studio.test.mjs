@@ -10,8 +10,8 @@ import path from 'node:path';
 import fs from 'node:fs';
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
-let server;
 let base;
+const servers = [];
 let browser;
 let context;
 let page;
@@ -43,11 +43,7 @@ const terminalText = () => page.evaluate(() => window.studio.terminalText());
 before(async () => {
   for (const f of ['build/web/index.html', 'build/web/engine/tglang_engine.wasm'])
     if (!fs.existsSync(path.join(root, f))) throw new Error(`${f} is missing: run npm run build:web first`);
-  server = spawn(process.execPath, ['scripts/serve.mjs', '--port', '0'], { cwd: root, stdio: ['ignore', 'pipe', 'inherit'] });
-  base = await new Promise((resolve, reject) => {
-    server.stdout.on('data', (d) => { const m = /http:\/\/\S+/.exec(String(d)); if (m) resolve(m[0]); });
-    server.on('exit', (c) => reject(new Error(`server exited ${c}`)));
-  });
+  base = await startServer();
   browser = await chromium.launch({
     executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
     args: ['--no-sandbox', '--disable-background-networking', '--disable-component-update', '--disable-sync',
@@ -58,8 +54,17 @@ before(async () => {
 
 after(async () => {
   await browser?.close();
-  server?.kill();
+  for (const s of servers) s.kill();
 });
+
+async function startServer(...extra) {
+  const s = spawn(process.execPath, ['scripts/serve.mjs', '--port', '0', ...extra], { cwd: root, stdio: ['ignore', 'pipe', 'inherit'] });
+  servers.push(s);
+  return new Promise((resolve, reject) => {
+    s.stdout.on('data', (d) => { const m = /http:\/\/\S+/.exec(String(d)); if (m) resolve(m[0]); });
+    s.on('exit', (c) => reject(new Error(`server exited ${c}`)));
+  });
+}
 
 test('the page loads in stages, cross-origin isolated, without errors', async () => {
   const t0 = Date.now();
@@ -152,6 +157,28 @@ test('an endless print loop: the page stays responsive, Stop within 200 ms, skip
   assert.ok(frame < 500, `the page drew a frame in ${frame} ms`);
   await page.waitForFunction(() => /bytes of output not shown/.test(window.studio.terminalText()), null, { timeout: 5000 });
   assert.deepEqual(pageErrors, []);
+});
+
+test('without COOP/COEP (no SharedArrayBuffer) Stop goes by message, still within 200 ms', async () => {
+  const plainBase = await startServer('--no-isolation');
+  const ctx = await browser.newContext();
+  const p = await ctx.newPage();
+  p.on('pageerror', (e) => pageErrors.push(e.message));
+  await p.goto(plainBase);
+  await p.waitForFunction(() => !document.getElementById('run').disabled && window.studio.monacoLoaded, null, { timeout: 30000 });
+  assert.equal(await p.evaluate(() => self.crossOriginIsolated), false);
+  assert.equal(await p.evaluate(() => window.studio.client.stopMode), 'message');
+  await p.evaluate(() => window.studio.editor.editor.getModel().setValue('while true {}\n'));
+  await p.click('#run');
+  await p.waitForTimeout(400);
+  await p.click('#stop');
+  await p.waitForFunction(() => window.studio.lastRun, null, { timeout: 5000 });
+  const { latency, run } = await p.evaluate(() => ({ latency: window.studio.stopLatencyMs, run: window.studio.lastRun }));
+  console.log(`# stop latency by message (not isolated): ${latency.toFixed(1)} ms`);
+  assert.equal(run.stopped, true);
+  assert.ok(!run.killed);
+  assert.ok(latency < 200, `stopped after ${latency} ms`);
+  await ctx.close();
 });
 
 test('out of memory and stack overflow are runtime errors with a marker; the page survives', async () => {

@@ -3,6 +3,7 @@
 // isolated, so SharedArrayBuffer exists and Stop is a flag the worker reads between slices.
 //
 //   node scripts/serve.mjs [--port N] [--host H] [--root DIR]    (PORT env also works)
+//   --no-isolation   leave COOP/COEP out (to test the Studio's fallback: Stop by message)
 import http from 'node:http';
 import fs from 'node:fs';
 import path from 'node:path';
@@ -15,6 +16,7 @@ const here = path.dirname(fileURLToPath(import.meta.url));
 const root = path.resolve(opt('--root', path.join(here, '../build/web')));
 const port = Number(opt('--port', process.env.PORT ?? 8080));
 const host = opt('--host', '127.0.0.1');
+const isolation = !argv.includes('--no-isolation');
 
 const TYPES = {
   '.html': 'text/html; charset=utf-8', '.js': 'text/javascript; charset=utf-8', '.mjs': 'text/javascript; charset=utf-8',
@@ -24,12 +26,12 @@ const TYPES = {
 const COMPRESSIBLE = new Set(['.html', '.js', '.mjs', '.css', '.json', '.wasm', '.svg', '.map']);
 
 const server = http.createServer((req, res) => {
-  const common = {
+  const common = isolation ? {
     'Cross-Origin-Opener-Policy': 'same-origin',
     'Cross-Origin-Embedder-Policy': 'require-corp',
     'Cross-Origin-Resource-Policy': 'same-origin',
     'X-Content-Type-Options': 'nosniff',
-  };
+  } : { 'X-Content-Type-Options': 'nosniff' };
   let url;
   try { url = decodeURIComponent(new URL(req.url, 'http://x').pathname); } catch { res.writeHead(400, common).end('bad path'); return; }
   let file = path.normalize(path.join(root, url));
