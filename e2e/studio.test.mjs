@@ -120,6 +120,18 @@ test('a syntax error shows a marker while typing', async () => {
   await page.waitForSelector('.squiggly-error', { timeout: 5000 });
   const d = await page.evaluate(() => window.studio.diagnostics);
   assert.equal(d[0].line, 1);
+  // the marker's message in a hover (Monaco's hover contribution is in the bundle)
+  const box = await page.locator('.squiggly-error').first().boundingBox();   // under the text layer: move, not hover()
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  await page.mouse.move(box.x + box.width / 2 + 1, box.y + box.height / 2);
+  await page.waitForSelector('.monaco-hover:not(.hidden)', { timeout: 10000 });
+  assert.match(await page.locator('.monaco-hover').first().textContent(), /Syntax error|expected/i);
+  // the completion widget opens (word-based items until the engine has services)
+  await page.evaluate(() => { const e = window.studio.editor.editor; e.setPosition({ lineNumber: 2, column: 8 }); e.focus(); });
+  await page.keyboard.type('\nprint(x');
+  await page.keyboard.press('Control+Space');
+  await page.waitForSelector('.suggest-widget.visible', { timeout: 10000 });
+  await page.keyboard.press('Escape');
   await setSource('print("fixed");\n');
   await page.waitForFunction(() => window.studio.markerCount() === 0, null, { timeout: 10000 });
 });

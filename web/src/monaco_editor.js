@@ -1,6 +1,35 @@
 // The Monaco editor, loaded after the page is up (app.js imports this module once the
 // shell works, so Run and the terminal do not wait for Monaco's 3 MB).
 import * as monaco from 'monaco-editor/editor/editor.api.js';
+// editor.api.js is the bare editor: the widgets the Studio uses come as contributions (the
+// full editor.main.js would also bring ~80 languages and the TypeScript service)
+import 'monaco-editor/features/codicon/register.js';
+import 'monaco-editor/features/bracketMatching/register.js';
+import 'monaco-editor/features/caretOperations/register.js';
+import 'monaco-editor/features/clipboard/register.js';
+import 'monaco-editor/features/comment/register.js';          // Ctrl+/
+import 'monaco-editor/features/contextmenu/register.js';
+import 'monaco-editor/features/cursorUndo/register.js';
+import 'monaco-editor/features/find/register.js';             // Ctrl+F, Ctrl+H
+import 'monaco-editor/features/folding/register.js';
+import 'monaco-editor/features/fontZoom/register.js';
+import 'monaco-editor/features/gotoError/register.js';        // F8 through the markers
+import 'monaco-editor/features/gotoLine/register.js';
+import 'monaco-editor/features/gotoSymbol/register.js';       // Ctrl+click a definition
+import 'monaco-editor/editor/contrib/gotoSymbol/browser/goToCommands.js';   // F12
+import 'monaco-editor/features/hover/register.js';            // marker messages, hover service
+import 'monaco-editor/features/indentation/register.js';
+import 'monaco-editor/features/linesOperations/register.js';
+import 'monaco-editor/features/links/register.js';
+import 'monaco-editor/features/multicursor/register.js';
+import 'monaco-editor/features/parameterHints/register.js';   // signature help
+import 'monaco-editor/features/smartSelect/register.js';
+import 'monaco-editor/features/snippet/register.js';          // completion items with $0
+import 'monaco-editor/features/suggest/register.js';
+import 'monaco-editor/editor/contrib/suggest/browser/suggestController.js';  // the completion widget
+import 'monaco-editor/features/wordHighlighter/register.js';
+import 'monaco-editor/features/wordOperations/register.js';
+import 'monaco-editor/features/wordPartOperations/register.js';
 import { monarch, languageConfiguration, registerProviders } from './tglang_language.js';
 
 self.MonacoEnvironment = {
