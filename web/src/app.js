@@ -713,7 +713,9 @@ async function start() {
     if (state.active && !plain.disabled) onEdit(state.active, plain.value);   // typed before Monaco arrived
     plain.remove();
     editor = createEditor(container, {
-      onChange: onEdit, onRun: run, onStop: stop, onOpen: (file) => openFile(file),
+      onChange: onEdit, onRun: run, onStop: stop,
+      onOpen: (file) => { if (!state.files.has(file) || !isText(file)) return false; openFile(file); return true; },
+      getText: (file) => (typeof state.files.get(file) === 'string' ? state.files.get(file) : null),
       ask: (kind, path, line, col) => client.services(state.files, kind, path, line, col).catch(() => null),
     }, { theme: state.theme });
     if (client.hasServices) editor.enableServices();

@@ -55,8 +55,9 @@ const uriOf = (path) => monaco.Uri.from({ scheme: 'file', path: '/' + path });
 const pathOf = (model) => model.uri.path.slice(1);
 const SEVERITY = (category) => (/warning/i.test(category) ? monaco.MarkerSeverity.Warning : monaco.MarkerSeverity.Error);
 
-// host: { onChange(path, text), onRun(), onStop(), onOpen(path) (a definition elsewhere),
-//         ask(kind, path, line, col) (language services or null) }
+// host: { onChange(path, text), onRun(), onStop(), onOpen(path) -> bool (a definition in
+//         another file: show its tab), getText(path), ask(kind, path, line, col) (language
+//         services or null) }
 export function createEditor(container, host, { theme }) {
   const editor = monaco.editor.create(container, {
     model: null, theme: theme === 'light' ? 'tglang-light' : 'tglang-dark', automaticLayout: true,
@@ -68,28 +69,46 @@ export function createEditor(container, host, { theme }) {
   // Esc stops a run, but keeps its editor meaning (closing the suggest widget) otherwise
   editor.addCommand(monaco.KeyCode.Escape, () => host.onStop(), '!suggestWidgetVisible && !findWidgetVisible && !parameterHintsVisible && tgRunning');
   const running = editor.createContextKey('tgRunning', false);
+  // go to definition in another project file: the standalone editor only navigates inside
+  // its current model, so the Studio opens the file's tab and reveals the place itself
+  monaco.editor.registerEditorOpener({
+    openCodeEditor(source, resource, selectionOrPosition) {
+      const path = resource.path.slice(1);
+      if (!host.onOpen(path)) return false;
+      if (selectionOrPosition) {
+        const pos = 'startLineNumber' in selectionOrPosition
+          ? { lineNumber: selectionOrPosition.startLineNumber, column: selectionOrPosition.startColumn } : selectionOrPosition;
+        editor.setPosition(pos);
+        editor.revealPositionInCenter(pos);
+      }
+      return true;
+    },
+  });
 
   let providers = null;
+  // the file's model, made from host.getText(path) (or `text`) the first time
+  function modelFor(path, text) {
+    let model = monaco.editor.getModel(uriOf(path));
+    if (model) return model;
+    model = monaco.editor.createModel(text ?? host.getText(path) ?? '', path.endsWith('.tg') ? 'tglang' : 'plaintext', uriOf(path));
+    model.onDidChangeContent(() => {
+      monaco.editor.setModelMarkers(model, 'tglang-run', []);   // a runtime error is about the old text
+      host.onChange(path, model.getValue());
+    });
+    return model;
+  }
   const api = {
     monaco,
     editor,
     setRunning(on) { running.set(on); },
     enableServices() {
       if (providers) return;
-      providers = registerProviders(monaco, host.ask, pathOf, (file) => { host.onOpen(file); return uriOf(file); });
+      providers = registerProviders(monaco, host.ask, pathOf, (file) => { modelFor(file); return uriOf(file); });
     },
     // a model per project file; the tab bar (app.js) says which one is shown
     open(path, text) {
-      let model = monaco.editor.getModel(uriOf(path));
-      if (!model) {
-        model = monaco.editor.createModel(text, path.endsWith('.tg') ? 'tglang' : 'plaintext', uriOf(path));
-        model.onDidChangeContent(() => {
-          monaco.editor.setModelMarkers(model, 'tglang-run', []);   // a runtime error is about the old text
-          host.onChange(path, model.getValue());
-        });
-      } else if (model.getValue() !== text) {
-        model.setValue(text);
-      }
+      const model = modelFor(path, text);
+      if (model.getValue() !== text) model.setValue(text);
       const current = editor.getModel();
       if (current === model) return;
       if (current) viewStates.set(pathOf(current), editor.saveViewState());

@@ -71,8 +71,9 @@ export const languageConfiguration = {
 };
 
 // Providers over `ask(kind, path, line, col)` -> the JSON of docs/language_services.md
-// (or null when the engine is busy or has no services). `pathOf(model)` is the project path.
-export function registerProviders(monaco, ask, pathOf, openDefinition) {
+// (or null when the engine is busy or has no services). `pathOf(model)` is the project path;
+// `uriFor(file)` the Monaco URI of a project file (with a model, so Monaco can go there).
+export function registerProviders(monaco, ask, pathOf, uriFor) {
   const K = monaco.languages.CompletionItemKind;
   const kinds = {
     module: K.Module, function: K.Function, method: K.Method, variable: K.Variable, parameter: K.Variable,
@@ -120,7 +121,7 @@ export function registerProviders(monaco, ask, pathOf, openDefinition) {
     async provideDefinition(model, position) {
       const answer = await ask('definition', pathOf(model), position.lineNumber, position.column);
       if (!answer?.locations?.length) return null;
-      return answer.locations.map((loc) => ({ uri: openDefinition(loc.file), range: loc.range }));
+      return answer.locations.map((loc) => ({ uri: uriFor(loc.file), range: loc.range }));
     },
   }));
   return { dispose: () => disposables.forEach((d) => d.dispose()) };
