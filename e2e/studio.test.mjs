@@ -99,6 +99,22 @@ test('the page is usable before Monaco arrives: plain editor, Run, then Monaco k
   await ctx.close();
 });
 
+test('an engine that cannot load is reported; the page and the editor still work', async () => {
+  const ctx = await browser.newContext();
+  await ctx.route('**/tglang_engine.wasm', (route) => route.fulfill({ status: 404, body: 'gone' }));
+  const p = await ctx.newPage();
+  const errors = [];
+  p.on('pageerror', (e) => errors.push(e.message));
+  await p.goto(base);
+  await p.waitForFunction(() => /did not load/.test(document.getElementById('status').textContent), null, { timeout: 30000 });
+  await p.waitForFunction(() => window.studio.monacoLoaded, null, { timeout: 30000 });
+  assert.equal(await p.locator('#run').isDisabled(), true);
+  assert.match(await p.evaluate(() => window.studio.terminalText()), /the engine did not load/);
+  assert.equal(await p.evaluate(() => window.studio.client.replacements), 0);
+  assert.deepEqual(errors, []);
+  await ctx.close();
+});
+
 test('edit and run: output streams into the terminal, imports between tabs work', async () => {
   await setSource('import "lib.tg" as lib;\nprint("e2e says", lib::square(12));\n');
   const r = await runAndWait();

@@ -70,6 +70,7 @@ function report(e, what) {
 
 // ---------------------------------------------------------------- autosave
 let saveTimer = null;
+let saveFailureReported = false;
 function scheduleSave() {
   clearTimeout(saveTimer);
   $('save-state').textContent = 'editing…';
@@ -81,9 +82,12 @@ async function saveNow() {
     await project.save({ files: [...state.files], open: state.open, active: state.active, args: $('args').value, savedAt: Date.now() });
     $('save-state').textContent = 'saved';
     localStorage.removeItem(PENDING_KEY);
+    saveFailureReported = false;
   } catch (e) {
     $('save-state').textContent = 'not saved';
-    report(e, 'autosave failed (the project is only in this tab)');
+    // once per failure streak, not at every keystroke
+    if (!saveFailureReported) report(e, 'autosave failed (the project is only in this tab; download a zip to keep it)');
+    saveFailureReported = true;
   }
 }
 // IndexedDB is asynchronous and a closing page may not finish a write: the text files also go
@@ -278,9 +282,10 @@ function scheduleCheck() {
   clearTimeout(checkTimer);
   checkTimer = setTimeout(checkNow, CHECK_DELAY_MS);
 }
+let engineLoaded = false;   // checks wait for the engine (the first one follows its start)
 async function checkNow() {
   const path = state.active;
-  if (!path?.endsWith('.tg')) return;
+  if (!path?.endsWith('.tg') || !engineLoaded) return;
   const generation = ++checkGeneration;
   let diagnostics;
   try {
@@ -692,6 +697,7 @@ async function start() {
   timings.shell = performance.now();
   client.ready.then((info) => {
     timings.engine = performance.now();
+    engineLoaded = true;
     $('run').disabled = false;
     setStatus(`ready (engine ${formatMs(timings.engine - timings.start)}; stop via ${client.stopMode})`);
     scheduleCheck();

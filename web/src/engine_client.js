@@ -87,8 +87,14 @@ export class EngineClient {
 
   #start() {
     const h = new WorkerHandle(this.#url);
-    h.onBroken = (message) => { if (h === this.#active) this.#replace(`the engine failed (${message}); restarted it`); };
-    h.ready.catch(() => {});
+    let loaded = false;
+    h.ready.then(() => { loaded = true; }, () => {});
+    // a worker that failed after it had loaded is replaced; one that never loaded is not
+    // (the next would fail the same way: the failure is reported through `ready`)
+    h.onBroken = (message) => {
+      if (h === this.#active && loaded) this.#replace(`the engine failed (${message}); restarted it`);
+      else if (h === this.#spare) this.#spare = null;
+    };
     return h;
   }
 
