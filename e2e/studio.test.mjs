@@ -117,7 +117,11 @@ test('an engine that cannot load is reported; the page and the editor still work
 
 test('edit and run: output streams into the terminal, imports between tabs work', async () => {
   await setSource('import "lib.tg" as lib;\nprint("e2e says", lib::square(12));\n');
-  const r = await runAndWait();
+  // Ctrl+Enter in the editor runs
+  await page.evaluate(() => { window.studio.lastRun = null; window.studio.editor.editor.focus(); });
+  await page.keyboard.press('Control+Enter');
+  await page.waitForFunction(() => window.studio.lastRun, null, { timeout: 30000 });
+  const r = await page.evaluate(() => window.studio.lastRun);
   assert.equal(r.exitCode, 0);
   assert.match(await terminalText(), /e2e says 144/);
   // program arguments, quoted as on a command line
