@@ -300,9 +300,24 @@ class Engine {
     });
   }
 
-  // Language services (completion, hover, ...; core/api/language_services.h, in progress)
-  // belong here as `services(request)`, one JSON request to one JSON answer through a
-  // `tg_services` C entry point next to tg_check (wasm/README.md, "Language services").
+  // Editor services from the real compiler (core/api/language_services.h) at a 1-based
+  // LINE and COLUMN of PATH, read with its imports from the project (unsaved text must be
+  // written first): KIND 'complete' (or 'completion'), 'hover', 'signature' or
+  // 'definition'. Returns that service's JSON (docs/language_services.md) as an object;
+  // broken code still gets answers, a bad position an empty one.
+  services(kind, path, line, column) {
+    this.#usable();
+    const k = String(kind);
+    if (!['complete', 'completion', 'hover', 'signature', 'definition'].includes(k))
+      throw new EngineError(`services: unknown service '${k}' (complete, hover, signature, definition)`);
+    const at = (v, what) => {
+      if (!Number.isInteger(v)) throw new EngineError(`services: ${what} must be an integer, got ${v}`);
+      return v;
+    };
+    const l = at(line, 'line'), c = at(column, 'column');
+    return JSON.parse(this.#guard(() => this.#M.ccall('tg_services', 'string', ['string', 'string', 'number', 'number'],
+                                                      [k, String(path), l, c])));
+  }
 
   // ---- internals
 

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "api/engine.h"
+#include "api/language_services.h"
 #include "api/repl_session.h"
 #include "bytecode/tgb.h"
 #include "lang/source.h"
@@ -196,8 +197,27 @@ EMSCRIPTEN_KEEPALIVE void tg_repl_stop() {
 }
 EMSCRIPTEN_KEEPALIVE void tg_repl_reset() { engine().repl.reset(); }
 
-// Language services (core/api/language_services.h, being written) will be wired here as
-// one JSON-in, JSON-out entry point, `const char* tg_services(const char* requestJson)`,
-// and engine.mjs's services(request) on top of it.
+// Editor services at a 1-based position of PATH (core/api/language_services.h), the files
+// read from the project folder: KIND is "complete" (or "completion"), "hover", "signature"
+// or "definition"; the answer is that service's JSON (docs/language_services.md), or
+// {"error": ...} for an unknown kind.
+EMSCRIPTEN_KEEPALIVE const char* tg_services(const char* kind, const char* path, int line, int column) {
+  tg::ServiceRequest rq;
+  rq.path = path;
+  rq.line = line;
+  rq.column = column;
+  const std::string k = kind;
+  std::string& reply = engine().reply;
+  if (k == "complete" || k == "completion") reply = tg::completionJson(rq);
+  else if (k == "hover") reply = tg::hoverJson(rq);
+  else if (k == "signature") reply = tg::signatureHelpJson(rq);
+  else if (k == "definition") reply = tg::definitionJson(rq);
+  else {
+    reply = "{\"error\": ";
+    tg::appendQuoted(reply, "unknown service '" + k + "'", tg::QuoteStyle::Json);
+    reply += "}";
+  }
+  return reply.c_str();
+}
 
 }  // extern "C"

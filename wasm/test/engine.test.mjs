@@ -76,6 +76,33 @@ test('check: diagnostics exactly as `tglang check --json`', () => {
     file: 'nothing.tg', line: 0, column: 0, endLine: 0, endColumn: 0 }]);
 });
 
+test('services: completion, hover, signature help and definition from the compiler', () => {
+  engine.writeFile('lib/shapes.tg', 'func area(double w, double h) -> double {\n    return w * h;\n}\n');
+  engine.writeFile('svc.tg', [
+    'import "geometry/surface_mesh" as sm;',
+    'import "lib/shapes.tg" as shapes;',
+    'surfaceMesh m = sm::box(1.0, 2.0, 3.0);',
+    'double a = shapes::area(2.0, 3.0);',
+    'm.',  // incomplete: completion must still list the mesh's methods
+  ].join('\n') + '\n');
+  const items = engine.services('complete', 'svc.tg', 5, 3).items.map((i) => i.label);
+  assert.ok(items.includes('vertexCount') && items.includes('edgeSplit'), items.join(' '));
+  assert.deepEqual(engine.services('completion', 'svc.tg', 5, 3).items.map((i) => i.label), items);
+  const hover = engine.services('hover', 'svc.tg', 4, 8).contents.map((c) => c.value).join('\n');
+  assert.match(hover, /double a/);
+  const sig = engine.services('signature', 'svc.tg', 4, 29);
+  assert.match(sig.signatures[0].label, /area\(double w, double h\)/);
+  assert.equal(sig.activeParameter, 1);
+  const def = engine.services('definition', 'svc.tg', 4, 20).locations[0];
+  assert.equal(def.file, 'lib/shapes.tg');
+  assert.equal(def.range.startLineNumber, 1);
+  // bad input: an empty answer or a clear error, never a crash
+  assert.deepEqual(engine.services('hover', 'svc.tg', 0, 1), { contents: [] });
+  assert.deepEqual(engine.services('complete', 'missing.tg', 1, 1), { items: [] });
+  assert.throws(() => engine.services('rename', 'svc.tg', 1, 1), EngineError);
+  assert.throws(() => engine.services('hover', 'svc.tg', 1.5, 1), EngineError);
+});
+
 // The native CLI, when built, is the reference for check's output.
 const nativeCli = new URL('../../build/native/tglang', import.meta.url).pathname;
 test('check: the same JSON as the native `tglang check --json`', { skip: !existsSync(nativeCli) && 'build/native/tglang not built' }, () => {
