@@ -10,6 +10,7 @@ import { fileURLToPath } from 'node:url';
 import { createEngine } from '../engine.mjs';
 
 const root = fileURLToPath(new URL('../../tests/conformance', import.meta.url));
+const repo = fileURLToPath(new URL('../..', import.meta.url));
 // the folders that exercise what the engine adds (entry points, errors, imports, output,
 // slicing of loops and calls, files); the whole suite runs on the wasm CLI
 const FOLDERS = readdirSync(root).filter((f) => statSync(join(root, f)).isDirectory()).sort();
@@ -24,7 +25,7 @@ const NEEDS_BIG_STACK = {
 const DIRECTIVE = /^\s*\/\/\s*(mode|args|expect-exit|expect-stderr|expect-stdout-re|env|input|tgvis)\s*:(.*)$/;
 
 function directives(text) {
-  const d = { mode: 'run', args: [], exit: 0, stderr: [], unsupported: [] };
+  const d = { mode: 'run', args: [], exit: 0, stderr: [], inputs: [], unsupported: [] };
   for (const line of text.split('\n')) {
     const m = DIRECTIVE.exec(line);
     if (!m) continue;
@@ -33,7 +34,10 @@ function directives(text) {
     else if (key === 'args' && !/["'\\]/.test(value)) d.args.push(...value.split(/\s+/).filter(Boolean));
     else if (key === 'expect-exit') d.exit = Number(value);
     else if (key === 'expect-stderr') d.stderr.push(value);
-    else d.unsupported.push(key);
+    else if (key === 'input') {  // SRC (relative to the repository) [DEST], as the driver copies it
+      const [src, dest] = value.split(/\s+/);
+      d.inputs.push([src, dest ?? src.split('/').pop()]);
+    } else d.unsupported.push(key);
   }
   return d;
 }
@@ -63,6 +67,7 @@ for (const folder of FOLDERS) {
       const expected = existsSync(outFile) ? readFileSync(outFile, 'utf8').replace(/\r\n/g, '\n') : '';
       let stdout = '', stderr = '';
       let r;
+      for (const [src, dest] of d.inputs) engine.writeFile(`${folder}/${dest}`, readFileSync(join(repo, src)));
       try {
         r = await engine.run(name, d.args, { cwd: folder,
           onStdout: (s) => { stdout += s; }, onStderr: (s) => { stderr += s; } });
