@@ -767,7 +767,7 @@ def render_notes(rows, cpu_clock_lua, failures, args, impls):
     for name, prof in PROFILES.items():
         if prof:
             run, natives, vm, top = prof
-            out.append(f"{name}, split (one run with --profile-natives, {run:.0f} ms from the first "
+            out.append(f"{name}, split (one run with --profile-natives, {fmt_ms(run)} ms from the first "
                        f"statement to exit): natives {natives:.1f} ms ({100 * natives / run:.0f}%), "
                        f"VM {vm:.1f} ms ({100 * vm / run:.0f}%); largest natives: "
                        + ", ".join(f"{n} {ms:.1f} ms ({c} calls)" for n, c, ms in top))

@@ -64,7 +64,14 @@ run_e2e() {
   [[ -x /usr/bin/chromium ]] || { echo "/usr/bin/chromium missing (scripts/setup.sh installs it)"; return 1; }
   [[ -d node_modules/playwright-core ]] || { echo "node_modules missing (scripts/setup.sh runs npm ci)"; return 1; }
   node scripts/build_web.mjs || return 1
-  node e2e/run.mjs
+  local rc=0 studio viewer
+  studio=$(node e2e/run.mjs 2>&1) || rc=1
+  echo "$studio"
+  # the 3-D viewer on its own page: the C++ writer's scenes (ctest makes them) and 1M points
+  viewer=$(TGVIS_FIXTURES="$ROOT/build/native/tgvis-fixtures" node e2e/viewer.e2e.mjs 2>&1) || rc=1
+  echo "$viewer"
+  echo "e2e summary: $(grep -E '^e2e tests:' <<<"$studio" | tail -1) $(grep -E '^viewer e2e:' <<<"$viewer" | tail -1)"
+  return $rc
 }
 
 run_fuzz() {
@@ -151,7 +158,7 @@ note '^[0-9]+ passed, [0-9]+ failed$|missing'
 stage engine run_engine_tests
 note '^engine tests:|missing'
 stage e2e run_e2e
-note '^e2e tests:|missing'
+note '^e2e summary:|missing'
 stage fuzz run_fuzz
 note '^fuzz summary:|skipped'
 
