@@ -156,6 +156,30 @@ test('a syntax error shows a marker while typing', async () => {
   await page.waitForFunction(() => window.studio.markerCount() === 0, null, { timeout: 10000 });
 });
 
+test('editor services come from the compiler: the methods of a mesh after "m.", hover with the type', async () => {
+  assert.equal(await page.evaluate(() => window.studio.client.hasServices), true);
+  const file = await page.evaluate(() => window.studio.editor.editor.getModel().uri.path.replace(/^\//, ''));
+  await setSource('import "geometry/surface_mesh" as sm;\nsurfaceMesh m = sm::box(1.0, 1.0, 1.0);\nint n = m.vertexCount();\n');
+  // the engine's answer, as the providers get it (the worker has the editor's text)
+  const labels = await page.evaluate(async (f) => {
+    const r = await window.studio.client.services(window.studio.state.files, 'complete', f, 3, 11);
+    return (typeof r === 'string' ? JSON.parse(r) : r).items.map((i) => i.label);
+  }, file);
+  assert.ok(labels.includes('vertexCount') && labels.includes('edgeSplit'), labels.slice(0, 20).join(' '));
+  // and in the editor: the suggest widget offers the method while it is being typed
+  await page.evaluate(() => { const e = window.studio.editor.editor; e.setPosition({ lineNumber: 4, column: 1 }); e.focus(); });
+  await page.keyboard.type('int k = m.vertexC');
+  await page.keyboard.press('Control+Space');
+  await page.waitForFunction(() => [...document.querySelectorAll('.suggest-widget.visible .monaco-list-row')]
+    .some((r) => r.textContent.includes('vertexCount')), null, { timeout: 15000 });
+  await page.keyboard.press('Escape');
+  const hover = await page.evaluate(async (f) => {
+    const r = await window.studio.client.services(window.studio.state.files, 'hover', f, 2, 13);
+    return (typeof r === 'string' ? JSON.parse(r) : r).contents.map((c) => c.value).join(' ');
+  }, file);
+  assert.match(hover, /surfaceMesh/);
+});
+
 test('Stop (Esc) ends `while true {}` within 200 ms and a second run works', async () => {
   await setSource('int i = 0;\nwhile true {\n    i = i + 1;\n}\n');
   await page.evaluate(() => { window.studio.lastRun = null; window.studio.stopLatencyMs = undefined; });
