@@ -340,6 +340,9 @@ test('examples gallery: the mesh example loads its data, runs and shows its scen
   const expected = fs.readFileSync(path.join(root, 'examples/mesh_curvature.out'), 'utf8').trim().split('\n')[0];
   assert.ok((await terminalText()).includes(expected), `terminal shows "${expected}"`);
   await page.waitForFunction(() => document.querySelector('.viewer-title')?.dataset.scene === 'mesh_curvature.tgvis');
+  // the scalar the program added is shown at once: the mesh is coloured, with its colour bar
+  await page.waitForFunction(() => [...document.querySelectorAll('.tgv-colorbar')].some((c) => /mean curvature/.test(c.textContent)),
+    null, { timeout: 10000 });
 });
 
 test('examples gallery: every example prints exactly its .out (as ctest example/NAME does)', async () => {

@@ -189,6 +189,13 @@ Value pAddQuantity(NativeContext&, Value* a, int n) {
     if (g.count() > 7) q.range = vis::Range{g.number(6), g.number(7)};
   }
   if (K == vis::QuantityKind::Vector && g.count() > 5) q.lengthScale = g.number(5);
+  // A quantity the program adds is what it wants to see: shown when the scene opens. A
+  // structure is coloured by one scalar or colour quantity, the last one added (properties
+  // carried over from the mesh or cloud stay off until picked in the viewer).
+  q.enabled = true;
+  if (K != vis::QuantityKind::Vector)
+    for (auto& other : s.quantities)
+      if (other.kind != vis::QuantityKind::Vector) other.enabled = false;
   for (auto& old : s.quantities)
     if (old.name == q.name) {
       old = std::move(q);

@@ -143,8 +143,9 @@ export class TgvisViewer {
   // ---------------------------------------------------------------- scenes
   // Parses and shows a .tgvis file (ArrayBuffer or a view of one). A malformed file leaves
   // the viewer empty with the reader's message in the panel; it never throws.
-  //   keepCamera: keep the current view (a re-run of the same program) instead of the
-  //               scene's camera or a framed view; user toggles are kept by structure name.
+  //   keepCamera: keep the current view and the user's toggles (by structure name) when
+  //               the new scene has the current one's title (a re-run of the same program)
+  //               instead of the scene's camera or a framed view.
   showScene(input, { keepCamera = false } = {}) {
     let data;
     try {
@@ -155,9 +156,11 @@ export class TgvisViewer {
       this.panel.showMessage(text, 'error');
       return { ok: false, error: e.message || String(e), warnings: [] };
     }
-    const hadScene = this.sceneData !== null;
+    // kept only across re-runs of the same program (the same scene title): another scene
+    // may lie anywhere, so it gets its own camera or a framed view
+    const sameScene = keepCamera && this.sceneData !== null && this.sceneData.title === data.title;
     const cameraWorld = this.cameraWorld();
-    const remembered = keepCamera ? this.rememberedState() : new Map();
+    const remembered = sameScene ? this.rememberedState() : new Map();
     this.removeStructures();
     this.sceneData = data;
     this.bounds = sceneBounds(data.structures);
@@ -191,7 +194,7 @@ export class TgvisViewer {
     this.panel.showStructures(this.structures);
     this.panel.showPick(null);
     this.setClipPlane(this.clip.axis, this.clip.fraction, this.clip.flip);
-    if (keepCamera && hadScene) this.setCameraWorld(cameraWorld);
+    if (sameScene) this.setCameraWorld(cameraWorld);
     else this.resetView();
     this.updateColorbars();
     this.requestRender();
