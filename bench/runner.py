@@ -302,17 +302,16 @@ class Impls:
                                                      str(self.warmup_ms), self.timed_runs]
 
     def tg_wasm(self, w, n, node_flags=()):
-        # --stack-size as the build's pre-js would set it (TG_NODE_STACK_KB, default
-        # 4000): given here, the pre-js does not re-run node, saving a start-up per run
+        return self.node_wasm(node_flags) + ["run", w.name + ".tg", str(n),
+                                             str(self.wasm_warmup_ms), self.timed_runs]
+
+    def node_wasm(self, node_flags=()):
+        """node [flags] build/wasm/tglang.js: --stack-size as the build's pre-js would set it
+        (TG_NODE_STACK_KB, default 4000); given here, the pre-js does not re-run node,
+        saving a start-up per run."""
         kb = os.environ.get("TG_NODE_STACK_KB", "4000")
         stack = [f"--stack-size={kb}"] if kb not in ("", "0") else []
-        return [self.node, *stack, *node_flags, self.wasm, "run", w.name + ".tg", str(n),
-                str(self.wasm_warmup_ms), self.timed_runs]
-
-    def node_wasm(self):
-        # --stack-size as the build's pre-js would set it (see tg_wasm)
-        kb = os.environ.get("TG_NODE_STACK_KB", "4000")
-        return [self.node] + ([f"--stack-size={kb}"] if kb not in ("", "0") else []) + [self.wasm]
+        return [self.node, *stack, *node_flags, self.wasm]
 
     def kernel_cmds(self, w):
         """Geometry kernels: tgVM at one thread (as Open3D with OMP_NUM_THREADS=1 and the
@@ -357,9 +356,7 @@ class Impls:
         cmds.update({("lua", None): [self.lua, w.name + ".lua"],
                      ("py", None): [self.python, w.name + ".py"]})
         if self.wasm:
-            kb = os.environ.get("TG_NODE_STACK_KB", "4000")
-            stack = [f"--stack-size={kb}"] if kb not in ("", "0") else []
-            cmds[("wasm", None)] = [self.node, *stack, self.wasm, "run", w.name + ".tg"]
+            cmds[("wasm", None)] = self.node_wasm() + ["run", w.name + ".tg"]
         return cmds
 
     def lua_cmd(self, w, n):
