@@ -20,6 +20,7 @@
 #include <malloc.h>
 #endif
 #if defined(__linux__) && !defined(__EMSCRIPTEN__)
+#include <sys/mman.h>
 #include <sys/resource.h>
 #include <signal.h>
 #include <unistd.h>
@@ -179,6 +180,32 @@ void capAddressSpace() {
 
 }  // namespace
 
+#if defined(__GLIBC__) && !defined(__EMSCRIPTEN__)
+// The first 256 MiB of the heap in transparent huge pages. A first touch of a 4 KiB page
+// costs about 9.5 us on the VMs we run on (a 2 MiB page about as much), so a program
+// that fills 50 MB spent ~120 ms in page faults: loading a 126k-triangle mesh, writing
+// its scene. glibc's own switch for this (GLIBC_TUNABLES=glibc.malloc.hugetlb=1) is read
+// only at start-up, so the heap is grown here in one 256 MiB step (address space, not
+// memory: pages are backed when touched) and that range is advised. Growth beyond it
+// uses ordinary pages. TG_SMALL_PAGES=1 turns this off (e.g. to compare).
+static void useHugePagesForHeap() {
+  constexpr size_t kReserve = size_t(256) << 20, kHuge = size_t(2) << 20;
+  const char* off = std::getenv("TG_SMALL_PAGES");
+  if (off && *off && std::strcmp(off, "0") != 0) {
+    mallopt(M_TOP_PAD, 16 << 20);
+    return;
+  }
+  mallopt(M_TOP_PAD, static_cast<int>(kReserve));
+  const auto start = reinterpret_cast<uintptr_t>(sbrk(0));
+  void* volatile grow = malloc(kHuge);  // grows the heap by kReserve (volatile: not elided)
+  free(grow);                           // the trim threshold keeps the heap grown
+  mallopt(M_TOP_PAD, 16 << 20);
+  const auto end = reinterpret_cast<uintptr_t>(sbrk(0));
+  const uintptr_t lo = (start + kHuge - 1) & ~(kHuge - 1), hi = end & ~(kHuge - 1);
+  if (hi > lo) (void)madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
+}
+#endif
+
 uint64_t defaultMemoryCap(uint64_t ramBytes, uint64_t availableBytes) {
   const uint64_t base = availableBytes > 0 && availableBytes < ramBytes ? availableBytes : ramBytes;
   return std::max<uint64_t>(base / 4 * 3, uint64_t{1} << 30);
@@ -188,7 +215,7 @@ void configureProcessHeap() {
 #if defined(__GLIBC__) && !defined(__EMSCRIPTEN__)
   mallopt(M_MMAP_MAX, 0);
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
-  mallopt(M_TOP_PAD, 16 << 20);
+  useHugePagesForHeap();
 #endif
   capAddressSpace();
 }

@@ -223,9 +223,9 @@ class Compiler {
         Expr* when = parforWhen_.count(idx) ? parforWhen_[idx] : nullptr;
         countedLoop(0, false, true, nullptr, [&] {
           if (fi.parfor) parforPrologue(*fi.parfor);
-          int skip = when ? condJumpFalse(*when) : -1;  // after the prologue: it may use the vars
+          const JumpList skip = when ? condJumpFalse(*when) : JumpList{};  // after the prologue: it may use the vars
           compileStmtList(fi.body);
-          if (skip >= 0) em.patch(skip);
+          patchAll(skip);
         });
         em.emit(Op::RETURN_NONE, {});
         break;
@@ -513,12 +513,12 @@ class Compiler {
         for (int e : ends) em.patch(e);
         return;  // later branches are dead
       }
-      int next = condJumpFalse(*s.conds[i]);
+      const JumpList next = condJumpFalse(*s.conds[i]);
       bool ended = compileBlock(s.blocks[i]);
       if (i + 1 < s.conds.size() || s.hasElse) {
         if (!ended) ends.push_back(em.emitJump(Op::JUMP, {}));
       }
-      em.patch(next);
+      patchAll(next);
     }
     if (s.hasElse) compileBlock(s.elseBlock);
     for (int e : ends) em.patch(e);
@@ -529,7 +529,7 @@ class Compiler {
     bool cv;
     if (opts_.optimize && isConstBool(*s.value, cv) && !cv) return;
     int top = em.pc();
-    int exit = -1;
+    JumpList exit;
     if (!(isConstBool(*s.value, cv) && cv)) exit = condJumpFalse(*s.value);
     beginLoop();
     compileBlock(s.body);
@@ -537,7 +537,7 @@ class Compiler {
     for (int c : lc.continues) em.patchTo(c, top);
     em.at(s.range.begin);
     em.emit(Op::JUMP, {top});
-    if (exit >= 0) em.patch(exit);
+    patchAll(exit);
     for (int b : lc.breaks) em.patch(b);
   }
 
@@ -569,10 +569,10 @@ class Compiler {
     Emitter& em = *em_;
     beginLoop();
     head();
-    const int skip = when ? condJumpFalse(*when) : -1;
+    const JumpList skip = when ? condJumpFalse(*when) : JumpList{};
     body();
     LoopCtx lc = endLoopCtx();
-    if (skip >= 0) em.patch(skip);
+    patchAll(skip);
     for (int c : lc.continues) em.patch(c);
     tail();
     for (int b : lc.breaks) em.patch(b);
@@ -870,46 +870,87 @@ class Compiler {
     return e.kind == ExprKind::IntLit && e.conv == Conv::None && fitsImm(e.ival);
   }
 
-  // Emits a jump taken when `c` is false; returns the patch slot.
-  int condJumpFalse(const Expr& c) {
+  // Jumps taken when `c` is false, as patch slots (the caller patches them all to its
+  // target); falls through when it is true.
+  using JumpList = std::vector<int>;
+  JumpList condJumpFalse(const Expr& c) {
+    JumpList exits;
+    condJump(c, false, exits);
+    return exits;
+  }
+  void patchAll(const JumpList& jumps) {
+    for (int j : jumps) em_->patch(j);
+  }
+
+  // Control-flow form of a bool condition (as Lua compiles conditions): code that jumps
+  // when `c` evaluates to `jumpIf` (the slots are added to `exits`) and falls through
+  // otherwise. `&&`, `||` and `!` become jumps instead of pushed bools; comparisons of an
+  // int local with a small literal become one compare-and-jump.
+  void condJump(const Expr& c, bool jumpIf, JumpList& exits) {
     Emitter& em = *em_;
     em.at(c.range.begin);
-    if (c.kind == ExprKind::Binary && c.conv == Conv::None && c.type.is(TypeKind::Bool)) {
+    const bool plainBool = c.conv == Conv::None && c.type.is(TypeKind::Bool);
+    if (plainBool && c.kind == ExprKind::Unary && c.op == Tok::Bang && c.args[0]->type.is(TypeKind::Bool) &&
+        c.args[0]->conv == Conv::None) {
+      condJump(*c.args[0], !jumpIf, exits);
+      return;
+    }
+    if (plainBool && c.kind == ExprKind::Binary) {
       const Expr& l = *c.args[0];
       const Expr& r = *c.args[1];
-      if (intLocal(l) && smallIntLit(r)) {
-        Op op;
-        bool ok = true;
-        switch (c.op) {
-          case Tok::Lt: op = Op::JUMP_IF_NOT_LT_LK_I; break;
-          case Tok::Le: op = Op::JUMP_IF_NOT_LE_LK_I; break;
-          case Tok::Gt: op = Op::JUMP_IF_NOT_GT_LK_I; break;
-          case Tok::Ge: op = Op::JUMP_IF_NOT_GE_LK_I; break;
-          case Tok::Eq: op = Op::JUMP_IF_NOT_EQ_LK_I; break;
-          case Tok::Ne: op = Op::JUMP_IF_NOT_NE_LK_I; break;
-          default: ok = false; op = Op::NOP;
+      const bool logical = (c.op == Tok::AndAnd || c.op == Tok::OrOr) && l.type.is(TypeKind::Bool) &&
+                           r.type.is(TypeKind::Bool) && l.conv == Conv::None && r.conv == Conv::None;
+      if (logical) {
+        // a && b jumps on false if either does; on true only if both do (a || b: dual)
+        const bool shortCircuitsOn = c.op == Tok::OrOr;  // the value of a that decides
+        if (jumpIf == shortCircuitsOn) {
+          condJump(l, jumpIf, exits);
+          condJump(r, jumpIf, exits);
+        } else {
+          JumpList decided;
+          condJump(l, shortCircuitsOn, decided);
+          condJump(r, jumpIf, exits);
+          patchAll(decided);
         }
-        if (ok) return em.emitJump(op, {l.slot, static_cast<int32_t>(r.ival)});
+        return;
       }
-      if (intLocal(l) && intLocal(r) && c.op == Tok::Lt)
-        return em.emitJump(Op::JUMP_IF_NOT_LT_LL_I, {l.slot, r.slot});
-      if (c.op == Tok::AndAnd && l.type.is(TypeKind::Bool) && r.type.is(TypeKind::Bool)) {
-        int a = condJumpFalse(l);
-        int b = condJumpFalse(r);
-        int over = em.emitJump(Op::JUMP, {});  // both true: continue past the landing
-        em.patchTo(a, em.pc());
-        em.patchTo(b, em.pc());
-        int tail = em.emitJump(Op::JUMP, {});  // either false: on to the caller's target
-        em.patch(over);
-        return tail;
+      if (intLocal(l) && smallIntLit(r)) {
+        // JUMP_IF_NOT_<op>: jumps when the comparison is false; jumping on true is
+        // jumping when the negated comparison is false
+        Tok op = c.op;
+        if (jumpIf) {
+          switch (op) {
+            case Tok::Lt: op = Tok::Ge; break;
+            case Tok::Le: op = Tok::Gt; break;
+            case Tok::Gt: op = Tok::Le; break;
+            case Tok::Ge: op = Tok::Lt; break;
+            case Tok::Eq: op = Tok::Ne; break;
+            case Tok::Ne: op = Tok::Eq; break;
+            default: break;
+          }
+        }
+        Op jop = Op::NOP;
+        switch (op) {
+          case Tok::Lt: jop = Op::JUMP_IF_NOT_LT_LK_I; break;
+          case Tok::Le: jop = Op::JUMP_IF_NOT_LE_LK_I; break;
+          case Tok::Gt: jop = Op::JUMP_IF_NOT_GT_LK_I; break;
+          case Tok::Ge: jop = Op::JUMP_IF_NOT_GE_LK_I; break;
+          case Tok::Eq: jop = Op::JUMP_IF_NOT_EQ_LK_I; break;
+          case Tok::Ne: jop = Op::JUMP_IF_NOT_NE_LK_I; break;
+          default: break;
+        }
+        if (jop != Op::NOP) {
+          exits.push_back(em.emitJump(jop, {l.slot, static_cast<int32_t>(r.ival)}));
+          return;
+        }
       }
-    }
-    if (c.kind == ExprKind::Unary && c.op == Tok::Bang && c.conv == Conv::None && c.type.is(TypeKind::Bool)) {
-      expr(*c.args[0]);
-      return em.emitJump(Op::JUMP_IF_TRUE, {});
+      if (!jumpIf && intLocal(l) && intLocal(r) && c.op == Tok::Lt) {
+        exits.push_back(em.emitJump(Op::JUMP_IF_NOT_LT_LL_I, {l.slot, r.slot}));
+        return;
+      }
     }
     expr(c);
-    return em.emitJump(Op::JUMP_IF_FALSE, {});
+    exits.push_back(em.emitJump(jumpIf ? Op::JUMP_IF_TRUE : Op::JUMP_IF_FALSE, {}));
   }
 
   // ---------- expressions ----------

@@ -68,42 +68,7 @@ SurfaceMesh SurfaceMesh::fromSoup(const PolygonSoup& soup, LoadReport* report) {
   static const bool quiet = (omerr().disable(), true);
   (void)quiet;
   SurfaceMesh mesh;
-  OMesh& om = mesh.m_->om;
-  const int64_t nv = soup.vertexCount();
-  om.reserve(static_cast<size_t>(nv), static_cast<size_t>(soup.faceIndices.size()),
-             static_cast<size_t>(soup.faceCount()));
-  for (int64_t v = 0; v < nv; ++v) {
-    const double* p = &soup.positions[static_cast<size_t>(3 * v)];
-    om.add_vertex(P3(p[0], p[1], p[2]));
-  }
-  int64_t badIndex = 0, degenerate = 0, nonManifold = 0;
-  std::vector<OMesh::VertexHandle> corners;
-  for (int64_t f = 0; f < soup.faceCount(); ++f) {
-    corners.clear();
-    bool ok = soup.faceSize(f) >= 3;
-    for (int64_t k = soup.faceStart[f]; ok && k < soup.faceStart[f + 1]; ++k) {
-      const int64_t v = soup.faceIndices[static_cast<size_t>(k)];
-      if (v < 0 || v >= nv) {
-        ++badIndex;
-        ok = false;
-        break;
-      }
-      corners.emplace_back(static_cast<int>(v));
-    }
-    if (!ok) {
-      if (soup.faceSize(f) < 3) ++degenerate;
-      continue;
-    }
-    bool repeated = false;
-    for (size_t i = 0; i < corners.size() && !repeated; ++i)
-      for (size_t j = i + 1; j < corners.size(); ++j)
-        if (corners[i] == corners[j]) repeated = true;
-    if (repeated) {
-      ++degenerate;
-      continue;
-    }
-    if (!om.add_face(corners).is_valid()) ++nonManifold;
-  }
+  const auto [badIndex, degenerate, nonManifold] = buildConnectivity(mesh.m_->om, soup);
   if (report) {
     const int64_t dropped = badIndex + degenerate + nonManifold;
     report->facesDropped += dropped;

@@ -48,6 +48,14 @@ struct SurfaceMesh::Impl {
   void copyPropertiesFrom(const Impl& other);
 };
 
+// The faces add_face would reject, by reason, when a soup becomes a mesh.
+struct FaceBuildCounts {
+  int64_t badIndex = 0, degenerate = 0, nonManifold = 0;
+};
+// Fills an empty `om` with the soup's vertices and the faces OpenMesh's add_face accepts,
+// added in order: the same mesh as add_face gives, built in one pass (halfedge_builder.cpp).
+FaceBuildCounts buildConnectivity(OMesh& om, const PolygonSoup& soup);
+
 inline Vec3 toVec(const P3& p) { return {p[0], p[1], p[2]}; }
 inline P3 toP3(const Vec3& v) { return P3(v[0], v[1], v[2]); }
 

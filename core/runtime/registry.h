@@ -142,6 +142,13 @@ class Registry::TypeBuilder {
                           &detail::rechargingMethod<F>});
     return *this;
   }
+  // A method that never changes what the receiver owns (a count, one element's value):
+  // called without the recharge, which costs more than such a method itself.
+  template <NativeFn F>
+  TypeBuilder& query(std::string name, std::string signature, std::string doc) {
+    r_.add(NativeFunction{"", family_, std::move(name), std::move(signature), std::move(doc), F});
+    return *this;
+  }
 
  private:
   Registry& r_;

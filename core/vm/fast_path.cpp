@@ -377,6 +377,32 @@ TG_LOOP_ALIGN bool VM::runFastPath(FastRegs& r, size_t entryDepth) {
       // ---- runtime-typed values and `for x : v`; the calls may throw
       case Op::BINARY: {
         const BinOp op = static_cast<BinOp>(*ip++);
+        // two ints or two doubles (an untyped array's elements): genericBinary's results
+        // without the call
+        Value& x0 = sp[-2];
+        const Value& y0 = sp[-1];
+        if (x0.isInt() && y0.isInt() && op <= BinOp::Mul) {
+          const int64_t x = x0.asInt(), y = y0.asInt();
+          x0.setIntRaw(op == BinOp::Add ? wrapAdd(x, y) : op == BinOp::Sub ? wrapSub(x, y) : wrapMul(x, y));
+          --sp;
+          break;
+        }
+        if (x0.isInt() && y0.isInt() && op >= BinOp::Eq && op <= BinOp::Ge) {
+          x0.setBoolRaw(compareScalars(op, x0.asInt(), y0.asInt()));
+          --sp;
+          break;
+        }
+        if (x0.isDouble() && y0.isDouble() && op <= BinOp::Div) {
+          const double x = x0.asDouble(), y = y0.asDouble();
+          x0.setDoubleRaw(op == BinOp::Add ? x + y : op == BinOp::Sub ? x - y : op == BinOp::Mul ? x * y : x / y);
+          --sp;
+          break;
+        }
+        if (x0.isDouble() && y0.isDouble() && op >= BinOp::Eq && op <= BinOp::Ge) {
+          x0.setBoolRaw(compareScalars(op, x0.asDouble(), y0.asDouble()));
+          --sp;
+          break;
+        }
         SYNC_FOR_CALL();
         Value b = std::move(sp[-1]);
         Value a = std::move(sp[-2]);

@@ -66,6 +66,18 @@ struct FastRegs {
 
 // Runtime-typed operations both loops call (vm/interpreter.cpp). They may throw.
 Value genericBinary(BinOp op, Value&& a, Value&& b);
+// x op y for a comparison op (Eq ... Ge), as genericBinary compares two numbers.
+template <class T>
+inline bool compareScalars(BinOp op, T x, T y) {
+  switch (op) {
+    case BinOp::Eq: return x == y;
+    case BinOp::Ne: return x != y;
+    case BinOp::Lt: return x < y;
+    case BinOp::Le: return x <= y;
+    case BinOp::Gt: return x > y;
+    default: return x >= y;
+  }
+}
 void concatInto(Value& dst, const Value& rhs);  // dst = dst + rhs as strings, in place when dst's string is unshared
 int64_t iterLength(const Value& v);             // what `for x : v` walks
 Value iterItem(const Value& v, int64_t i);
