@@ -2,25 +2,13 @@
 // structure's base colour when shown. The file's colours are sRGB like CSS; three.js
 // colour attributes are linear, hence the conversion.
 import { srgbArrayToLinear } from '../colormaps.js';
+import { Quantity } from './quantity.js';
 
-export class ColorQuantity {
+export class ColorQuantity extends Quantity {
   static kind = 'color';
   static colorsStructure = true;
-
-  constructor(source, owner) {
-    this.source = source;
-    this.owner = owner;
-    this.name = source.name;
-    this.on = source.on;
-  }
 
   elementColors() {
     return { on: this.on, rgb: srgbArrayToLinear(this.source.values) };
   }
-
-  colorbar() {
-    return null;
-  }
-
-  dispose() {}
 }

@@ -2,17 +2,15 @@
 // (docs/tgvis.md §4.1). The structure it belongs to asks for per-element colours and draws
 // them its own way (corner colours on a mesh, point colours, tube colours).
 import { COLORMAP_NAMES, dataRange, scalarColors } from '../colormaps.js';
+import { Quantity } from './quantity.js';
 
-export class ScalarQuantity {
+export class ScalarQuantity extends Quantity {
   static kind = 'scalar';
   // Scalars and colours replace a structure's base colour: at most one of them is shown.
   static colorsStructure = true;
 
-  constructor(source, owner) {
-    this.source = source;
-    this.owner = owner;
-    this.name = source.name;
-    this.on = source.on;
+  constructor(source, owner, context) {
+    super(source, owner, context);
     this.colormap = source.colormap || 'viridis';
     this.dataRange = dataRange(source.values);
     // The file's range if it gave one, else the data's (NaN ignored).
@@ -42,6 +40,4 @@ export class ScalarQuantity {
   resetRange() {
     this.range = this.fileRange ? [...this.fileRange] : [...this.dataRange];
   }
-
-  dispose() {}
 }

@@ -5,6 +5,7 @@
 import * as THREE from 'three';
 import { arrowInstanceMatrices, automaticLengthScale } from '../geometry_buffers.js';
 import { colorFromSrgb, surfaceMaterial } from '../materials.js';
+import { Quantity } from './quantity.js';
 
 // A unit arrow along +Y from the origin: shaft radius 1 up to 0.72, head radius 2.4 from
 // there to 1. Instance matrices scale X/Z by the arrow's radius and Y by its length.
@@ -34,16 +35,12 @@ function unitArrowGeometry() {
 
 const DEFAULT_ARROW_RGB = [0.1, 0.1, 0.12];
 
-export class VectorQuantity {
+export class VectorQuantity extends Quantity {
   static kind = 'vector';
   static colorsStructure = false;
 
   constructor(source, owner, context) {
-    this.source = source;
-    this.owner = owner;
-    this.context = context;
-    this.name = source.name;
-    this.on = source.on;
+    super(source, owner, context);
     this.visible = source.enabled;
     this.lengthScale = source.lengthScale ?? automaticLengthScale(source.values, context.diagonal);
     this.rgb = source.color || DEFAULT_ARROW_RGB;

@@ -5,7 +5,7 @@ import * as THREE from 'three';
 import { centredFloat32, curveInstanceColors, edgeCylinderMatrices, nodeSphereMatrices } from '../geometry_buffers.js';
 import { pickMaterial, surfaceMaterial } from '../materials.js';
 import { closestPointOnSegmentToRay, distance, pointAt, quantityValuesAt } from '../picking.js';
-import { Structure } from './structure.js';
+import { RadiusStructure } from './structure.js';
 
 function unitTube() {
   // Radius 1, from y = 0 to y = 1: instance matrices put y along the edge.
@@ -14,7 +14,7 @@ function unitTube() {
   return g;
 }
 
-export class CurveNetwork extends Structure {
+export class CurveNetwork extends RadiusStructure {
   static kind = 'curveNetwork';
 
   constructor(source, context) {
@@ -62,17 +62,8 @@ export class CurveNetwork extends Structure {
     this.nodeMaterial.needsUpdate = true;
   }
 
-  optionControls() {
-    return [
-      { key: 'color', label: 'colour', type: 'color' },
-      { key: 'radius', label: 'radius', type: 'number', min: 0, step: this.context.defaultRadius / 4 },
-    ];
-  }
-
-  setOption(key, value) {
-    super.setOption(key, value);
-    if (key === 'color') this.applyColors();
-    else if (key === 'radius') this.updateMatrices();
+  setRadius() {
+    this.updateMatrices();
   }
 
   elementPositionsLocal() {

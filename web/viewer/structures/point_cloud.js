@@ -5,9 +5,9 @@ import * as THREE from 'three';
 import { centredFloat32, spreadOrder } from '../geometry_buffers.js';
 import { colorFromSrgb, pickMaterial, pointSpriteMaterial } from '../materials.js';
 import { pointAt, quantityValuesAt } from '../picking.js';
-import { Structure } from './structure.js';
+import { RadiusStructure } from './structure.js';
 
-export class PointCloud extends Structure {
+export class PointCloud extends RadiusStructure {
   static kind = 'pointCloud';
 
   constructor(source, context) {
@@ -83,17 +83,8 @@ export class PointCloud extends Structure {
     this.material.needsUpdate = true;
   }
 
-  optionControls() {
-    return [
-      { key: 'color', label: 'colour', type: 'color' },
-      { key: 'radius', label: 'radius', type: 'number', min: 0, step: this.context.defaultRadius / 4 },
-    ];
-  }
-
-  setOption(key, value) {
-    super.setOption(key, value);
-    if (key === 'color') this.applyColors();
-    else if (key === 'radius') this.material.uniforms.pointRadius.value = value;
+  setRadius(value) {
+    this.material.uniforms.pointRadius.value = value;
   }
 
   elementPositionsLocal() {

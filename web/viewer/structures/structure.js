@@ -127,3 +127,24 @@ export class Structure {
     for (const q of this.quantities) q.dispose();
   }
 }
+
+// Structures drawn at a world-space radius (point sprites; tubes and node spheres): the
+// panel offers a colour and a radius; a radius edit goes to setRadius(value).
+export class RadiusStructure extends Structure {
+  optionControls() {
+    return [
+      { key: 'color', label: 'colour', type: 'color' },
+      { key: 'radius', label: 'radius', type: 'number', min: 0, step: this.context.defaultRadius / 4 },
+    ];
+  }
+
+  setOption(key, value) {
+    super.setOption(key, value);
+    if (key === 'color') this.applyColors();
+    else if (key === 'radius') this.setRadius(value);
+  }
+
+  setRadius() {
+    throw new Error(`${this.kind} does not implement setRadius`);
+  }
+}
