@@ -79,10 +79,36 @@ const canvasShot = () => page.evaluate(() => {
   for (let i = 0; i < px.length; i++) hash = Math.imul(hash ^ px[i], 16777619);
   return (hash >>> 0).toString(16);
 });
-const canvasCentre = async () => {
-  const box = await page.locator('canvas.tgv-canvas').boundingBox();
-  return { x: box.x + box.width / 2, y: box.y + box.height / 2 };
-};
+// Where the fitted scene's centre is drawn: the middle of the area the toolbar and the open
+// structure panel leave free.
+const canvasCentre = () => page.evaluate(() => window.tgvisViewer.viewCentre());
+// The rectangle (CSS pixels, client coordinates) of the pixels that differ from the
+// background, i.e. where the model is drawn; and the rectangles of the overlays.
+const modelBox = () => page.evaluate(() => {
+  const v = window.tgvisViewer;
+  v.renderNow();
+  const gl = v.renderer.getContext();
+  const w = gl.drawingBufferWidth, h = gl.drawingBufferHeight;
+  const px = new Uint8Array(4 * w * h);
+  gl.readPixels(0, 0, w, h, gl.RGBA, gl.UNSIGNED_BYTE, px);
+  const bg = v.scene.background;
+  const ref = [bg.r, bg.g, bg.b].map((c) => Math.round(255 * (c <= 0.0031308 ? 12.92 * c : 1.055 * c ** (1 / 2.4) - 0.055)));
+  let x0 = w, y0 = h, x1 = -1, y1 = -1;
+  for (let y = 0; y < h; y++) for (let x = 0; x < w; x++) {
+    const i = 4 * (y * w + x);
+    if (Math.abs(px[i] - ref[0]) + Math.abs(px[i + 1] - ref[1]) + Math.abs(px[i + 2] - ref[2]) > 12) {
+      if (x < x0) x0 = x; if (x > x1) x1 = x; if (y < y0) y0 = y; if (y > y1) y1 = y;
+    }
+  }
+  const r = v.canvas.getBoundingClientRect();
+  const k = w / r.width;
+  const rect = (sel) => { const e = document.querySelector(sel); if (!e || !e.offsetParent) return null; const b = e.getBoundingClientRect(); return { left: b.left, top: b.top, right: b.right, bottom: b.bottom }; };
+  return {
+    model: x1 < 0 ? null : { left: r.left + x0 / k, right: r.left + (x1 + 1) / k, top: r.top + (h - 1 - y1) / k, bottom: r.top + (h - y0) / k },
+    panel: rect('.tgv-panel'), toolbar: rect('.tgv-toolbar'), canvas: { left: r.left, top: r.top, right: r.right, bottom: r.bottom },
+  };
+});
+const overlaps = (a, b) => !!(a && b) && a.left < b.right - 0.5 && b.left < a.right - 0.5 && a.top < b.bottom - 0.5 && b.top < a.bottom - 0.5;
 
 try {
   await page.goto(`http://127.0.0.1:${port}/viewer/demo.html`);
@@ -162,6 +188,41 @@ try {
     await page.selectOption('.tgv-clip-axis', 'off');
     await settle();
     assert(before !== clipped, 'clipping at x changed nothing');
+  });
+
+  await check('the structure panel never covers the fitted model; in a narrow view it folds into a button', async () => {
+    // wide: the panel is open and Fit frames the scene beside it and below the toolbar
+    assert(await page.isVisible('.tgv-panel'), 'the panel is open in a 1000 px view');
+    await page.click('.tgv-fit');
+    await settle();
+    let b = await modelBox();
+    assert(b.model, 'the model is drawn');
+    assert(!overlaps(b.model, b.panel), `model ${JSON.stringify(b.model)} under the panel ${JSON.stringify(b.panel)}`);
+    assert(b.model.top >= b.toolbar.bottom - 0.5, `model top ${b.model.top} under the toolbar (bottom ${b.toolbar.bottom})`);
+    const wide = `model x ${b.model.left.toFixed(0)}-${b.model.right.toFixed(0)}, panel right ${b.panel.right.toFixed(0)}`;
+    // narrow (a Studio pane): folded by default, the model still clear of the toolbar
+    await page.setViewportSize({ width: 460, height: 700 });
+    await page.waitForFunction(() => document.querySelector('.tgv-panel-toggle').getAttribute('aria-expanded') === 'false');
+    await settle();
+    assert(!(await page.isVisible('.tgv-panel')), 'the panel is folded in a 460 px view');
+    assert((await page.textContent('.tgv-panel-toggle')).includes('4'), 'the button counts the structures');
+    await page.click('.tgv-fit');
+    await settle();
+    b = await modelBox();
+    assert(b.model && b.model.top >= b.toolbar.bottom - 0.5, `narrow: model ${JSON.stringify(b.model)}, toolbar bottom ${b.toolbar.bottom}`);
+    assert(b.model.left >= b.canvas.left - 0.5 && b.model.right <= b.canvas.right + 0.5, 'narrow: the model fits the width');
+    // the button unfolds it (over the view: it is the user's choice) and folds it again
+    await page.click('.tgv-panel-toggle');
+    assert(await page.isVisible('.tgv-panel .tgv-structure[data-name="terrain"]'), 'the button unfolds the panel');
+    await page.click('.tgv-panel-toggle');
+    assert(!(await page.isVisible('.tgv-panel')), 'and folds it');
+    await page.setViewportSize({ width: 1000, height: 700 });
+    await page.click('.tgv-panel-toggle');   // the user folded it: it stays folded until unfolded
+    await settle();
+    assert(await page.isVisible('.tgv-panel'), 'unfolded again');
+    await page.click('.tgv-fit');
+    await settle();
+    return wide;
   });
 
   await check('keepCamera keeps the view across a re-run; without it the view is reset', async () => {

@@ -2,9 +2,18 @@
 // structure tree with visibility toggles and per-structure options and quantities, colour
 // bars, the pick read-out and a message line for errors and warnings. Plain DOM, styled by
 // one injected stylesheet scoped under .tgv-root, themed through CSS variables.
+//
+// The structure panel folds into the toolbar's "Structures" button: folded by default in a
+// viewer narrower than NARROW_PX (a Studio pane), open in a wider one, until the user
+// chooses. The viewer frames the scene in the area the toolbar and the open panel leave
+// free (reservedInsets), so the panel never covers a fitted model.
 import { COLORMAP_NAMES, colormapRGB, formatNumber } from './colormaps.js';
 
 const STYLE_ID = 'tgv-viewer-style';
+export const NARROW_PX = 600;
+// An open panel is left out of the framed area only while that leaves this share of the
+// width for the model; in a viewer too narrow for that it is a drop-down over the view.
+const MIN_FREE_SHARE = 0.45;
 const CSS = `
 .tgv-root { position: relative; width: 100%; height: 100%; overflow: hidden; font: 12px/1.35 system-ui, sans-serif;
   color: var(--tgv-fg); background: var(--tgv-bg); user-select: none; }
@@ -22,7 +31,11 @@ const CSS = `
 .tgv-title { margin-left: auto; opacity: 0.8; background: var(--tgv-panel); padding: 2px 8px; border-radius: 4px; }
 .tgv-panel { position: absolute; top: 40px; left: 6px; width: 250px; max-height: calc(100% - 50px); overflow: auto;
   background: var(--tgv-panel); border: 1px solid var(--tgv-line); border-radius: 6px; padding: 6px; box-sizing: border-box; }
-.tgv-panel:empty { display: none; }
+.tgv-panel:empty, .tgv-root.tgv-collapsed .tgv-panel { display: none; }
+.tgv-toolbar .tgv-panel-toggle[aria-expanded=true] { border-color: var(--tgv-accent); }
+.tgv-panel-toggle .tgv-badge { margin-left: 4px; opacity: 0.7; }
+.tgv-panel-toggle.tgv-has-warning .tgv-badge::after { content: ' ⚠'; color: var(--tgv-error); }
+.tgv-root.tgv-empty .tgv-toolbar, .tgv-root.tgv-empty .tgv-panel:not(:has(.tgv-message)) { display: none; }
 .tgv-message { white-space: pre-wrap; margin-bottom: 4px; }
 .tgv-message.tgv-error { color: var(--tgv-error); font-weight: 600; }
 .tgv-message.tgv-warning { opacity: 0.8; }
@@ -45,6 +58,7 @@ const CSS = `
 .tgv-ticks span { position: absolute; transform: translateX(-50%); white-space: nowrap; }
 .tgv-pickinfo { position: absolute; left: 264px; bottom: 8px; max-width: 360px; max-height: 45%; overflow: auto;
   background: var(--tgv-panel); border: 1px solid var(--tgv-line); border-radius: 6px; padding: 6px 8px; }
+.tgv-root.tgv-collapsed .tgv-pickinfo { left: 6px; }
 .tgv-pickinfo[hidden] { display: none; }
 .tgv-pickinfo table { border-collapse: collapse; }
 .tgv-pickinfo td { padding: 1px 6px 1px 0; vertical-align: top; }
@@ -72,7 +86,8 @@ const formatVector = (v) => `(${v.map(exact).join(', ')})`;
 
 export class ViewerPanel {
   // actions: callbacks into the viewer {fit, reset, clip(axis, fraction, flip), screenshot,
-  // exportGLB, changed(structure)}: changed() follows any edit the user makes to a structure.
+  // exportGLB, changed(structure), layout()}: changed() follows any edit the user makes to a
+  // structure, layout() a fold or unfold of the panel (the framed area changes).
   constructor(container, actions) {
     this.actions = actions;
     if (!document.getElementById(STYLE_ID)) {
@@ -85,7 +100,15 @@ export class ViewerPanel {
     this.offset = el('input', { type: 'range', class: 'tgv-clip-offset', min: 0, max: 1000, value: 500, title: 'clipping plane position', oninput: () => this.clipChanged() });
     this.flip = el('input', { type: 'checkbox', class: 'tgv-clip-flip', title: 'keep the other side', onchange: () => this.clipChanged() });
     this.title = el('span', { class: 'tgv-title' });
+    this.badge = el('span', { class: 'tgv-badge' });
+    this.toggle = el('button', {
+      class: 'tgv-panel-toggle', title: 'show or hide the structures and their options', 'aria-expanded': 'true',
+      onclick: () => this.setPanelOpen(!this.panelOpen, true),
+    }, ['☰ Structures', this.badge]);
+    this.panelOpen = true;
+    this.panelChosen = false;   // the user folded or unfolded it: width no longer decides
     this.toolbar = el('div', { class: 'tgv-toolbar' }, [
+      this.toggle,
       el('div', { class: 'tgv-group' }, [
         el('button', { class: 'tgv-fit', text: 'Fit', title: 'frame the whole scene', onclick: () => actions.fit() }),
         el('button', { class: 'tgv-reset', text: 'Reset', title: "the scene's camera (or the framed view)", onclick: () => actions.reset() }),
@@ -106,6 +129,41 @@ export class ViewerPanel {
     container.append(this.root);
   }
 
+  // Folds (false) or unfolds the structure panel; byUser: the user's choice, kept from then on.
+  setPanelOpen(open, byUser = false) {
+    if (byUser) this.panelChosen = true;
+    if (open === this.panelOpen) return;
+    this.panelOpen = open;
+    this.root.classList.toggle('tgv-collapsed', !open);
+    this.toggle.setAttribute('aria-expanded', String(open));
+    this.actions.layout?.();
+  }
+
+  // The viewer's size changed: a narrow viewer folds the panel, a wide one unfolds it,
+  // unless the user has chosen.
+  layout(width) {
+    if (!this.panelChosen) this.setPanelOpen(width >= NARROW_PX);
+    // below the toolbar, however many rows it wraps to
+    const bar = this.toolbar.offsetHeight;
+    if (bar) this.panel.style.top = `${6 + bar + 6}px`;
+    this.panel.style.maxHeight = `calc(100% - ${bar + 24}px)`;
+  }
+
+  // CSS pixels at the top (toolbar) and the left (the open panel) of the view that the
+  // framed scene keeps clear of.
+  reservedInsets() {
+    const root = this.root.getBoundingClientRect();
+    const bar = this.toolbar.getBoundingClientRect();
+    const top = this.toolbar.offsetParent && bar.height ? Math.max(0, bar.bottom - root.top) + 4 : 0;
+    let left = 0;
+    if (this.panelOpen && this.tree.childElementCount && this.panel.offsetParent) {
+      const p = this.panel.getBoundingClientRect();
+      const right = p.right - root.left + 4;
+      if (p.width && root.width - right >= MIN_FREE_SHARE * root.width) left = right;
+    }
+    return { top, left };
+  }
+
   setTheme(theme) {
     this.root.classList.toggle('tgv-light', theme === 'light');
     this.root.classList.toggle('tgv-dark', theme !== 'light');
@@ -118,6 +176,9 @@ export class ViewerPanel {
 
   // kind: 'error' | 'warning' | '' (clears when text is empty).
   showMessage(text, kind = '') {
+    // an error is not left in a folded panel; a warning marks the Structures button
+    if (text && kind === 'error') this.setPanelOpen(true);
+    this.toggle.classList.toggle('tgv-has-warning', !!text && kind === 'warning');
     this.message.textContent = text || '';
     this.message.className = `tgv-message${kind ? ` tgv-${kind}` : ''}`;
     this.message.hidden = !text;
@@ -131,6 +192,7 @@ export class ViewerPanel {
   // ---------------------------------------------------------------- structure tree
   showStructures(structures) {
     this.tree.replaceChildren(...structures.map((s) => this.structureNode(s)));
+    this.badge.textContent = structures.length ? String(structures.length) : '';
   }
 
   structureNode(s) {

@@ -60,8 +60,10 @@ export class TgvisViewer {
       screenshot: () => this.screenshot().then((b) => download(b, 'scene.png')),
       exportGLB: () => this.exportGLB().then((b) => download(b, 'scene.glb')),
       changed: (s) => { if (s) s.userEdited = true; this.updateColorbars(); this.requestRender(); },
+      layout: () => this.layoutChanged(),
     });
     this.panel.setTheme(theme);
+    this.panel.root.classList.add('tgv-empty');   // until a scene is shown (no toolbar over nothing)
     this.theme = theme;
 
     this.renderer = new THREE.WebGLRenderer({ antialias, powerPreference: 'high-performance' });
@@ -189,6 +191,7 @@ export class TgvisViewer {
     const points = this.structures.reduce((n, s) => n + (s.kind === 'pointCloud' ? s.source.pointCount : 0), 0);
     this.fullFrameMs = 0;
     this.timeNextFullFrame = points >= LOD_MIN_POINTS;
+    this.panel.root.classList.remove('tgv-empty');
     this.panel.setTitle(data.title);
     this.panel.showMessage(warnings.join('\n'), warnings.length ? 'warning' : '');
     this.panel.showStructures(this.structures);
@@ -204,6 +207,7 @@ export class TgvisViewer {
   clear() {
     this.removeStructures();
     this.sceneData = null;
+    this.panel.root.classList.add('tgv-empty');
     this.pickRanges.clear();
     this.panel.showStructures([]);
     this.panel.setTitle('');
@@ -279,19 +283,30 @@ export class TgvisViewer {
     this.requestRender();
   }
 
-  // Frame the bounding sphere, keeping the current viewing direction.
+  // Frame the bounding sphere in the free area (what the toolbar and the open structure
+  // panel leave), keeping the current viewing direction.
   fitView() {
     const radius = Math.max(this.bounds.diagonal / 2, 1e-9);
     const dir = this.camera.position.clone().sub(this.controls.target);
     if (dir.lengthSq() === 0 || !Number.isFinite(dir.lengthSq())) dir.copy(DEFAULT_VIEW_DIRECTION);
     dir.normalize();
-    const vfov = THREE.MathUtils.degToRad(this.camera.fov);
-    const hfov = 2 * Math.atan(Math.tan(vfov / 2) * this.camera.aspect);
-    const distance = (1.08 * radius) / Math.sin(Math.min(vfov, hfov) / 2);
+    this.applyViewOffset();
+    const { h, free } = this.viewArea();
+    const t = Math.tan(THREE.MathUtils.degToRad(this.camera.fov) / 2);
+    const halfV = Math.atan((t * free.height) / h);
+    const halfH = Math.atan((t * free.width) / h);
+    const distance = (1.08 * radius) / Math.sin(Math.min(halfV, halfH));
     this.controls.target.set(0, 0, 0);  // the bounds' centre is the local origin
     this.camera.position.copy(dir.multiplyScalar(distance));
     this.controls.update();
+    this.fitted = true;   // until the camera is moved: a fitted view stays fitted on layout changes
     this.requestRender();
+  }
+
+  // The free area changed (the panel folded or unfolded, the view resized).
+  layoutChanged() {
+    if (this.fitted) this.fitView();
+    else { this.applyViewOffset(); this.requestRender(); }
   }
 
   // The scene's own camera (plot.setCamera) if it has one, else the default framed view.
@@ -343,17 +358,47 @@ export class TgvisViewer {
     this.requestRender();
   }
 
+  // The view's size and its free rectangle (CSS pixels from the view's top left): the part
+  // the toolbar and the open structure panel do not cover.
+  viewArea() {
+    const w = Math.max(1, this.panel.root.clientWidth);
+    const h = Math.max(1, this.panel.root.clientHeight);
+    const { top, left } = this.panel.reservedInsets();
+    const l = Math.min(left, 0.6 * w);
+    const t = Math.min(top, 0.5 * h);
+    return { w, h, free: { left: l, top: t, width: w - l, height: h - t } };
+  }
+
+  // The projection's centre at the free rectangle's centre (three's view offset), so the
+  // scene's centre, the orbit target, sits in the middle of what is visible.
+  applyViewOffset() {
+    const { w, h, free } = this.viewArea();
+    const dx = free.left / 2;
+    const dy = free.top / 2;
+    if (dx === 0 && dy === 0) this.camera.clearViewOffset();
+    else this.camera.setViewOffset(w, h, -dx, -dy, w, h);
+    this.camera.updateProjectionMatrix();
+  }
+
+  // Client coordinates of the free area's centre: where the fitted scene's centre is drawn.
+  viewCentre() {
+    const r = this.canvas.getBoundingClientRect();
+    const { free } = this.viewArea();
+    return { x: r.left + free.left + free.width / 2, y: r.top + free.top + free.height / 2 };
+  }
+
   // ---------------------------------------------------------------- drawing
   resize() {
     const w = Math.max(1, this.panel.root.clientWidth);
     const h = Math.max(1, this.panel.root.clientHeight);
     this.renderer.setSize(w, h, false);
     this.camera.aspect = w / h;
-    this.camera.updateProjectionMatrix();
-    this.requestRender();
+    this.panel.layout(w);
+    this.layoutChanged();
   }
 
   cameraMoved() {
+    this.fitted = false;
     this.cameraMoving = true;
     clearTimeout(this.restTimer);
     this.restTimer = setTimeout(() => { this.cameraMoving = false; this.requestRender(); }, REST_MS);
