@@ -80,24 +80,44 @@ export function registerProviders(monaco, ask, pathOf, uriFor) {
     field: K.Field, class: K.Class, constant: K.Constant, type: K.TypeParameter, keyword: K.Keyword,
   };
   const disposables = [];
+  // Typing `.` after a value, `::` after a module alias or `"` after `import` opens the list
+  // (no Ctrl+Space needed); a `:` alone, a decimal point or any other quote does not.
+  const triggered = (model, position, ch) => {
+    const before = model.getLineContent(position.lineNumber).slice(0, position.column - 1);
+    if (ch === ':') return before.endsWith('::');
+    if (ch === '"') return /\bimport\s+"$/.test(before);
+    if (ch === '.') return !/(^|[^A-Za-z0-9_])\d+\.$/.test(before);
+    return true;
+  };
+  // A function or method is inserted as its name: `(` then opens the argument list (Monaco
+  // closes it, signature help shows the parameters), so a habitual `(` after accepting
+  // `area` gives `area()`, never `area()(` or `area(()`. Typing `(` while the list is open
+  // accepts the selected name too.
+  const isCall = (it) => (it.kind === 'function' || it.kind === 'method') && /^[A-Za-z_][A-Za-z0-9_]*\(/.test(it.insertText ?? '');
   disposables.push(monaco.languages.registerCompletionItemProvider('tglang', {
     triggerCharacters: ['.', ':', '"'],
-    async provideCompletionItems(model, position) {
+    async provideCompletionItems(model, position, context) {
+      if (context?.triggerKind === monaco.languages.CompletionTriggerKind.TriggerCharacter &&
+        !triggered(model, position, context.triggerCharacter)) return { suggestions: [] };
       const answer = await ask('completion', pathOf(model), position.lineNumber, position.column);
       if (!answer?.items) return { suggestions: [] };
       const word = model.getWordUntilPosition(position);
       const range = new monaco.Range(position.lineNumber, word.startColumn, position.lineNumber, word.endColumn);
       return {
-        suggestions: answer.items.map((it) => ({
-          label: it.label,
-          kind: kinds[it.kind] ?? K.Text,
-          detail: it.detail,
-          documentation: it.documentation,
-          insertText: it.insertText ?? it.label,
-          insertTextRules: it.insertTextFormat === 'snippet'
-            ? monaco.languages.CompletionItemInsertTextRule.InsertAsSnippet : undefined,
-          range,
-        })),
+        suggestions: answer.items.map((it) => {
+          const call = isCall(it);
+          return {
+            label: it.label,
+            kind: kinds[it.kind] ?? K.Text,
+            detail: it.detail,
+            documentation: it.documentation,
+            insertText: call ? it.label : (it.insertText ?? it.label),
+            insertTextRules: !call && it.insertTextFormat === 'snippet'
+              ? monaco.languages.CompletionItemInsertTextRule.InsertAsSnippet : undefined,
+            commitCharacters: call ? ['('] : undefined,
+            range,
+          };
+        }),
       };
     },
   }));

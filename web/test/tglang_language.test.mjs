@@ -28,6 +28,7 @@ function fakeMonaco() {
     languages: {
       CompletionItemKind: { Module: 8, Function: 1, Method: 0, Variable: 4, Field: 3, Class: 5, Constant: 14, TypeParameter: 24, Keyword: 17, Text: 18 },
       CompletionItemInsertTextRule: { InsertAsSnippet: 4 },
+      CompletionTriggerKind: { Invoke: 0, TriggerCharacter: 1 },
       registerCompletionItemProvider: reg('completion'),
       registerHoverProvider: reg('hover'),
       registerSignatureHelpProvider: reg('signature'),
@@ -45,7 +46,8 @@ test('providers ask the engine with 1-based positions and map its JSON to Monaco
     completion: { items: [
       { label: 'vertexCount', kind: 'method', detail: 'surfaceMesh.vertexCount() -> int', documentation: 'Vertex slots.', insertText: 'vertexCount()', insertTextFormat: 'plain' },
       { label: 'edgeSplit', kind: 'method', detail: '', documentation: '', insertText: 'edgeSplit($0)', insertTextFormat: 'snippet' },
-      { label: 'sm', kind: 'module', detail: '', documentation: '', insertText: 'sm', insertTextFormat: 'plain' }] },
+      { label: 'sm', kind: 'module', detail: '', documentation: '', insertText: 'sm', insertTextFormat: 'plain' },
+      { label: 'tpl', kind: 'keyword', detail: '', documentation: '', insertText: 'tpl {$0}', insertTextFormat: 'snippet' }] },
     hover: { contents: [{ value: '```tglang\nmath::sqrt(double) -> double\n```' }], range: { startLineNumber: 6, startColumn: 24, endLineNumber: 6, endColumn: 28 } },
     signature: { signatures: [{ label: 'helper(int a, double b) -> double', documentation: '', parameters: [{ label: [7, 12] }, { label: [14, 22] }] }], activeSignature: 0, activeParameter: 1 },
     definition: { locations: [{ file: 'lib/util.tg', range: { startLineNumber: 2, startColumn: 6, endLineNumber: 2, endColumn: 12 } }] },
@@ -56,11 +58,18 @@ test('providers ask the engine with 1-based positions and map its JSON to Monaco
 
   const c = await monaco.providers.completion.provideCompletionItems(model, position);
   assert.deepEqual(asked.at(-1), ['completion', 'main.tg', 4, 5]);
-  assert.equal(c.suggestions.length, 3);
+  assert.equal(c.suggestions.length, 4);
   assert.equal(c.suggestions[0].kind, 0);
-  assert.equal(c.suggestions[0].insertTextRules, undefined);
-  assert.equal(c.suggestions[1].insertTextRules, 4);
+  // calls are inserted as their name; `(` accepts them and opens the argument list
+  for (const [i, name] of [[0, 'vertexCount'], [1, 'edgeSplit']]) {
+    assert.equal(c.suggestions[i].insertText, name);
+    assert.equal(c.suggestions[i].insertTextRules, undefined);
+    assert.deepEqual(c.suggestions[i].commitCharacters, ['(']);
+  }
   assert.equal(c.suggestions[2].kind, 8);
+  assert.equal(c.suggestions[2].commitCharacters, undefined);
+  assert.equal(c.suggestions[3].insertText, 'tpl {$0}');
+  assert.equal(c.suggestions[3].insertTextRules, 4);
   assert.deepEqual({ ...c.suggestions[0].range }, { startLineNumber: 4, startColumn: 3, endLineNumber: 4, endColumn: 5 });
 
   const h = await monaco.providers.hover.provideHover(model, position);
@@ -88,4 +97,20 @@ test('empty answers and a busy engine (null) give Monaco nothing, never an error
     reg.dispose();
     assert.deepEqual(Object.keys(monaco.providers), []);
   }
+});
+
+test('trigger characters: `.` after a value, `::` and `import "` open the list; `:`, `1.` and other quotes do not', async () => {
+  const monaco = fakeMonaco();
+  let asked = 0;
+  registerProviders(monaco, async () => { asked++; return { items: [{ label: 'area', kind: 'method', insertText: 'area()', insertTextFormat: 'plain' }] }; },
+    (m) => m.uri.path.slice(1), () => null);
+  const at = (line, ch) => monaco.providers.completion.provideCompletionItems(
+    { ...model, getLineContent: () => line }, { lineNumber: 1, column: line.length + 1 }, { triggerKind: 1, triggerCharacter: ch });
+  for (const [line, ch] of [['m.', '.'], ['sm::', ':'], ['import "', '"'], ['x = f(a).', '.']]) {
+    assert.equal((await at(line, ch)).suggestions.length, 1, line);
+  }
+  for (const [line, ch] of [['for x :', ':'], ['double d = 1.', '.'], ['print("', '"']]) {
+    assert.deepEqual((await at(line, ch)).suggestions, [], line);
+  }
+  assert.equal(asked, 4);
 });
