@@ -13,6 +13,7 @@ let interruptFlag = null;   // Int32Array on a SharedArrayBuffer from the page, 
 let repl = null;
 const projectFiles = new Set();  // paths the page wrote (sources and inputs); others are outputs
 let queue = Promise.resolve();
+let stopAsked = false;      // a 'stop' message came during the current run
 const PROGRESS_MS = 100;
 
 // A program can print faster than any terminal shows (a print loop makes ~50 MB/s): output
@@ -107,10 +108,15 @@ const handlers = {
     // the page, and a page busy with them answers Stop late.
     let lastProgress = 0;
     const gate = outputGate(id);
+    // Once Stop is asked for, stderr is held back until the run ends: a stopped run's
+    // interrupt trace (error.text) is left out, the page prints one line of its own.
+    stopAsked = false;
+    let held = '';
+    const stopping = () => stopAsked || (interruptFlag !== null && Atomics.load(interruptFlag, 0) !== 0);
     const result = await engine.run(msg.path, msg.args ?? [], {
       interruptFlag: interruptFlag ?? undefined,
       onStdout: (text) => gate.send('stdout', text),
-      onStderr: (text) => gate.send('stderr', text),
+      onStderr: (text) => { if (stopping()) held += text; else gate.send('stderr', text); },
       onProgress: (p) => {
         const t = performance.now();
         if (t - lastProgress < PROGRESS_MS) return;
@@ -118,6 +124,11 @@ const handlers = {
         post({ type: 'progress', id, ...p });
       },
     });
+    if (result.stopped && result.error?.text) {
+      const at = held.lastIndexOf(result.error.text);
+      if (at >= 0) held = held.slice(0, at) + held.slice(at + result.error.text.length);
+    }
+    if (held) gate.send('stderr', held);
     gate.end();
     const { outputs, transfer } = collectOutputs();
     return new Transfer({ ...result, outputs }, transfer);
@@ -150,6 +161,7 @@ const handlers = {
 self.onmessage = (event) => {
   const msg = event.data;
   if (msg.type === 'stop') {   // not queued: it must reach a run in progress
+    stopAsked = true;
     engine?.stop();
     return;
   }

@@ -63,6 +63,8 @@ class WorkerHandle {
   }
 }
 
+export { STOP_GRACE_MS };
+
 export class EngineClient {
   #url;
   #active;
@@ -70,7 +72,7 @@ export class EngineClient {
   #synced = new Map();       // path -> the data object last sent to the active worker
   #busy = null;              // {kind: 'run'|'repl', promise, finish}
   onStatus = () => {};       // (text) engine state for the status bar
-  onReplaced = () => {};     // (reason) the worker was replaced (REPL state is gone)
+  onReplaced = () => {};     // (reason, {stop}) the worker was replaced (REPL state is gone); stop: by Stop's watchdog
   hasServices = false;       // the engine answers language-service requests (engine.services)
 
   constructor(workerUrl) {
@@ -186,7 +188,7 @@ export class EngineClient {
     else busy.stopRequested = true;   // still waiting for the engine to load
     const timer = setTimeout(() => {
       if (this.#busy !== busy) return;
-      this.#replace(`the engine did not stop within ${STOP_GRACE_MS} ms; it was restarted`);
+      this.#replace(`the engine did not stop within ${STOP_GRACE_MS} ms; it was restarted`, { stop: true });
       busy.finish({
         exitCode: 1, stopped: true, killed: true, outputs: [], diagnostics: [], ticks: 0, elapsedMs: 0,
         error: { category: 'tgInterrupt', message: 'interrupted (the engine was restarted)', file: '', line: 0, column: 0, text: '' },
@@ -196,7 +198,7 @@ export class EngineClient {
   }
 
   // Terminates the active worker and promotes the spare (its files re-sent).
-  #replace(reason) {
+  #replace(reason, info = {}) {
     this.replacements++;
     const old = this.#active;
     this.#active = this.#spare ?? this.#start();
@@ -206,6 +208,6 @@ export class EngineClient {
     this.#synced.clear();
     this.#active.ready.then(() => { this.#spare = this.#start(); });
     this.sync(files).catch(() => {});
-    this.onReplaced(reason);
+    this.onReplaced(reason, info);
   }
 }
