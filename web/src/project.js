@@ -7,6 +7,7 @@ export const MESH_EXTENSIONS = ['.stl', '.obj', '.off', '.ply', '.xyz'];
 export const MAX_FILE_BYTES = 256 << 20;       // per input file: the engine's heap is 1 GB
 export const MAX_TEXT_BYTES = 4 << 20;         // an editor tab; larger text is data, not a program
 export const MAX_PROJECT_BYTES = 512 << 20;
+export const MAX_SAVED_OUTPUT_BYTES = 64 << 20;   // run outputs autosaved with the project (web/README.md)
 const MAX_SHARE_CHARS = 64 * 1024;             // a longer URL is often cut by chat apps and servers
 
 export const isText = (path) => TEXT_EXTENSIONS.some((e) => path.toLowerCase().endsWith(e));
@@ -23,6 +24,51 @@ export function checkPath(path) {
   if (parts.some((s) => s === '' || s === '.' || s === '..')) throw new UserError(`'${p}': empty, '.' or '..' parts are not allowed`);
   if (/[\x00-\x1f"*:<>?|]/.test(p)) throw new UserError(`'${p}': control characters and "*:<>?| are not allowed`);
   return p;
+}
+
+// ---------------------------------------------------------------- imports across a rename
+// `import "PATH"` at the start of a line; PATH is relative to the importing file's folder
+// (docs/language.md §7); library modules ("math", "geometry/surface_mesh") are not files.
+const IMPORT_LINE = /^([ \t]*import[ \t]+")([^"\n]*)(")/gm;
+const folderOf = (p) => p.slice(0, p.lastIndexOf('/') + 1);
+function joinPath(folder, rel) {
+  const out = [];
+  for (const part of (folder + rel).split('/')) {
+    if (part === '..') { if (!out.length) return null; out.pop(); } else if (part !== '.' && part !== '') out.push(part);
+  }
+  return out.join('/');
+}
+function relativePath(folder, target) {
+  const a = folder.split('/').filter(Boolean);
+  const b = target.split('/');
+  let i = 0;
+  while (i < a.length && i < b.length - 1 && a[i] === b[i]) i++;
+  return [...a.slice(i).map(() => '..'), ...b.slice(i)].join('/');
+}
+// The files whose imports a rename from -> to breaks, with their text fixed:
+// [{path, text, lines}]. The renamed file's own relative imports follow it to its new folder.
+export function importUpdates(files, from, to) {
+  const updates = [];
+  for (const [path, text] of files) {
+    if (typeof text !== 'string' || !path.endsWith('.tg')) continue;
+    const self = path === to;
+    const oldFolder = folderOf(self ? from : path);
+    const newFolder = folderOf(path);
+    let lines = 0;
+    const fixed = text.replace(IMPORT_LINE, (whole, head, rel, tail) => {
+      const target = joinPath(oldFolder, rel);
+      let now = null;
+      if (target === from) now = to;                                   // an import of the renamed file
+      else if (self && target !== null && files.has(target)) now = target;   // the moved file's own import
+      if (now === null) return whole;
+      const replacement = relativePath(newFolder, now);
+      if (replacement === rel) return whole;
+      lines++;
+      return head + replacement + tail;
+    });
+    if (lines) updates.push({ path, text: fixed, lines });
+  }
+  return updates;
 }
 
 // ---------------------------------------------------------------- IndexedDB autosave
@@ -56,6 +102,21 @@ export async function save(state, key = 'current') {
     tx.onerror = () => reject(tx.error);
     tx.onabort = () => reject(tx.error ?? new Error('autosave aborted (storage full?)'));
   });
+}
+
+// The outputs of the last run as they are autosaved: in the order the run wrote them, up to
+// MAX_SAVED_OUTPUT_BYTES together; the ones past the bound are marked kept: false (listed
+// in this tab, gone after a reload).
+export function outputsToSave(outputs) {
+  let total = 0;
+  const kept = [];
+  for (const o of outputs) {
+    o.kept = total + o.data.byteLength <= MAX_SAVED_OUTPUT_BYTES;
+    if (!o.kept) continue;
+    total += o.data.byteLength;
+    kept.push({ path: o.path, size: o.size, data: o.data });
+  }
+  return kept;
 }
 
 // ---------------------------------------------------------------- zip

@@ -54,3 +54,24 @@ test('input meshes: a quick look refuses what is obviously not that format', { s
   assert.match(project.checkMeshFile('g.exe', new Uint8Array([1])), /not an input mesh/);
   assert.match(project.checkMeshFile('h.xyz', new Uint8Array(0)), /empty/);
 });
+
+test('a rename rewrites the imports that name the file, relative to each importer; the moved file keeps its own', { skip }, () => {
+  const files = new Map([
+    ['main.tg', 'import "lib.tg" as lib;\nimport "math" as math;\n// import "lib.tg" as old;\nprint(lib::f());\n'],
+    ['sub/use.tg', 'import "../lib.tg" as l;\n  import "other.tg" as o;\n'],
+    ['sub/other.tg', 'func g() -> int { return 2; }\n'],
+    ['lib.tg', 'import "sub/other.tg" as o;\nfunc f() -> int { return o::g(); }\n'],
+    ['data/m.stl', new Uint8Array([1])],
+  ]);
+  // lib.tg -> tools/lib2.tg, as renameFile leaves the map (the new name holds the text)
+  files.set('tools/lib2.tg', files.get('lib.tg'));
+  files.delete('lib.tg');
+  const updates = new Map(project.importUpdates(files, 'lib.tg', 'tools/lib2.tg').map((u) => [u.path, u]));
+  assert.deepEqual([...updates.keys()].sort(), ['main.tg', 'sub/use.tg', 'tools/lib2.tg']);
+  assert.equal(updates.get('main.tg').text, 'import "tools/lib2.tg" as lib;\nimport "math" as math;\n// import "lib.tg" as old;\nprint(lib::f());\n');
+  assert.equal(updates.get('main.tg').lines, 1);
+  assert.equal(updates.get('sub/use.tg').text, 'import "../tools/lib2.tg" as l;\n  import "other.tg" as o;\n');
+  assert.equal(updates.get('tools/lib2.tg').text, 'import "../sub/other.tg" as o;\nfunc f() -> int { return o::g(); }\n');
+  // nothing imports it: nothing to do
+  assert.deepEqual(project.importUpdates(new Map([['a.tg', 'print(1);\n'], ['b.tg', '']]), 'c.tg', 'd.tg'), []);
+});
