@@ -75,3 +75,14 @@ test('a rename rewrites the imports that name the file, relative to each importe
   // nothing imports it: nothing to do
   assert.deepEqual(project.importUpdates(new Map([['a.tg', 'print(1);\n'], ['b.tg', '']]), 'c.tg', 'd.tg'), []);
 });
+
+test('run outputs are kept for the autosave up to the bound, in the order written; the rest are marked', { skip }, () => {
+  const mb = (n) => new Uint8Array(n << 20);
+  const outputs = [{ path: 'a.tgvis', size: 40 << 20, data: mb(40) }, { path: 'b.off', size: 30 << 20, data: mb(30) },
+    { path: 'c.txt', size: 20 << 20, data: mb(20) }, { path: 'd.tgvis', size: 5, data: new Uint8Array(5) }];
+  const kept = project.outputsToSave(outputs);
+  assert.deepEqual(kept.map((o) => o.path), ['a.tgvis', 'c.txt', 'd.tgvis']);
+  assert.ok(kept.reduce((n, o) => n + o.data.byteLength, 0) <= project.MAX_SAVED_OUTPUT_BYTES);
+  assert.deepEqual(outputs.map((o) => o.kept), [true, false, true, true]);
+  assert.equal(project.MAX_SAVED_OUTPUT_BYTES, 64 << 20);
+});
