@@ -2,11 +2,11 @@
 // worker) makes the page usable with a plain text editor; Monaco (monaco_editor.js) replaces
 // it when it has loaded; the engine's wasm compiles in its worker meanwhile.
 import './app.css';
-import { EngineClient } from './engine_client.js';
+import { EngineClient, STOP_GRACE_MS } from './engine_client.js';
 import { createTerminal, ansi } from './terminal.js';
 import { createViewerPanel } from './viewer_panel.js';
 import * as project from './project.js';
-import { UserError, isText, extension, checkPath } from './project.js';
+import { UserError, isText, extension, checkPath, importUpdates } from './project.js';
 
 const $ = (id) => document.getElementById(id);
 const timings = { start: performance.now() };
@@ -49,12 +49,17 @@ const terminal = createTerminal($('terminal'), {
   onInterrupt: () => stop(),
 }, { theme: state.theme });
 const viewerPromise = fetch('build-info.json').then((r) => r.json()).catch(() => ({}))
-  .then((info) => createViewerPanel($('viewer'), { hasViewer: !!info.hasViewer, theme: state.theme }));
+  .then((info) => createViewerPanel($('viewer'), {
+    hasViewer: !!info.hasViewer, theme: state.theme,
+    actions: { run: () => run(), examples: () => toggleGallery(true) },
+  }));
 
 let statusFromCheck = false;   // the status line shows the checker's problems (a check may replace it)
-function setStatus(text, fromCheck = false) {
+let statusFromRun = false;     // it shows how the last run ended (an edit makes that stale)
+function setStatus(text, fromCheck = false, fromRun = false) {
   $('status').textContent = text;
   statusFromCheck = fromCheck;
+  statusFromRun = fromRun;
 }
 function showBanner(text) {
   $('banner').textContent = text;
@@ -72,17 +77,20 @@ function report(e, what) {
 let saveTimer = null;
 let saveFailureReported = false;
 function scheduleSave() {
+  if (readOnly) return;   // another tab edits the project (see "one editing tab")
   clearTimeout(saveTimer);
   $('save-state').textContent = 'editing…';
   saveTimer = setTimeout(saveNow, SAVE_DELAY_MS);
 }
 async function saveNow() {
   clearTimeout(saveTimer);
+  if (readOnly) return;
   try {
     await project.save({ files: [...state.files], open: state.open, active: state.active, args: $('args').value, savedAt: Date.now() });
     $('save-state').textContent = 'saved';
     localStorage.removeItem(PENDING_KEY);
     saveFailureReported = false;
+    channel?.postMessage({ type: 'saved' });   // read-only tabs follow
   } catch (e) {
     $('save-state').textContent = 'not saved';
     // once per failure streak, not at every keystroke
@@ -94,7 +102,7 @@ async function saveNow() {
 // to localStorage synchronously when the page goes away, and win at start-up if newer.
 const PENDING_KEY = 'tglang-pending-edits';
 function savePendingSync() {
-  if ($('save-state').textContent === 'saved') return;
+  if (readOnly || $('save-state').textContent === 'saved') return;
   try {
     const text = [...state.files].filter(([, d]) => typeof d === 'string');
     localStorage.setItem(PENDING_KEY, JSON.stringify({ savedAt: Date.now(), files: text, active: state.active, open: state.open }));
@@ -109,6 +117,143 @@ function takePending(saved) {
   for (const [p, d] of pending.files) if (typeof p === 'string' && typeof d === 'string') files.set(p, d);
   return { ...saved, files: [...files], active: pending.active, open: pending.open, savedAt: pending.savedAt };
 }
+// The last run's outputs (.tgvis, .off, ...) under their own key, written when a run (or a
+// new project) changes them, not at every keystroke: a reload lists them again.
+async function saveOutputs() {
+  if (readOnly) return;
+  try {
+    await project.save({ outputs: project.outputsToSave([...state.outputs.values()]), savedAt: Date.now() }, 'current-outputs');
+  } catch (e) {
+    report(e, 'the outputs could not be autosaved');
+  }
+}
+async function restoreOutputs() {
+  let saved = null;
+  try { saved = await project.loadSaved('current-outputs'); } catch { /* none */ }
+  const list = Array.isArray(saved?.outputs) ? saved.outputs.filter((o) => typeof o?.path === 'string' && o.data instanceof Uint8Array) : [];
+  state.outputs = new Map(list.map((o) => [o.path, { path: o.path, size: o.size ?? o.data.byteLength, data: o.data, kept: true }]));
+  renderOutputs();
+  const scenes = list.filter((o) => o.path.endsWith('.tgvis'));
+  if (scenes.length) viewScene(scenes[scenes.length - 1].path);
+}
+
+// ---------------------------------------------------------------- one editing tab
+// Tabs of the Studio share one autosave. One tab edits (it holds a Web Lock); another is
+// read-only and follows the editing tab's saves, until the user moves editing to it ("Edit
+// here instead": the editing tab saves, becomes read-only and hands the lock over) or the
+// editing tab closes (the lock passes by itself). No tab overwrites another's edits.
+const LOCK_NAME = 'tglang-studio-project';
+const LOCK_WAIT_MS = 400;   // a reload's new page may start before the old one let go
+const channel = typeof BroadcastChannel === 'function' ? new BroadcastChannel('tglang-studio') : null;
+let readOnly = false;
+let releaseLock = null;
+let lockQueued = false;
+
+function holdLock() { return new Promise((resolve) => { releaseLock = resolve; }); }
+
+// Resolves true if this tab holds the lock within `waitMs`; else false, and the request stays
+// queued: when it is granted later, onLater() runs (this tab then edits).
+function requestLock(waitMs, onLater) {
+  if (!navigator.locks) return Promise.resolve(true);   // no Web Locks: nothing to coordinate with
+  return new Promise((resolve) => {
+    let decided = false;
+    const timer = setTimeout(() => { decided = true; resolve(false); }, waitMs);
+    lockQueued = true;
+    navigator.locks.request(LOCK_NAME, (lock) => {
+      lockQueued = false;
+      clearTimeout(timer);
+      if (!decided) { decided = true; resolve(true); } else onLater();
+      return holdLock();
+    }).catch((e) => {   // stolen by a tab that could not reach this one
+      lockQueued = false;
+      if (e?.name === 'AbortError') becomeReadOnly('Another tab took over editing this project');
+    });
+  });
+}
+
+function setReadOnly(on, text = '') {
+  readOnly = on;
+  document.body.classList.toggle('read-only', on);
+  $('tab-lock').hidden = !on;
+  $('tab-lock-text').textContent = text;
+  if ($('plain-editor')) $('plain-editor').readOnly = on;   // until Monaco replaces it
+  editor?.setReadOnly(on);
+  $('args').readOnly = on;
+  if (on) { clearTimeout(saveTimer); $('save-state').textContent = 'read-only'; }
+}
+
+// Project changes in a read-only tab are refused with the way out.
+function refuseReadOnly() {
+  if (readOnly) report(new UserError('this tab is read-only (the project is edited in another tab): press "Edit here instead" first'));
+  return readOnly;
+}
+
+function becomeReadOnly(why) {
+  setReadOnly(true, `${why}: this tab is read-only and shows that tab's saved work.`);
+  if (!lockQueued) requestLock(0, () => becomeEditor('The other tab closed'));
+}
+
+async function becomeEditor(why) {
+  let saved = null;
+  try { saved = takePending(await project.loadSaved()); } catch (e) { report(e, 'the saved project cannot be read'); }
+  setReadOnly(false);
+  if (shareUnsaved) {
+    // a share link opened while read-only: it becomes the project now, the saved one is kept
+    shareUnsaved = false;
+    if (saved) await project.save(saved, 'before-share').catch(() => {});
+    scheduleSave();
+    saveOutputs();
+  } else {
+    if (saved?.files?.length) applySaved(saved);
+    await restoreOutputs();
+    $('save-state').textContent = 'saved';
+  }
+  terminal.info(`${why}: this tab edits the project now.`);
+}
+let shareUnsaved = false;   // a share link was opened in a read-only tab (not saved yet)
+
+// Shows a saved project; keepView: stay on the file shown (a read-only tab following).
+function applySaved(saved, { keepView = false } = {}) {
+  const files = new Map(saved.files.filter(([p, d]) => typeof p === 'string' && (typeof d === 'string' || d instanceof Uint8Array)));
+  if (!files.size) return false;
+  if (keepView && files.size === state.files.size && [...files].every(([p, d]) => state.files.get(p) === d)) return true;
+  const outputs = state.outputs;
+  const view = keepView && files.has(state.active) ? { open: state.open.filter((p) => files.has(p)), active: state.active } : saved;
+  setProject(files, view);
+  if (keepView) { state.outputs = outputs; renderOutputs(); }
+  if (typeof saved.args === 'string') $('args').value = saved.args;
+  return true;
+}
+
+async function takeOverEditing() {
+  if (!readOnly) return;
+  $('tab-lock-take').disabled = true;
+  $('tab-lock-text').textContent = 'Asking the other tab to save and hand over…';
+  channel?.postMessage({ type: 'take-over' });
+  // the other tab answers by saving and releasing the lock, which grants this tab's queued
+  // request (becomeEditor)
+  await new Promise((r) => setTimeout(r, 3000));
+  if (readOnly) $('tab-lock-text').textContent = 'The other tab does not answer (is it frozen?): close or reload it, then this tab edits.';
+}
+$('tab-lock-take').onclick = () => takeOverEditing().finally(() => { $('tab-lock-take').disabled = false; });
+
+let followTimer = null;
+channel?.addEventListener('message', async (e) => {
+  if (e.data?.type === 'take-over' && !readOnly && releaseLock) {
+    await saveNow();
+    setReadOnly(true, 'Editing moved to another tab: this tab is read-only and shows that tab\'s saved work.');
+    const release = releaseLock;
+    releaseLock = null;
+    release();
+    requestLock(0, () => becomeEditor('The other tab closed'));
+  } else if (e.data?.type === 'saved' && readOnly) {
+    clearTimeout(followTimer);   // a burst of saves: read once it settles
+    followTimer = setTimeout(async () => {
+      try { const saved = await project.loadSaved(); if (readOnly && saved?.files) applySaved(saved, { keepView: true }); } catch { /* the next save tries again */ }
+    }, 100);
+  }
+});
+
 addEventListener('pagehide', () => { savePendingSync(); saveNow(); });
 document.addEventListener('visibilitychange', () => { if (document.visibilityState === 'hidden') saveNow(); });
 
@@ -177,6 +322,7 @@ function inlineName(li, initial, commit) {
 }
 
 function newFile() {
+  if (refuseReadOnly()) return;
   const li = document.createElement('li');
   $('file-list').prepend(li);
   let n = 1;
@@ -192,6 +338,7 @@ function newFile() {
 }
 
 function renameFile(from, toName) {
+  if (refuseReadOnly()) return;
   const to = checkPath(toName);
   if (state.files.has(to)) throw new UserError(`'${to}' exists already`);
   if (isText(from) !== isText(to)) throw new UserError(`'${from}' -> '${to}': keep the kind of file (text or binary)`);
@@ -204,9 +351,55 @@ function renameFile(from, toName) {
   renderTabs();
   showActive();
   scheduleSave();
+  if (to.endsWith('.tg') || from.endsWith('.tg')) offerImportUpdates(from, to);
 }
 
+// ---------------------------------------------------------------- imports across a rename
+function offerImportUpdates(from, to) {
+  const updates = importUpdates(state.files, from, to);
+  if (!updates.length) return;
+  const names = updates.map((u) => u.path).join(', ');
+  const n = updates.reduce((k, u) => k + u.lines, 0);
+  askUser(`${from} was renamed to ${to}: ${n} import line${n > 1 ? 's' : ''} in ${names} still name${n > 1 ? '' : 's'} the old path. Update ${n > 1 ? 'them' : 'it'}?`,
+    'Update imports', 'Leave them').then((yes) => {
+    if (!yes || readOnly) return;
+    // again now: the texts may have changed while the question was open
+    const now = importUpdates(state.files, from, to);
+    for (const u of now) {
+      state.files.set(u.path, u.text);
+      editor?.replaceText(u.path, u.text);
+    }
+    if (!editor && state.active && now.some((u) => u.path === state.active)) showActive();
+    terminal.info(`updated the imports of ${to} in ${now.map((u) => u.path).join(', ')}`);
+    scheduleSave();
+    scheduleCheck();
+  });
+}
+
+// A question in a bar under the toolbar (not window.confirm: it blocks the page); a newer
+// question replaces an unanswered one (which counts as "no").
+let pendingQuestion = null;
+function askUser(text, yes, no) {
+  pendingQuestion?.(false);
+  const box = $('confirm-box');
+  $('confirm-text').textContent = text;
+  $('confirm-ok').textContent = yes;
+  $('confirm-cancel').textContent = no;
+  box.hidden = false;
+  // no focus on "yes": the Enter that finished the rename would press it
+  return new Promise((resolve) => {
+    pendingQuestion = (answer) => {
+      pendingQuestion = null;
+      box.hidden = true;
+      resolve(answer);
+    };
+  });
+}
+$('confirm-ok').onclick = () => pendingQuestion?.(true);
+$('confirm-cancel').onclick = () => pendingQuestion?.(false);
+
 function deleteFile(path) {
+  if (refuseReadOnly()) return;
   state.files.delete(path);
   editor?.close(path);
   closeTab(path);
@@ -268,10 +461,16 @@ function showActive() {
 
 function onEdit(path, text) {
   if (state.files.get(path) === text) return;
+  if (readOnly) return;   // the editor is read-only; a following tab's own reload is not an edit
   state.files.set(path, text);
+  // the last run's error (status line, markers in every file) is about the old text; the
+  // check that follows the edit says what holds now
+  if (statusFromRun && !client.busy) setStatus('edited since the last run', true);
+  if (runMarkers) { editor?.clearMarkers('tglang-run'); runMarkers = false; }
   scheduleSave();
   scheduleCheck();
 }
+let runMarkers = false;   // the editor shows a runtime error's marker
 $('plain-editor').addEventListener('input', (e) => { if (state.active && !editor) onEdit(state.active, e.target.value); });
 
 // ---------------------------------------------------------------- diagnostics while typing
@@ -344,6 +543,7 @@ async function run() {
   const path = runTarget();
   if (!path) { report(new UserError('no .tg file to run: create one with "+ file"'), 'run'); return; }
   editor?.clearMarkers('tglang-run');
+  runMarkers = false;
   terminal.write(ansi('2', `\r\n$ tglang run ${path}${$('args').value.trim() ? ' ' + $('args').value.trim() : ''}`) + '\r\n');
   setRunning(true);
   setStatus(`running ${path}…`);
@@ -370,18 +570,35 @@ async function run() {
     showDiagnostics(path, result.diagnostics, 'tglang-check');
     setStatus(`${path} does not compile: ${result.diagnostics.length} problem(s)`, true);
   } else if (result.stopped) {
-    setStatus(`stopped${stopLatency !== null ? ` in ${stopLatency.toFixed(0)} ms` : ''}`);
-    terminal.write(ansi('33', result.killed ? 'stopped (the engine was restarted)' : 'stopped') + '\r\n');
+    setStatus(`stopped${stopLatency !== null ? ` in ${stopLatency.toFixed(0)} ms` : ''}`, false, true);
+    terminal.write(ansi('33', stopLine(result, lastRun.wallMs)) + '\r\n');
   } else if (result.error) {
     const e = result.error;
     if (e.file && state.files.has(e.file) && e.line > 0) {
       editor?.setMarkers('tglang-run', new Map([[e.file, [{ category: e.category, message: e.message, line: e.line, column: e.column }]]]));
+      runMarkers = true;
     }
-    setStatus(`${e.category}: ${e.message}${e.line ? ` (${e.file}:${e.line}:${e.column})` : ''}`);
+    setStatus(`${e.category}: ${e.message}${e.line ? ` (${e.file}:${e.line}:${e.column})` : ''}`, false, true);
   } else {
-    setStatus(`exit code ${result.exitCode} in ${formatMs(result.elapsedMs)}`);
+    setStatus(`exit code ${result.exitCode} in ${formatMs(result.elapsedMs)}`, false, true);
   }
-  showOutputs(result.outputs ?? []);
+  showOutputs(result.outputs ?? [], result);
+}
+
+// The one line a stopped run leaves in the terminal (the engine's interrupt trace is not
+// shown): where it was, after how long, how far it got.
+function stopLine(result, wallMs) {
+  const e = result.error;
+  const where = e?.file && e.line > 0 ? ` at ${e.file}:${e.line}:${e.column}` : '';
+  if (result.killed) return `stopped after ${formatMs(wallMs)}: the engine did not stop within ${STOP_GRACE_MS} ms (one long library call) and was restarted`;
+  return `stopped${where} after ${formatMs(result.elapsedMs)} (${formatCount(result.ticks)} VM ticks)`;
+}
+function formatCount(n) {
+  if (!(n >= 0)) return '?';
+  if (n < 1e4) return String(n);
+  if (n < 1e6) return `${(n / 1e3).toFixed(1)}k`;
+  if (n < 1e9) return `${(n / 1e6).toFixed(1)}M`;
+  return `${(n / 1e9).toFixed(2)}G`;
 }
 
 let stopLatency = null;
@@ -403,17 +620,23 @@ function showProgress(p, final = false) {
   $('progress').textContent = parts.join(' · ');
 }
 
-client.onReplaced = (reason) => {
+client.onReplaced = (reason, { stop } = {}) => {
+  if (stop && client.busy === 'run') return;   // the run's own stop line says it
   terminal.write(ansi('33', reason) + '\r\n');
   if (terminal.replMode) terminal.info('(the REPL session starts afresh)');
 };
 
 // ---------------------------------------------------------------- outputs and the viewer
-function showOutputs(outputs) {
+// After a run: its outputs, and its last scene in the viewer; a run that wrote no scene
+// empties the viewer (saying why) rather than leave the previous run's scene standing.
+function showOutputs(outputs, result) {
   state.outputs = new Map(outputs.map((o) => [o.path, o]));
+  saveOutputs().then(renderOutputs);   // marks the ones past the autosave bound
   renderOutputs();
   const scenes = outputs.filter((o) => o.path.endsWith('.tgvis'));
-  if (scenes.length) viewScene(scenes[scenes.length - 1].path);
+  if (scenes.length) { viewScene(scenes[scenes.length - 1].path); return; }
+  const reason = result.diagnostics?.length ? 'compile' : result.stopped ? 'stopped' : result.error ? 'error' : 'no-scene';
+  viewerPromise.then((v) => v.clear(reason));
 }
 
 function renderOutputs() {
@@ -425,6 +648,11 @@ function renderOutputs() {
     li.dataset.path = path;
     const name = Object.assign(document.createElement('span'), { className: 'name', textContent: path, title: path });
     const size = Object.assign(document.createElement('span'), { className: 'size', textContent: formatBytes(o.size) });
+    if (o.kept === false) {
+      li.classList.add('not-kept');
+      size.textContent += ' (not autosaved)';
+      li.title = `${path} is not autosaved: the outputs kept with the project are limited to ${project.MAX_SAVED_OUTPUT_BYTES >> 20} MB`;
+    }
     const dl = Object.assign(document.createElement('button'), { textContent: 'save', title: `Download ${path}`, className: 'download' });
     dl.onclick = (e) => { e.stopPropagation(); downloadBytes(o.data, path.split('/').pop()); };
     li.append(name, size, dl);
@@ -471,6 +699,7 @@ async function replEval(input) {
 
 // ---------------------------------------------------------------- upload, download, drop
 async function addUploads(fileList) {
+  if (refuseReadOnly()) return;
   for (const f of fileList) {
     try {
       if (f.size > project.MAX_PROJECT_BYTES) throw new UserError(`'${f.name}' is ${formatBytes(f.size)}: larger than the ${project.MAX_PROJECT_BYTES >> 20} MB a project may hold`);
@@ -481,6 +710,7 @@ async function addUploads(fileList) {
         const files = project.readProjectZip(bytes);
         await project.save({ files: [...state.files], open: state.open, active: state.active }, 'before-upload');
         setProject(files, {});
+        saveOutputs();
         terminal.info(`opened ${f.name}: ${files.size} files (the previous project is kept in the browser as 'before-upload')`);
       } else if (isText(f.name)) {
         const path = checkPath(f.name);
@@ -552,9 +782,13 @@ async function openShareLink() {
     return false;
   }
   if (!shared) return false;
-  const saved = await project.loadSaved().catch(() => null);
-  if (saved) await project.save(saved, 'before-share').catch(() => {});
+  if (readOnly) shareUnsaved = true;
+  else {
+    const saved = await project.loadSaved().catch(() => null);
+    if (saved) await project.save(saved, 'before-share').catch(() => {});
+  }
   setProject(shared.files, { active: shared.active });
+  saveOutputs();
   state.camera = shared.camera;
   history.replaceState(null, '', location.pathname);   // a reload keeps the edits, not the link
   terminal.write(ansi('36', `Opened a shared project (${shared.files.size} file${shared.files.size > 1 ? 's' : ''}). Nothing has run: read it, then press Run.`) + '\r\n');
@@ -591,6 +825,7 @@ function showGallery(on) {
   if (on) $('gallery').querySelector('.example-card')?.focus();
 }
 async function openExample(name) {
+  if (refuseReadOnly()) return;
   const ex = (await loadExamples()).find((e) => e.name === name);
   if (!ex) return;
   try {
@@ -634,12 +869,13 @@ $('download-zip').onclick = () => downloadBytes(project.projectZip(state.files),
 $('share').onclick = share;
 $('share-close').onclick = () => { $('share-box').hidden = true; };
 $('share-copy').onclick = () => { $('share-link').select(); navigator.clipboard?.writeText($('share-link').value).catch(() => document.execCommand('copy')); };
-$('examples').onclick = async () => {
-  if (!$('gallery').hidden) { showGallery(false); return; }
+async function toggleGallery(open = $('gallery').hidden) {
+  if (!open) { showGallery(false); return; }
   try { await loadExamples(); showGallery(true); } catch (e) { report(e, 'examples'); }
-};
+}
+$('examples').onclick = () => toggleGallery();
 addEventListener('pointerdown', (e) => {
-  if (!$('gallery').hidden && !e.target.closest('#gallery, #examples')) showGallery(false);
+  if (!$('gallery').hidden && !e.target.closest('#gallery, #examples, .empty-examples')) showGallery(false);
 });
 addEventListener('keydown', (e) => {
   if ((e.ctrlKey || e.metaKey) && e.key === 'Enter') { e.preventDefault(); run(); }
@@ -674,12 +910,25 @@ window.studio = {
     return lines.join('\n');
   },
   get editor() { return editor; },
+  get readOnly() { return readOnly; },
 };
 
 // ---------------------------------------------------------------- start-up
 async function start() {
   applyTheme(state.theme);
-  const fromShare = location.hash.startsWith('#share=') && await openShareLink();
+  const sharing = location.hash.startsWith('#share=');
+  let grantWaiter = null;
+  let editing = await requestLock(LOCK_WAIT_MS, () => { if (grantWaiter) grantWaiter(); else becomeEditor('The other tab closed'); });
+  if (!editing && sharing && channel) {
+    // a share link is opened to be worked on here: the editing tab is asked to hand over
+    channel.postMessage({ type: 'take-over' });
+    editing = await new Promise((resolve) => {
+      const timer = setTimeout(() => { grantWaiter = null; resolve(false); }, 3000);
+      grantWaiter = () => { clearTimeout(timer); grantWaiter = null; resolve(true); };
+    });
+  }
+  if (!editing) becomeReadOnly('This project is open for editing in another Studio tab');
+  const fromShare = sharing && await openShareLink();
   if (!fromShare) {
     let saved = null;
     try { saved = await project.loadSaved(); } catch (e) { report(e, 'the saved project cannot be read'); }
@@ -693,6 +942,7 @@ async function start() {
       } catch (e) { report(e, 'the saved project is damaged; starting with the default one'); }
     }
     if (!restored) setProject(new Map(DEFAULT_FILES), { open: ['main.tg', 'lib.tg'], active: 'main.tg' });
+    else await restoreOutputs();
   }
   timings.shell = performance.now();
   client.ready.then((info) => {
@@ -725,6 +975,7 @@ async function start() {
       ask: (kind, path, line, col) => client.services(state.files, kind, path, line, col).catch(() => null),
     }, { theme: state.theme });
     if (client.hasServices) editor.enableServices();
+    if (readOnly) editor.setReadOnly(true);
     timings.monaco = performance.now();
     showActive();
   } catch (e) {

@@ -117,6 +117,16 @@ export function createEditor(container, host, { theme }) {
       if (state) editor.restoreViewState(state);
       editor.focus();
     },
+    // Replaces a file's text as one undoable edit if it has a model (an import rewritten
+    // by a rename); a file without a model gets the text when it is opened.
+    replaceText(path, text) {
+      const model = monaco.editor.getModel(uriOf(path));
+      if (!model || model.getValue() === text) return;
+      model.pushEditOperations([], [{ range: model.getFullModelRange(), text }], () => null);
+    },
+    setReadOnly(on) {
+      editor.updateOptions({ readOnly: on, readOnlyMessage: { value: 'Read-only: this project is being edited in another Studio tab' } });
+    },
     close(path) {
       const model = monaco.editor.getModel(uriOf(path));
       if (editor.getModel() === model) editor.setModel(null);
