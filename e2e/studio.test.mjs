@@ -461,3 +461,250 @@ test('bad uploads get a clear message', async () => {
   assert.match(await page.locator('.viewer-error').textContent(), /.+/);
   assert.deepEqual(pageErrors, []);
 });
+
+// ---------------------------------------------------------------- the new-user probe's findings
+const SCENE_SOURCE = [
+  'curveNetwork c;', 'c.addNode(0.0, 0.0, 0.0);', 'c.addNode(1.0, 0.0, 0.0);', 'c.addNode(1.0, 1.0, 0.0);',
+  'c.addEdge(0, 1);', 'c.addEdge(1, 2);', 'plot p("probe scene");', 'p.addCurveNetwork("path", c);',
+  'p.save("scene.tgvis");', ''].join('\n');
+// The terminal's lines after the last `$ tglang run` line (what the last run printed).
+const lastRunLines = async () => {
+  const lines = (await terminalText()).split('\n');
+  const at = lines.findLastIndex((l) => l.startsWith('$ tglang run'));
+  return lines.slice(at + 1).filter((l) => l.trim() !== '');
+};
+async function newFileNamed(name, source) {
+  await page.click('#new-file');
+  await page.keyboard.type(name);
+  await page.keyboard.press('Enter');
+  await page.waitForFunction((n) => window.studio.state.active === n, name);
+  await setSource(source);
+}
+
+test('a run that writes no .tgvis empties the viewer with a hint; the Studio pane folds the structure panel', async () => {
+  await setSource(SCENE_SOURCE);
+  let r = await runAndWait();
+  assert.equal(r.exitCode, 0, JSON.stringify(r.error));
+  await page.waitForFunction(() => document.querySelector('.viewer-title')?.dataset.scene === 'scene.tgvis');
+  assert.equal(await page.locator('.viewer-empty').isVisible(), false);
+  // the viewer pane is narrower than 600 px: the panel is a button, not a box over the model
+  const paneWidth = await page.evaluate(() => document.getElementById('viewer').clientWidth);
+  assert.ok(paneWidth < 600, `viewer pane ${paneWidth} px`);
+  assert.equal(await page.getAttribute('.tgv-panel-toggle', 'aria-expanded'), 'false');
+  assert.equal(await page.locator('.tgv-panel').isVisible(), false);
+  await page.click('.tgv-panel-toggle');
+  await page.waitForSelector('.tgv-panel .tgv-structure[data-name="path"]', { state: 'visible' });
+  await page.click('.tgv-panel-toggle');
+  // a program that plots nothing: the old scene goes, the viewer says why
+  await setSource('print("no plot here");\n');
+  r = await runAndWait();
+  assert.equal(r.exitCode, 0);
+  await page.waitForSelector('.viewer-empty[data-reason="no-scene"]', { state: 'visible' });
+  const text = await page.locator('.viewer-empty').textContent();
+  assert.match(text, /No scene: this run wrote no \.tgvis/);
+  assert.match(text, /plot … save\(\.\.\.\)/);
+  assert.match(text, /p\.save\("scene\.tgvis"\)/);
+  assert.equal(await page.evaluate(() => document.querySelector('.viewer-title').dataset.scene ?? null), null);
+  assert.equal(await page.locator('.tgv-structure').count(), 0, 'the previous scene\'s structures are gone');
+  // a program that does not compile says so
+  await setSource('int x = ;\n');
+  await runAndWait();
+  await page.waitForSelector('.viewer-empty[data-reason="compile"]', { state: 'visible' });
+});
+
+test('a runtime error\'s status line and markers (in every file) go away on an edit; a new run replaces them', async () => {
+  await newFileNamed('err_lib.tg', 'func boom() -> int {\n    collection c;\n    return c[3];\n}\n');
+  await newFileNamed('err_main.tg', 'import "err_lib.tg" as e;\nprint(e::boom());\n');
+  let r = await runAndWait();
+  assert.equal(r.error?.file, 'err_lib.tg', JSON.stringify(r.error));
+  assert.match(await page.textContent('#status'), /tgBoundsError/);
+  await page.waitForFunction(() => window.studio.markerCount() > 0);
+  // the user edits err_main.tg (typing): the error is about code that is no longer there
+  await page.evaluate(() => { const e = window.studio.editor.editor; e.setPosition({ lineNumber: 3, column: 1 }); e.focus(); });
+  await page.keyboard.type('// looking at it\n');
+  await page.waitForFunction(() => !/tgBoundsError/.test(document.getElementById('status').textContent), null, { timeout: 5000 });
+  await page.waitForFunction(() => window.studio.markerCount() === 0, null, { timeout: 5000 });
+  await page.waitForFunction(() => /no problems|edited/.test(document.getElementById('status').textContent), null, { timeout: 5000 });
+  // again, then fixed and re-run: the status is the new run's
+  r = await runAndWait();
+  assert.match(await page.textContent('#status'), /tgBoundsError/);
+  await setSource('print("fixed now");\n');
+  r = await runAndWait();
+  assert.equal(r.exitCode, 0);
+  assert.match(await page.textContent('#status'), /^exit code 0/);
+  assert.equal(await page.evaluate(() => window.studio.markerCount()), 0);
+});
+
+test('typing "." after a value and "::" after a module open completion; accepting a method then "(" gives one pair', async () => {
+  await setSource('import "geometry/surface_mesh" as sm;\nsurfaceMesh m = sm::box(1.0, 1.0, 1.0);\n');
+  await page.waitForTimeout(500);
+  const row = (label) => page.waitForFunction((l) => [...document.querySelectorAll('.suggest-widget.visible .monaco-list-row')]
+    .some((r) => r.getAttribute('aria-label')?.startsWith(l) || r.textContent.startsWith(l)), label, { timeout: 15000 });
+  const line = (n) => page.evaluate((k) => window.studio.editor.editor.getModel().getLineContent(k), n);
+  await page.evaluate(() => { const e = window.studio.editor.editor; e.setPosition({ lineNumber: 3, column: 1 }); e.focus(); });
+  await page.keyboard.type('double a = m.');   // no Ctrl+Space
+  await row('area');
+  await page.keyboard.type('are');
+  await row('area');
+  await page.keyboard.press('Enter');
+  assert.equal(await line(3), 'double a = m.area');
+  await page.keyboard.type('()');   // the habitual parentheses: "(" opens a pair, ")" types over its close
+  await page.keyboard.type(';');
+  assert.equal(await line(3), 'double a = m.area();');
+  // "(" while the list is open accepts the method and opens its argument list
+  await page.keyboard.press('End');
+  await page.keyboard.press('Enter');
+  await page.keyboard.type('double b = m.are');
+  await row('area');
+  await page.keyboard.type('(');
+  assert.equal(await line(4), 'double b = m.area()');
+  await page.keyboard.press('End');
+  await page.keyboard.type(';');
+  await page.keyboard.press('Enter');
+  await page.keyboard.type('surfaceMesh k = sm::');
+  await row('box');
+  await page.keyboard.press('Escape');
+  assert.deepEqual(pageErrors, []);
+});
+
+test('renaming a file offers to update the imports that name it, and does', async () => {
+  await newFileNamed('helpers.tg', 'func twice(int x) -> int {\n    return 2 * x;\n}\n');
+  await newFileNamed('uses.tg', 'import "helpers.tg" as h;\nprint(h::twice(21));\n');
+  await page.click('#file-list li[data-path="helpers.tg"] .rename');
+  await page.fill('#file-list input.name-input', 'lib/helpers2.tg');
+  await page.keyboard.press('Enter');
+  await page.waitForSelector('#confirm-box', { state: 'visible' });
+  assert.match(await page.textContent('#confirm-text'), /helpers\.tg was renamed to lib\/helpers2\.tg: 1 import line in uses\.tg/);
+  await page.click('#confirm-ok');
+  await page.waitForFunction(() => window.studio.state.files.get('uses.tg')?.startsWith('import "lib/helpers2.tg" as h;\n'));
+  assert.equal(await page.locator('#confirm-box').isVisible(), false);
+  // the open editor shows it (one undoable edit) and the program runs
+  assert.equal(await page.evaluate(() => window.studio.editor.editor.getModel().getLineContent(1)), 'import "lib/helpers2.tg" as h;');
+  const r = await runAndWait();
+  assert.equal(r.stdout, '42\n', JSON.stringify(r.error));
+  // declining leaves the importers as they are
+  await page.click('#file-list li[data-path="lib/helpers2.tg"] .rename');
+  await page.fill('#file-list input.name-input', 'helpers3.tg');
+  await page.keyboard.press('Enter');
+  await page.waitForSelector('#confirm-box', { state: 'visible' });
+  await page.click('#confirm-cancel');
+  assert.equal(await page.evaluate(() => window.studio.state.files.get('uses.tg').split('\n')[0]), 'import "lib/helpers2.tg" as h;');
+});
+
+test('Stop prints one line: where, after how long, how far (no interrupt trace)', async () => {
+  await setSource('int i = 0;\nwhile true {\n    i = i + 1;\n}\n');
+  await page.evaluate(() => { window.studio.lastRun = null; });
+  await page.click('#run');
+  await page.waitForFunction(() => !document.getElementById('stop').disabled);
+  await page.waitForTimeout(500);
+  await page.click('#stop');
+  await page.waitForFunction(() => window.studio.lastRun, null, { timeout: 5000 });
+  await page.waitForTimeout(200);
+  const lines = await lastRunLines();
+  assert.equal(lines.length, 1, lines.join(' | '));
+  assert.match(lines[0], /^stopped at \S+\.tg:\d+:\d+ after [\d.]+ (ms|s) \([\d.]+[kMG]? VM ticks\)$/);
+  assert.doesNotMatch(await terminalText(), /tgInterrupt/);
+});
+
+test('run outputs are autosaved with the project: after a reload they are listed, viewable and downloadable', async () => {
+  await setSource(SCENE_SOURCE);
+  const r = await runAndWait();
+  assert.equal(r.exitCode, 0, JSON.stringify(r.error));
+  await page.waitForSelector('#output-list li[data-path="scene.tgvis"]');
+  // the outputs' record in IndexedDB holds the scene
+  await page.waitForFunction(() => new Promise((resolve) => {
+    const rq = indexedDB.open('tglang-studio');
+    rq.onsuccess = () => {
+      const get = rq.result.transaction('projects').objectStore('projects').get('current-outputs');
+      get.onsuccess = () => resolve(!!get.result?.outputs?.some((o) => o.path === 'scene.tgvis' && o.data.byteLength > 100));
+      get.onerror = () => resolve(false);
+    };
+    rq.onerror = () => resolve(false);
+  }), null, { timeout: 5000 });
+  await page.reload();
+  await page.waitForFunction(() => window.studio?.monacoLoaded, null, { timeout: 30000 });
+  await page.waitForSelector('#output-list li[data-path="scene.tgvis"]');
+  await page.waitForFunction(() => document.querySelector('.viewer-title')?.dataset.scene === 'scene.tgvis', null, { timeout: 10000 });
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#output-list li[data-path="scene.tgvis"] .download')]);
+  assert.equal(download.suggestedFilename(), 'scene.tgvis');
+  const bytes = fs.readFileSync(await download.path());
+  assert.equal(bytes.subarray(0, 4).toString('latin1'), 'TGVS');
+});
+
+test('a second Studio tab is read-only and follows the first; "Edit here instead" moves editing without losing an edit', async () => {
+  const file = await page.evaluate(() => window.studio.state.active);
+  await setSource('print("saved before the second tab opens");\n');
+  await page.waitForFunction(() => document.getElementById('save-state').textContent === 'saved');
+  const second = await context.newPage();
+  second.on('pageerror', (e) => pageErrors.push(e.message));
+  await second.goto(base);
+  await second.waitForFunction(() => window.studio?.monacoLoaded && !document.getElementById('run').disabled, null, { timeout: 30000 });
+  await second.waitForSelector('#tab-lock', { state: 'visible' });
+  assert.match(await second.textContent('#tab-lock'), /open for editing in another Studio tab/);
+  assert.equal(await second.evaluate(() => window.studio.readOnly), true);
+  assert.equal(await page.evaluate(() => window.studio.readOnly), false);
+  // typing in the read-only tab changes nothing
+  const before = await second.evaluate((f) => window.studio.state.files.get(f), file);
+  await second.evaluate(() => window.studio.editor.editor.focus());
+  await second.keyboard.type('lost?');
+  assert.equal(await second.evaluate((f) => window.studio.state.files.get(f), file), before);
+  // the first tab's saves reach it
+  await setSource('print("from the first tab");\n');
+  await second.waitForFunction((f) => window.studio.state.files.get(f) === 'print("from the first tab");\n', file, { timeout: 5000 });
+  await second.waitForFunction(() => window.studio.editor.editor.getModel()?.getValue() === 'print("from the first tab");\n');
+  // an edit in the first tab, not yet autosaved, then the second tab takes over: the edit comes along
+  await setSource('print("the last edit of the first tab");\n');
+  await second.click('#tab-lock-take');
+  await second.waitForFunction(() => !window.studio.readOnly, null, { timeout: 5000 });
+  await page.waitForFunction(() => window.studio.readOnly, null, { timeout: 5000 });
+  assert.equal(await page.locator('#tab-lock').isVisible(), true);
+  assert.equal(await second.evaluate((f) => window.studio.state.files.get(f), file), 'print("the last edit of the first tab");\n');
+  // the second tab edits now; closing it hands editing back to the first, with that edit
+  await second.evaluate(() => window.studio.editor.editor.getModel().setValue('print("written in the second tab");\n'));
+  await second.waitForFunction(() => document.getElementById('save-state').textContent === 'saved');
+  await page.waitForFunction((f) => window.studio.state.files.get(f) === 'print("written in the second tab");\n', file, { timeout: 5000 });
+  await second.close();
+  await page.waitForFunction(() => !window.studio.readOnly, null, { timeout: 5000 });
+  assert.equal(await page.evaluate((f) => window.studio.state.files.get(f), file), 'print("written in the second tab");\n');
+  assert.equal(await page.locator('#tab-lock').isVisible(), false);
+  const r = await runAndWait();
+  assert.equal(r.stdout, 'written in the second tab\n');
+});
+
+test('the empty viewer before any run: a hint, Run and the gallery, in the Studio\'s light and dark theme', async () => {
+  const ctx = await browser.newContext();
+  const p = await ctx.newPage();
+  p.on('pageerror', (e) => pageErrors.push(e.message));
+  await p.goto(base);
+  await p.waitForFunction(() => !document.getElementById('run').disabled && window.studio.monacoLoaded, null, { timeout: 30000 });
+  await p.waitForSelector('.viewer-empty[data-reason="start"]', { state: 'visible' });
+  assert.match(await p.textContent('.viewer-empty'), /No scene yet.*p\.save\("scene\.tgvis"\)/s);
+  assert.equal(await p.locator('.tgv-toolbar').isVisible(), false, 'no viewer toolbar over an empty view');
+  const colours = () => p.evaluate(() => {
+    const e = document.querySelector('.viewer-empty');
+    return { bg: getComputedStyle(e).backgroundColor, page: getComputedStyle(document.body).backgroundColor,
+      head: getComputedStyle(e.querySelector('h3')).color, fg: getComputedStyle(document.body).color, theme: document.body.classList.contains('light') ? 'light' : 'dark' };
+  });
+  const dark = await colours();
+  assert.equal(dark.theme, 'dark');
+  assert.equal(dark.bg, dark.page);
+  assert.equal(dark.head, dark.fg);
+  await p.click('#theme');
+  const light = await colours();
+  assert.equal(light.theme, 'light');
+  assert.equal(light.bg, light.page);
+  assert.equal(light.head, light.fg);
+  assert.notEqual(light.bg, dark.bg);
+  // its buttons: the gallery, and Run
+  await p.click('.viewer-empty .empty-examples');
+  await p.waitForSelector('#gallery .example-card', { state: 'visible' });
+  await p.keyboard.press('Escape');
+  await p.waitForSelector('#gallery', { state: 'hidden' });
+  await p.evaluate(() => { window.studio.lastRun = null; });
+  await p.click('.viewer-empty .empty-run');
+  await p.waitForFunction(() => window.studio.lastRun, null, { timeout: 30000 });
+  assert.match(await p.evaluate(() => window.studio.lastRun.stdout), /squared is/);
+  await p.waitForSelector('.viewer-empty[data-reason="no-scene"]', { state: 'visible' });
+  await ctx.close();
+  assert.deepEqual(pageErrors, []);
+});
