@@ -66,15 +66,23 @@ async function openThroughPicker(path) {
 }
 // Waits for two animation frames: the viewer draws on demand in requestAnimationFrame.
 const settle = () => page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
-// A hash of the WebGL picture alone (drawn now and read back), so the panel's own look
-// (a focused checkbox) does not count as a change of the rendered pixels.
+// The WebGL picture alone, drawn now and read back (RGBA rows from the bottom), in the page:
+// window.e2ePicture() -> {px, w, h}.
+await page.addInitScript(() => {
+  window.e2ePicture = () => {
+    const v = window.tgvisViewer;
+    v.renderNow();
+    const gl = v.renderer.getContext();
+    const w = gl.drawingBufferWidth, h = gl.drawingBufferHeight;
+    const px = new Uint8Array(4 * w * h);
+    gl.readPixels(0, 0, w, h, gl.RGBA, gl.UNSIGNED_BYTE, px);
+    return { px, w, h };
+  };
+});
+// A hash of the WebGL picture, so the panel's own look (a focused checkbox) does not count
+// as a change of the rendered pixels.
 const canvasShot = () => page.evaluate(() => {
-  const v = window.tgvisViewer;
-  v.renderNow();
-  const gl = v.renderer.getContext();
-  const w = gl.drawingBufferWidth, h = gl.drawingBufferHeight;
-  const px = new Uint8Array(4 * w * h);
-  gl.readPixels(0, 0, w, h, gl.RGBA, gl.UNSIGNED_BYTE, px);
+  const { px } = window.e2ePicture();
   let hash = 2166136261;
   for (let i = 0; i < px.length; i++) hash = Math.imul(hash ^ px[i], 16777619);
   return (hash >>> 0).toString(16);
@@ -86,11 +94,7 @@ const canvasCentre = () => page.evaluate(() => window.tgvisViewer.viewCentre());
 // background, i.e. where the model is drawn; and the rectangles of the overlays.
 const modelBox = () => page.evaluate(() => {
   const v = window.tgvisViewer;
-  v.renderNow();
-  const gl = v.renderer.getContext();
-  const w = gl.drawingBufferWidth, h = gl.drawingBufferHeight;
-  const px = new Uint8Array(4 * w * h);
-  gl.readPixels(0, 0, w, h, gl.RGBA, gl.UNSIGNED_BYTE, px);
+  const { px, w, h } = window.e2ePicture();
   const bg = v.scene.background;
   const ref = [bg.r, bg.g, bg.b].map((c) => Math.round(255 * (c <= 0.0031308 ? 12.92 * c : 1.055 * c ** (1 / 2.4) - 0.055)));
   let x0 = w, y0 = h, x1 = -1, y1 = -1;
