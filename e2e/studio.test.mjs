@@ -643,6 +643,11 @@ test('a second Studio tab is read-only and follows the first; "Edit here instead
   assert.match(await second.textContent('#tab-lock'), /open for editing in another Studio tab/);
   assert.equal(await second.evaluate(() => window.studio.readOnly), true);
   assert.equal(await page.evaluate(() => window.studio.readOnly), false);
+  // the file panel offers no changes there (also after a theme change)
+  await second.click('#theme');
+  assert.equal(await second.locator('#new-file').isVisible(), false);
+  assert.equal(await second.locator('#file-list li .rename').first().isVisible(), false);
+  await second.click('#theme');
   // typing in the read-only tab changes nothing
   const before = await second.evaluate((f) => window.studio.state.files.get(f), file);
   await second.evaluate(() => window.studio.editor.editor.focus());

@@ -848,7 +848,8 @@ async function openExample(name) {
 // ---------------------------------------------------------------- theme
 function applyTheme(t) {
   state.theme = t;
-  document.body.className = t;
+  document.body.classList.remove('dark', 'light');   // other classes (read-only, Monaco's) stay
+  document.body.classList.add(t);
   localStorage.setItem('tglang-theme', t);
   editor?.setTheme(t);
   terminal.setTheme(t);

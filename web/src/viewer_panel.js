@@ -7,7 +7,7 @@ import { parseTgvis, TgvisError } from '../tgvis.js';
 
 // The empty viewer says why it is empty and what to do: before any run, after a run that
 // wrote no scene (the previous run's scene is not left standing), stopped or failed runs.
-const PLOT_HINT = 'plot p("title");  p.addSurfaceMesh("mesh", m);  p.save("scene.tgvis");';
+const PLOT_HINT = 'plot p("title");\np.addSurfaceMesh("mesh", m);\np.save("scene.tgvis");';
 const EMPTY = {
   start: ['No scene yet', 'Programs that plot save .tgvis scenes; the last one a run writes shows here.'],
   'no-scene': ['No scene: this run wrote no .tgvis', 'Use plot … save(...) to see geometry here:'],
