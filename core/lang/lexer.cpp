@@ -248,6 +248,8 @@ class Lexer {
       if (errno == ERANGE || v > static_cast<unsigned long long>(INT64_MAX)) {
         t.kind = Tok::Error;
         t.text = "integer literal " + text + " does not fit in a 64-bit int";
+        t.int64MinMagnitude = errno != ERANGE && v == static_cast<unsigned long long>(INT64_MAX) + 1;
+        if (t.int64MinMagnitude) t.text += " (the smallest int is written -" + text + ")";
         return;
       }
       t.kind = Tok::Int;

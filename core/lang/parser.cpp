@@ -40,6 +40,8 @@ class Parser {
   const Token& peekTok(size_t k) const { return t_[std::min(p_ + k, t_.size() - 1)]; }
   bool at(Tok k) const { return cur().kind == k; }
   bool peekIs(size_t k, Tok kind) const { return peekTok(k).kind == kind; }
+  // A postfix operator ('.' or '[') at token k: it would bind tighter than a unary minus.
+  bool postfixFollows(size_t k) const { return peekIs(k, Tok::Dot) || peekIs(k, Tok::LBracket); }
   const Token& advance() {
     const Token& tk = t_[p_];
     if (p_ + 1 < t_.size()) ++p_;
@@ -734,6 +736,15 @@ class Parser {
     return l;
   }
   ExprPtr unaryExpr() {
+    if (at(Tok::Minus) && peekIs(1, Tok::Error) && peekTok(1).int64MinMagnitude && !postfixFollows(2)) {
+      SrcPos b = cur().pos;  // -9223372036854775808: INT64_MIN, whose magnitude is no int
+      advance();
+      advance();
+      auto e = mkE(ExprKind::IntLit, b);
+      e->ival = INT64_MIN;
+      e->range = rangeFrom(b);
+      return e;
+    }
     if (at(Tok::Minus) || at(Tok::Bang)) {
       SrcPos b = cur().pos;
       Tok op = advance().kind;

@@ -44,6 +44,9 @@ struct Token {
   double dval = 0;
   SrcPos pos;
   SrcPos end;  // last character
+  // An Error token for the literal 9223372036854775808 (2^63): the parser accepts it right
+  // after a unary minus, as -9223372036854775808, the smallest int.
+  bool int64MinMagnitude = false;
 };
 
 }  // namespace tg
