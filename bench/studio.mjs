@@ -366,31 +366,29 @@ async function measureRatio(base, dir) {
   }
   const out = {};
   // native: one process per repetition, one thread (the wasm engine has one)
-  for (const w of WORKLOADS) {
-    const o = out[w.name] = { native: [], nativeWall: [], wasm: [], wasmElapsed: [], wasmWall: [] };
-    for (let i = 0; i < RUNS; i++) {
-      const t0 = process.hrtime.bigint();
-      const r = spawnSync(NATIVE, ['run', '--threads', '1', path.basename(w.path), ...w.args], { cwd: dir, encoding: 'utf8', timeout: 120000 });
-      const wall = Number(process.hrtime.bigint() - t0) / 1e6;
-      if (r.status !== 0) throw new Error(`native ${w.name}: exit ${r.status ?? r.signal}: ${(r.stderr || r.error?.message || '').slice(0, 300)}`);
-      const p = parseRun(r.stdout);
-      if (p.times.length !== 1) throw new Error(`native ${w.name}: no time_ms line in ${JSON.stringify(r.stdout.slice(0, 200))}`);
-      o.native.push(p.times[0]);
-      o.nativeWall.push(wall);
-      o.nativeResult = p.result;
-    }
-    log(`native ${w.name}: ${o.native.map((x) => x.toFixed(1)).join(' ')} ms`);
-  }
-  // the Studio: the same program text in main.tg, the same arguments in the args field
+  const native = (w, o) => {
+    const t0 = process.hrtime.bigint();
+    const r = spawnSync(NATIVE, ['run', '--threads', '1', path.basename(w.path), ...w.args], { cwd: dir, encoding: 'utf8', timeout: 120000 });
+    const wall = Number(process.hrtime.bigint() - t0) / 1e6;
+    if (r.status !== 0) throw new Error(`native ${w.name}: exit ${r.status ?? r.signal}: ${(r.stderr || r.error?.message || '').slice(0, 300)}`);
+    const p = parseRun(r.stdout);
+    if (p.times.length !== 1) throw new Error(`native ${w.name}: no time_ms line in ${JSON.stringify(r.stdout.slice(0, 200))}`);
+    o.native.push(p.times[0]);
+    o.nativeWall.push(wall);
+    o.nativeResult = p.result;
+  };
+  // the Studio: the same program text in main.tg, the same arguments in the args field;
+  // native and Studio runs alternate, so both see the same phases of the machine's load
   const { ctx, page } = await openStudio(base);
   try {
     await page.setInputFiles('#upload-input', bunny);
     await page.waitForFunction(() => window.studio.state.files.has('bunny.obj'), null, { timeout: 30000 });
     for (const w of WORKLOADS) {
-      const o = out[w.name];
+      const o = out[w.name] = { native: [], nativeWall: [], wasm: [], wasmElapsed: [], wasmWall: [] };
       await setSource(page, w.source);
       await page.fill('#args', w.args.join(' '));
       for (let i = 0; i < RUNS; i++) {
+        native(w, o);
         const r = await runAndWait(page, 180000);
         if (r.exitCode !== 0) throw new Error(`Studio ${w.name}: ${JSON.stringify(r.error ?? r.diagnostics).slice(0, 300)}`);
         const p = parseRun(r.stdout);
@@ -400,7 +398,7 @@ async function measureRatio(base, dir) {
         o.wasmElapsed.push(r.elapsedMs);
         o.wasmWall.push(r.wallMs);
       }
-      log(`Studio ${w.name}: ${o.wasm.map((x) => x.toFixed(1)).join(' ')} ms`);
+      log(`${w.name}: native ${o.native.map((x) => x.toFixed(1)).join(' ')} ms; Studio ${o.wasm.map((x) => x.toFixed(1)).join(' ')} ms`);
     }
     await page.fill('#args', '');
   } finally {
