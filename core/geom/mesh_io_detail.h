@@ -30,6 +30,10 @@ bool parseInt(std::string_view token, int64_t& out);  // optional sign, decimal 
 // it, "%.17g" otherwise); nan, inf, -inf for the non-finite values.
 void appendDouble(std::string& out, double v);
 void appendInt(std::string& out, int64_t v);
+// The text formats' rows: "<prefix>x y z\n" per vertex, and per face "<lead> i j k\n" with
+// lead "f" (OBJ) or the corner count (OFF, faceLead empty) and ids plus indexBase.
+void appendPositionRows(std::string& out, const PolygonSoup& soup, std::string_view prefix);
+void appendFaceRows(std::string& out, const PolygonSoup& soup, std::string_view faceLead, int64_t indexBase);
 
 // ---------------------------------------------------------------- text
 inline bool isBlank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }

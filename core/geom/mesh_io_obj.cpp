@@ -100,24 +100,8 @@ std::string writeObj(const PolygonSoup& soup) {
   out.reserve(static_cast<size_t>(soup.vertexCount()) * 40 +
               static_cast<size_t>(soup.faceIndices.size()) * 8 + 64);
   out += "# written by tgLang\n";
-  const double* p = soup.positions.data();
-  for (int64_t v = 0; v < soup.vertexCount(); ++v) {
-    out += "v ";
-    appendDouble(out, p[3 * v]);
-    out += ' ';
-    appendDouble(out, p[3 * v + 1]);
-    out += ' ';
-    appendDouble(out, p[3 * v + 2]);
-    out += '\n';
-  }
-  for (int64_t f = 0; f < soup.faceCount(); ++f) {
-    out += 'f';
-    for (int64_t i = soup.faceStart[f]; i < soup.faceStart[f + 1]; ++i) {
-      out += ' ';
-      appendInt(out, soup.faceIndices[static_cast<size_t>(i)] + 1);
-    }
-    out += '\n';
-  }
+  appendPositionRows(out, soup, "v ");
+  appendFaceRows(out, soup, "f", 1);
   return out;
 }
 

@@ -120,23 +120,8 @@ std::string writeOff(const PolygonSoup& soup) {
   out += ' ';
   appendInt(out, soup.faceCount());
   out += " 0\n";
-  const double* p = soup.positions.data();
-  for (int64_t v = 0; v < soup.vertexCount(); ++v) {
-    appendDouble(out, p[3 * v]);
-    out += ' ';
-    appendDouble(out, p[3 * v + 1]);
-    out += ' ';
-    appendDouble(out, p[3 * v + 2]);
-    out += '\n';
-  }
-  for (int64_t f = 0; f < soup.faceCount(); ++f) {
-    appendInt(out, soup.faceSize(f));
-    for (int64_t i = soup.faceStart[f]; i < soup.faceStart[f + 1]; ++i) {
-      out += ' ';
-      appendInt(out, soup.faceIndices[static_cast<size_t>(i)]);
-    }
-    out += '\n';
-  }
+  appendPositionRows(out, soup, "");
+  appendFaceRows(out, soup, "", 0);
   return out;
 }
 

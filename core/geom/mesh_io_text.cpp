@@ -181,4 +181,29 @@ int64_t TextCursor::integer(const char* what) {
   return v;
 }
 
+void appendPositionRows(std::string& out, const PolygonSoup& soup, std::string_view prefix) {
+  const double* p = soup.positions.data();
+  for (int64_t v = 0; v < soup.vertexCount(); ++v) {
+    out += prefix;
+    appendDouble(out, p[3 * v]);
+    out += ' ';
+    appendDouble(out, p[3 * v + 1]);
+    out += ' ';
+    appendDouble(out, p[3 * v + 2]);
+    out += '\n';
+  }
+}
+
+void appendFaceRows(std::string& out, const PolygonSoup& soup, std::string_view faceLead, int64_t indexBase) {
+  for (int64_t f = 0; f < soup.faceCount(); ++f) {
+    if (faceLead.empty()) appendInt(out, soup.faceSize(f));
+    else out += faceLead;
+    for (int64_t i = soup.faceStart[f]; i < soup.faceStart[f + 1]; ++i) {
+      out += ' ';
+      appendInt(out, soup.faceIndices[static_cast<size_t>(i)] + indexBase);
+    }
+    out += '\n';
+  }
+}
+
 }  // namespace tg::geom::meshio

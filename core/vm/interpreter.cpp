@@ -279,12 +279,8 @@ Value genericBinary(BinOp op, Value&& a, Value&& b) {
         case BinOp::Div: return Value::integer(intDiv(x, y));
         case BinOp::Mod: return Value::integer(intMod(x, y));
         case BinOp::Pow: return Value::integer(intPow(x, y));
-        case BinOp::Eq: return Value::boolean(x == y);
-        case BinOp::Ne: return Value::boolean(x != y);
-        case BinOp::Lt: return Value::boolean(x < y);
-        case BinOp::Le: return Value::boolean(x <= y);
-        case BinOp::Gt: return Value::boolean(x > y);
-        case BinOp::Ge: return Value::boolean(x >= y);
+        case BinOp::Eq: case BinOp::Ne: case BinOp::Lt: case BinOp::Le: case BinOp::Gt: case BinOp::Ge:
+          return Value::boolean(compareScalars(op, x, y));
         default: break;
       }
     } else {
@@ -296,12 +292,8 @@ Value genericBinary(BinOp op, Value&& a, Value&& b) {
         case BinOp::Div: return Value::number(x / y);
         case BinOp::Mod: return Value::number(arith::mod(x, y));
         case BinOp::Pow: return Value::number(arith::pow(x, y));
-        case BinOp::Eq: return Value::boolean(x == y);
-        case BinOp::Ne: return Value::boolean(x != y);
-        case BinOp::Lt: return Value::boolean(x < y);
-        case BinOp::Le: return Value::boolean(x <= y);
-        case BinOp::Gt: return Value::boolean(x > y);
-        case BinOp::Ge: return Value::boolean(x >= y);
+        case BinOp::Eq: case BinOp::Ne: case BinOp::Lt: case BinOp::Le: case BinOp::Gt: case BinOp::Ge:
+          return Value::boolean(compareScalars(op, x, y));
         default: break;
       }
     }
