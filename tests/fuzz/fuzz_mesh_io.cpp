@@ -3,7 +3,9 @@
 // 2); the rest is the file. readMeshBytes must either throw GeomError(IO) naming the file, or
 // return a soup that holds what the header promises: every face has >= 3 distinct vertex
 // ids below the vertex count, the face offsets are consistent, every position is finite.
-// The soup is then used (bounding box, face areas) and written back in the same format:
+// The soup is then used (bounding box, face areas), made a half-edge mesh (the one-pass
+// builder: every face kept or dropped, the mesh's counts and topology consistent, its kernels
+// run) and written back in the same format:
 // that must read again without error and give the same mesh (OBJ, OFF, PLY: the same bits;
 // STL: the same triangle corners, when the write keeps them exactly). A crash, another
 // exception, a sanitizer report, a leak or a hang is a bug. Allocations over 64 MB abort
@@ -20,6 +22,7 @@
 #include "geom/geom_error.h"
 #include "geom/mesh_io.h"
 #include "geom/polygon_soup.h"
+#include "geom/surface_mesh.h"
 
 using namespace tg::geom;
 
@@ -92,6 +95,28 @@ void checkSameTriangles(const PolygonSoup& s, const PolygonSoup& t) {
   CHECK(k == t.faceCount());
 }
 
+// The soup as a half-edge mesh: what loading a file into a surfaceMesh does, then the
+// topology and geometry kernels a program would call on it.
+void checkMesh(const PolygonSoup& s) {
+  LoadReport report;
+  const SurfaceMesh m = SurfaceMesh::fromSoup(s, &report);
+  CHECK(m.vertexCount() == s.vertexCount());
+  CHECK(m.faceCount() + report.facesDropped == s.faceCount());
+  int64_t corners = 0;
+  for (int64_t f = 0; f < m.faceCount(); ++f) corners += static_cast<int64_t>(m.faceVertices(f).size());
+  CHECK(m.edgeCount() <= corners);
+  CHECK(m.eulerCharacteristic() == m.vertexCount() - m.edgeCount() + m.faceCount());
+  const auto loops = static_cast<int64_t>(m.boundaryLoops().size());
+  const int64_t components = m.componentCount();
+  CHECK(loops >= 0 && components >= 0 && components <= m.vertexCount());
+  (void)m.isManifold();
+  (void)m.genus();
+  CHECK(m.vertexNormals().size() == static_cast<size_t>(3 * m.vertexCount()));
+  CHECK(m.angleDefects().size() == static_cast<size_t>(m.vertexCount()));
+  const PolygonSoup back = m.toSoup();
+  CHECK(back.faceCount() == m.faceCount());
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -113,6 +138,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   CHECK(report.facesDropped >= 0 && report.verticesMerged >= 0 && report.nonFiniteVertices >= 0);
   CHECK(report.clean() || !report.notes.empty());  // every repair has its note
   checkSoup(soup);
+  checkMesh(soup);
 
   MeshWriteOptions options;
   options.ascii = (data[0] & 4) != 0;
