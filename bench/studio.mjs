@@ -2,8 +2,9 @@
 // tgLang Studio in the browser: the measurements the Studio issue's closing note asks for,
 // on localhost, in Debian's headless Chromium (playwright-core, WebGL2 on SwiftShader).
 //
-//   node bench/studio.mjs [--runs N] [--only load,size,stop,ratio,viewer] [--out FILE]
+//   node bench/studio.mjs [--runs N] [--only load,size,stop,ratio,viewer,kernels] [--out FILE]
 //                         [--warm-ms MS] [--orbit-s S] [--timeout-s S] [--keep DIR]
+//                         [--data DIR] [--kernel-reps N] [--kernel-runs N]
 //
 //   load    cold load to the first output of print("hello") (Run action), a fresh browser
 //           context (empty cache and storage) per run; shell / Monaco / engine-ready stages
@@ -14,14 +15,20 @@
 //           kernel) run in the Studio's worker and by build/native/tglang run --threads 1
 //   viewer  a 1M-triangle mesh and a 1M-point cloud (.tgvis written by the native CLI)
 //           uploaded into the Studio, shown with "view", orbited for S seconds in rAF
+//   kernels (not in the default set: --only kernels) the geometry kernels knn_1m,
+//           normals_1m, stl_load_1m (bench/workloads) on bench/data/make_inputs.py's 36-50 MB
+//           inputs, uploaded into the Studio (its upload input), against build/native/tglang
+//           run --threads 1; --kernel-reps Runs/processes of --kernel-runs timed runs each
+//           (5 x 3), after the --warm-ms warm-up; inputs from --data DIR (default
+//           bench/.build/data, else make_inputs.py writes them into the scratch directory)
 //
 // Prints a Markdown table (and the machine's load average at start and end). Nothing is
 // written into the repository; --out FILE writes the report there (FILE.json: the raw
 // numbers as JSON). Scratch files go to a temporary directory, removed at the end
 // (--keep DIR keeps them in DIR). Every wait has a timeout, and a watchdog (--timeout-s,
-// default 900) ends the whole run; the browser and the server are always closed.
+// default 900, 2700 with kernels) ends the whole run; the browser and the server are always closed.
 // Needs: build/web (node scripts/build_web.mjs), build/wasm/tglang_engine.{mjs,wasm},
-// build/native/tglang (ratio, viewer), /usr/bin/chromium (or CHROMIUM=path), playwright-core.
+// build/native/tglang (ratio, viewer, kernels), /usr/bin/chromium (or CHROMIUM=path), playwright-core.
 import { spawn, spawnSync } from 'node:child_process';
 import fs from 'node:fs';
 import os from 'node:os';
@@ -34,18 +41,24 @@ const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
 const argv = process.argv.slice(2);
 const opt = (name, dflt) => { const i = argv.indexOf(name); return i >= 0 && i + 1 < argv.length ? argv[i + 1] : dflt; };
 if (argv.includes('--help') || argv.includes('-h')) {
-  console.log(fs.readFileSync(fileURLToPath(import.meta.url), 'utf8').split('\n').slice(1, 26).map((l) => l.replace(/^\/\/ ?/, '')).join('\n'));
+  console.log(fs.readFileSync(fileURLToPath(import.meta.url), 'utf8').split('\n').slice(1).filter((l, i, a) => a.slice(0, i + 1).every((x) => x.startsWith('//'))).map((l) => l.replace(/^\/\/ ?/, '')).join('\n'));
   process.exit(0);
 }
 const RUNS = Math.max(1, Number(opt('--runs', 5)));
 const WARM_MS = Number(opt('--warm-ms', 1500));
 const ORBIT_S = Number(opt('--orbit-s', 5));
-const TIMEOUT_S = Number(opt('--timeout-s', 900));
 const OUT = opt('--out', null);
 const KEEP = opt('--keep', null);
-const ALL = ['size', 'load', 'stop', 'ratio', 'viewer'];
-const ONLY = opt('--only', ALL.join(',')).split(',').map((s) => s.trim()).filter(Boolean);
+const ALL = ['size', 'load', 'stop', 'ratio', 'viewer', 'kernels'];
+const DEFAULT = ['size', 'load', 'stop', 'ratio', 'viewer'];   // kernels: several minutes more, --only
+const ONLY = opt('--only', DEFAULT.join(',')).split(',').map((s) => s.trim()).filter(Boolean);
 for (const s of ONLY) if (!ALL.includes(s)) fail(`--only: unknown section '${s}' (sections: ${ALL.join(', ')})`);
+const TIMEOUT_S = Number(opt('--timeout-s', ONLY.includes('kernels') ? 2700 : 900));
+const DATA = opt('--data', null);
+const KERNEL_REPS = Math.max(1, Number(opt('--kernel-reps', 5)));
+const KERNEL_RUNS = Math.max(1, Number(opt('--kernel-runs', 3)));
+for (const [name, v] of [['--runs', RUNS], ['--warm-ms', WARM_MS], ['--timeout-s', TIMEOUT_S], ['--kernel-reps', KERNEL_REPS], ['--kernel-runs', KERNEL_RUNS]])
+  if (!Number.isFinite(v) || v < 0) fail(`${name}: not a number`);
 const CHROMIUM = process.env.CHROMIUM ?? '/usr/bin/chromium';
 const NATIVE = path.join(root, 'build/native/tglang');
 
@@ -61,9 +74,10 @@ if (ONLY.includes('size')) {
   need('build/wasm/tglang_engine.wasm', 'build the engine with `bash scripts/build.sh --engine`');
   need('build/wasm/tglang_engine.mjs', 'build the engine with `bash scripts/build.sh --engine`');
 }
-if (ONLY.some((s) => s === 'ratio' || s === 'viewer')) {
-  try { fs.accessSync(NATIVE, fs.constants.X_OK); } catch { fail('build/native/tglang is missing: build it with `bash scripts/build.sh --native` (or leave out --only ratio,viewer)'); }
+if (ONLY.some((s) => s === 'ratio' || s === 'viewer' || s === 'kernels')) {
+  try { fs.accessSync(NATIVE, fs.constants.X_OK); } catch { fail('build/native/tglang is missing: build it with `bash scripts/build.sh --native` (or leave out --only ratio,viewer,kernels)'); }
 }
+if (ONLY.includes('kernels') && DATA && !fs.existsSync(DATA)) fail(`--data ${DATA}: no such folder (bench/data/make_inputs.py DIR writes the inputs)`);
 const browserSections = ONLY.filter((s) => s !== 'size');
 let chromium = null;
 if (browserSections.length) {
@@ -414,6 +428,149 @@ async function measureRatio(base, dir) {
   }
 }
 
+// ---------------------------------------------------------------- 6. geometry kernels
+// bench/workloads' kernel programs, unchanged (args: 0, warm-up ms, timed runs, data folder),
+// on bench/data/make_inputs.py's inputs. In the Studio the inputs are uploaded into the
+// project with the upload button's file input (as a user adds them: the project root of the
+// engine's file system, /project), the program is main.tg, the data folder argument ".";
+// natively the program runs in a scratch folder holding links to the same files, with the
+// same arguments. Native processes and Studio Runs alternate; the medians are over every
+// time_ms line (--kernel-reps x --kernel-runs on each side).
+const KERNELS = [
+  { name: 'knn_1m', what: 'kNN, k = 16, 1M points (kD-tree + knnAll(16))', file: 'bench/workloads/knn_1m.tg', inputs: ['points_1m.xyz'] },
+  { name: 'normals_1m', what: 'PCA normals, k = 16, 1M points (tree included, unoriented)', file: 'bench/workloads/normals_1m.tg', inputs: ['points_1m.xyz'] },
+  { name: 'stl_load_1m', what: 'sm::load of a 1M-triangle binary STL (welded half-edge mesh)', file: 'bench/workloads/stl_load_1m.tg', inputs: ['torus_1m.stl'] },
+];
+const KERNEL_RUN_TIMEOUT_MS = 600000;   // one native process or one Studio Run
+function kernelInputs(dir) {
+  const names = [...new Set(KERNELS.flatMap((k) => k.inputs))];
+  const has = (d) => names.every((n) => fs.existsSync(path.join(d, n)));
+  const script = path.join(root, 'bench/data/make_inputs.py');
+  if (DATA) {
+    if (!has(DATA)) throw new Error(`--data ${DATA} lacks ${names.filter((n) => !fs.existsSync(path.join(DATA, n))).join(', ')} (python3 bench/data/make_inputs.py ${DATA} writes them)`);
+    return { dir: path.resolve(DATA), names, how: `--data ${DATA}` };
+  }
+  // bench/run's folder, if its stamp says it was written by this make_inputs.py
+  const dflt = path.join(root, 'bench/.build/data');
+  const stamp = path.join(dflt, 'inputs.stamp');
+  if (has(dflt) && fs.existsSync(stamp) && fs.readFileSync(stamp).equals(fs.readFileSync(script))) return { dir: dflt, names, how: 'bench/.build/data' };
+  const out = path.join(dir, 'data');
+  log(`writing the kernel inputs with bench/data/make_inputs.py into ${out} (not into the repository; --data DIR reuses a folder)`);
+  const g = spawnSync('python3', [script, out], { encoding: 'utf8', timeout: 900000 });
+  if (g.status !== 0) throw new Error(`bench/data/make_inputs.py: exit ${g.status ?? g.signal}: ${(g.stderr || g.error?.message || '').slice(-400)}`);
+  if (!has(out)) throw new Error(`bench/data/make_inputs.py wrote no ${names.join(', ')} into ${out}`);
+  return { dir: out, names, how: 'make_inputs.py into the scratch folder' };
+}
+// One Studio Run, waiting for its result or for the Run button to come back without one
+// (the Studio reports a failed run in the terminal and the status line, not in lastRun).
+async function studioRun(page, what, timeout) {
+  await page.evaluate(() => { window.studio.lastRun = null; });
+  await page.click('#run');
+  await page.waitForFunction(() => window.studio.lastRun || !document.getElementById('run').disabled, null, { timeout, polling: 50 })
+    .catch((e) => { throw new Error(`${what}: no result within ${timeout / 1000} s (${e.message.split('\n')[0]})`); });
+  const r = await page.evaluate(() => window.studio.lastRun);
+  if (!r) {
+    const why = await page.evaluate(() => ({ status: document.getElementById('status')?.textContent, tail: window.studio.terminalText().slice(-400) }));
+    throw new Error(`${what}: the Run ended without a result: ${why.status} | ${why.tail.replace(/\s+/g, ' ')}`);
+  }
+  return r;
+}
+async function measureKernels(base, dir) {
+  const inputs = kernelInputs(dir);
+  const work = path.join(dir, 'kernels');
+  fs.mkdirSync(work, { recursive: true });
+  const bytes = {};
+  for (const n of inputs.names) {
+    const src = path.join(inputs.dir, n);
+    bytes[n] = fs.statSync(src).size;
+    fs.rmSync(path.join(work, n), { force: true });
+    fs.symlinkSync(src, path.join(work, n));
+  }
+  const args = ['0', String(WARM_MS), String(KERNEL_RUNS), '.'];
+  for (const k of KERNELS) {
+    k.source = fs.readFileSync(path.join(root, k.file), 'utf8');
+    fs.writeFileSync(path.join(work, `${k.name}.tg`), k.source);
+  }
+  const check = (who, k, stdout) => {
+    const p = parseRun(stdout);
+    if (p.times.length !== KERNEL_RUNS) throw new Error(`${who} ${k.name}: ${p.times.length} time_ms lines, not ${KERNEL_RUNS}: ${JSON.stringify(stdout.slice(0, 300))}`);
+    if (p.result === undefined) throw new Error(`${who} ${k.name}: no result= line in ${JSON.stringify(stdout.slice(0, 300))}`);
+    return p;
+  };
+  const native = (k, o) => {
+    const t0 = process.hrtime.bigint();
+    const r = spawnSync(NATIVE, ['run', '--threads', '1', `${k.name}.tg`, ...args], { cwd: work, encoding: 'utf8', timeout: KERNEL_RUN_TIMEOUT_MS });
+    const wall = Number(process.hrtime.bigint() - t0) / 1e6;
+    if (r.status !== 0) throw new Error(`native ${k.name}: exit ${r.status ?? r.signal}${r.error ? ` (${r.error.message})` : ''}: ${(r.stderr || '').slice(0, 300)}`);
+    const p = check('native', k, r.stdout);
+    o.native.push(...p.times);
+    o.nativeWall.push(wall);
+    o.nativeResults.push(p.result);
+  };
+  const out = {};
+  const uploads = [];
+  const { ctx, page, errors } = await openStudio(base);
+  try {
+    // the inputs into the project, one upload each (the Studio reads the File, checks it
+    // as an input mesh and keeps its bytes; the worker gets them with the first Run)
+    for (const n of inputs.names) {
+      const t0 = Date.now();
+      await page.setInputFiles('#upload-input', path.join(work, n));
+      await page.waitForFunction((name) => window.studio.state.files.has(name), n, { timeout: 120000, polling: 50 }).catch(async () => {
+        const tail = await page.evaluate(() => window.studio.terminalText().slice(-300)).catch(() => '?');
+        throw new Error(`uploading ${n} (${(bytes[n] / 1e6).toFixed(1)} MB): not in the project after 120 s; terminal: ${tail.replace(/\s+/g, ' ')}`);
+      });
+      const got = await page.evaluate((name) => window.studio.state.files.get(name)?.byteLength, n);
+      if (got !== bytes[n]) throw new Error(`uploading ${n}: the project holds ${got} bytes, the file has ${bytes[n]}`);
+      uploads.push({ name: n, bytes: bytes[n], ms: Date.now() - t0 });
+      log(`uploaded ${n} (${(bytes[n] / 1e6).toFixed(1)} MB) in ${Date.now() - t0} ms`);
+    }
+    for (const k of KERNELS) {
+      const o = out[k.name] = { native: [], nativeWall: [], nativeResults: [], wasm: [], wasmElapsed: [], wasmWall: [], wasmResults: [], loadStart: loadavg() };
+      await setSource(page, k.source);
+      await page.fill('#args', args.join(' '));
+      for (let i = 0; i < KERNEL_REPS; i++) {
+        native(k, o);
+        const r = await studioRun(page, `Studio ${k.name}`, KERNEL_RUN_TIMEOUT_MS);
+        if (r.exitCode !== 0 || r.error) throw new Error(`Studio ${k.name}: exit ${r.exitCode}: ${JSON.stringify(r.error ?? r.diagnostics ?? r.stdout).slice(0, 300)}`);
+        const p = check('Studio', k, r.stdout);
+        o.wasm.push(...p.times);
+        o.wasmElapsed.push(r.elapsedMs);
+        o.wasmWall.push(r.wallMs);
+        o.wasmResults.push(p.result);
+        log(`${k.name} ${i + 1}/${KERNEL_REPS}: native ${o.native.slice(-KERNEL_RUNS).map((x) => x.toFixed(0)).join(' ')} ms; Studio ${p.times.map((x) => x.toFixed(0)).join(' ')} ms; load ${loadavg()}`);
+      }
+      o.loadEnd = loadavg();
+      const same = (xs) => xs.every((x) => x === xs[0]);
+      o.nativeResult = o.nativeResults[0];
+      o.wasmResult = o.wasmResults[0];
+      o.stable = same(o.nativeResults) && same(o.wasmResults);
+      o.agree = o.stable && o.nativeResult === o.wasmResult;
+      if (!o.agree && o.stable) {
+        const a = Number(o.nativeResult), b = Number(o.wasmResult);
+        if (Number.isFinite(a) && Number.isFinite(b)) o.relDiff = Math.abs(a - b) / Math.max(Math.abs(a), Math.abs(b), Number.MIN_VALUE);
+      }
+      o.ratio = median(o.wasm) / median(o.native);
+    }
+    await page.fill('#args', '');
+  } finally {
+    await ctx.close();
+  }
+  R.sections.kernels = {
+    warmMs: WARM_MS, reps: KERNEL_REPS, timedRuns: KERNEL_RUNS, args, inputs: { dir: inputs.dir, how: inputs.how, bytes }, uploads, pageErrors: errors,
+    kernels: KERNELS.map((k) => ({ name: k.name, what: k.what, file: k.file, inputs: k.inputs, ...out[k.name] })),
+  };
+  const up = uploads.map((u) => `${u.name} ${(u.bytes / 1e6).toFixed(0)} MB uploaded in ${fmt(u.ms / 1000, 1)} s`).join(', ');
+  for (const k of KERNELS) {
+    const o = out[k.name];
+    const res = o.agree ? `same result (${o.nativeResult})` : !o.stable ? `results NOT stable: native ${[...new Set(o.nativeResults)].join('/')}, worker ${[...new Set(o.wasmResults)].join('/')}`
+      : `results DIFFER: native ${o.nativeResult}, worker ${o.wasmResult}${o.relDiff !== undefined ? ` (relative ${o.relDiff.toExponential(1)})` : ''}`;
+    addRow('kernels', `${k.name}: ${k.what}`, { median: o.ratio, min: Math.min(...o.wasm) / Math.max(...o.native), max: Math.max(...o.wasm) / Math.min(...o.native) }, 'wasm/native',
+      `kernel ${fmt(median(o.wasm))} ms in the worker vs ${fmt(median(o.native))} ms native (medians of ${o.wasm.length} and ${o.native.length} time_ms); whole Run ${fmt(median(o.wasmElapsed))} ms vs process ${fmt(median(o.nativeWall))} ms; ${res}; load ${o.loadStart} -> ${o.loadEnd}`);
+  }
+  R.sections.kernels.uploadNote = up;
+}
+
 // ---------------------------------------------------------------- 5. viewer
 const GEN_TG = `// 1M-triangle mesh and 1M-point cloud scenes for bench/studio.mjs
 import "geometry/surface_mesh" as sm;
@@ -556,12 +713,12 @@ try {
     browser = await withTimeout(chromium.launch({ executablePath: CHROMIUM, args: CHROMIUM_ARGS, timeout: 60000 }), 90000, 'launching Chromium');
     R.browser = `Chromium ${browser.version()} headless (playwright-core), SwiftShader WebGL2`;
     log(`${R.browser}; Studio at ${base}; load ${loadStart}`);
-    const sections = { load: measureColdLoad, stop: measureStop, ratio: measureRatio, viewer: measureViewer };
-    for (const name of ['load', 'stop', 'ratio', 'viewer']) {
+    const sections = { load: measureColdLoad, stop: measureStop, ratio: measureRatio, viewer: measureViewer, kernels: measureKernels };
+    for (const name of ['load', 'stop', 'ratio', 'viewer', 'kernels']) {
       if (!ONLY.includes(name)) continue;
       const t0 = Date.now();
       try {
-        await withTimeout(sections[name](base, scratch), 600000, `section ${name}`);
+        await withTimeout(sections[name](base, scratch), name === 'kernels' ? 2400000 : 600000, `section ${name}`);
       } catch (e) {
         failed++;
         R.errors[name] = e.message;
@@ -583,7 +740,7 @@ R.loadavgEnd = loadavg();
 R.seconds = (Date.now() - started) / 1000;
 
 // ---------------------------------------------------------------- report
-const TITLES = { size: '2. engine download size', load: '1. cold load (fresh context per run)', stop: '3. Stop latency', ratio: '4. wasm (Studio worker) / native', viewer: '5. viewer under SwiftShader' };
+const TITLES = { size: '2. engine download size', load: '1. cold load (fresh context per run)', stop: '3. Stop latency', ratio: '4. wasm (Studio worker) / native', viewer: '5. viewer under SwiftShader', kernels: '6. geometry kernels, worker / native' };
 const lines = [];
 lines.push(`- Date: ${started.toISOString().replace('T', ' ').slice(0, 16)} UTC; ${R.seconds.toFixed(0)} s in all`);
 lines.push(`- Machine: ${R.machine}`);
@@ -597,6 +754,17 @@ for (const name of ALL) {
   for (const r of rows.filter((x) => x.section === name)) {
     const one = r.s.min === undefined || r.s.n === 1;
     lines.push(`| ${TITLES[name]} | ${r.what} | ${fmt(r.s.median)} | ${one ? '' : fmt(r.s.min)} | ${one ? '' : fmt(r.s.max)} | ${r.unit} | ${r.note.replace(/\|/g, '\\|')} |`);
+  }
+}
+const K = R.sections.kernels;
+if (K) {
+  lines.push('');
+  lines.push(`Geometry kernels (bench/workloads, args \`${K.args.join(' ')}\`: ${K.warmMs} ms warm-up, then ${K.timedRuns} timed runs; ${K.reps} native processes (\`--threads 1\`) and ${K.reps} Studio Runs, alternating; medians of every time_ms line). Inputs: ${K.inputs.how}; ${K.uploadNote}.`);
+  lines.push('');
+  lines.push('| kernel | native ms | worker ms | worker / native | result native | result worker | agree | load (1 min) start -> end |');
+  lines.push('|---|---:|---:|---:|---|---|---|---|');
+  for (const k of K.kernels) {
+    lines.push(`| ${k.name} | ${fmt(median(k.native))} | ${fmt(median(k.wasm))} | ${fmt(k.ratio, 2)} | ${k.nativeResult} | ${k.wasmResult} | ${k.agree ? 'yes' : k.stable ? 'NO' : 'NO (unstable)'} | ${k.loadStart.split(' ')[0]} -> ${k.loadEnd.split(' ')[0]} |`);
   }
 }
 const report = lines.join('\n') + '\n';
