@@ -165,7 +165,9 @@ namespace tg {
   X(CONCAT_TO_LOCAL, "L", 1, 0, 0, "string local = local + pop (in place when the local holds the only reference)") \
   X(ADD_TO_GLOBAL_I, "G", 1, 0, 0, "global += pop (int)")                                          \
   X(ADD_TO_GLOBAL_D, "G", 1, 0, 0, "global += pop (double)")                                       \
-  X(CHECK_SHAPE, "C", 1, 1, 1, "stack: array, C int extents; pops the extents, the array must have exactly that shape")
+  X(CHECK_SHAPE, "C", 1, 1, 1, "stack: array, C int extents; pops the extents, the array must have exactly that shape") \
+  X(INDEX_GET_LN, "LC", 0, 1, 1, "stack: C keys; push local container [keys] (an untyped array's a[i, j])") \
+  X(INDEX_SET_LN, "LC", 1, 1, 0, "stack: C keys, value; local container [keys] = value")
 
 enum class Op : int32_t {
 #define TG_OP_ENUM(name, operands, pops, perCount, pushes, doc) name,

@@ -462,12 +462,14 @@ class Compiler {
                 {t.object->slot, t.args[0]->slot});
         return;
       }
-      if (!at.is(TypeKind::Array) && t.args.size() == 1 && localRef(*t.object)) {
-        // c[k] = v on a local container: no reference count traffic for the container
-        expr(*t.args[0]);
+      if (!typedArray(at) && localRef(*t.object)) {
+        // c[k] = v on a local container (or an untyped array's a[i, j] = v): no reference
+        // count traffic for the container
+        for (const ExprPtr& i : t.args) expr(*i);
         expr(v);
         em.at(t.range.begin);
-        em.emit(Op::INDEX_SET_L, {t.object->slot});
+        if (t.args.size() == 1) em.emit(Op::INDEX_SET_L, {t.object->slot});
+        else em.emit(Op::INDEX_SET_LN, {t.object->slot, static_cast<int32_t>(t.args.size())});
         return;
       }
       expr(*t.object);
@@ -1184,6 +1186,9 @@ class Compiler {
     }
   }
 
+  // An array whose element type the checker knows: the typed ALOAD/ASTORE opcodes serve it.
+  static bool typedArray(const Type& t) { return t.is(TypeKind::Array) && t.elem != ElemType::Unknown; }
+
   void index(const Expr& e) {
     Emitter& em = *em_;
     const Type& at = e.object->type;
@@ -1195,10 +1200,11 @@ class Compiler {
       em.emit(at.elem == ElemType::Double ? Op::ALOAD_LL_D : Op::ALOAD_LL_I, {e.object->slot, e.args[0]->slot});
       return;
     }
-    if (!at.is(TypeKind::Array) && e.args.size() == 1 && localRef(*e.object)) {
-      expr(*e.args[0]);
+    if (!typedArray(at) && localRef(*e.object)) {
+      for (const ExprPtr& a : e.args) expr(*a);
       em.at(e.range.begin);
-      em.emit(Op::INDEX_GET_L, {e.object->slot});
+      if (e.args.size() == 1) em.emit(Op::INDEX_GET_L, {e.object->slot});
+      else em.emit(Op::INDEX_GET_LN, {e.object->slot, static_cast<int32_t>(e.args.size())});
       return;
     }
     expr(*e.object);

@@ -200,10 +200,17 @@ TG_LOOP_ALIGN bool VM::runFastPath(FastRegs& r, size_t entryDepth) {
       ASTORE_1(ASTORE_I, DType::Int, i, isInt, asInt)
       ASTORE_1(ASTORE_B, DType::Bool, b, isBool, asBool)
 #undef ASTORE_1
+      // a container in a local (collection, dense table, untyped array) at int keys
       case Op::INDEX_GET_L: {
-        const Value* e = sp[-1].isInt() ? fastElement(base[*ip], sp[-1].asInt()) : nullptr;
-        if (!e) HAND_BACK();
-        sp[-1] = *e;  // the key was an int: nothing to release
+        const Value& obj = base[*ip];
+        if (!sp[-1].isInt()) HAND_BACK();
+        if (const Value* e = fastElement(obj, sp[-1].asInt())) {
+          sp[-1] = *e;  // the key was an int: nothing to release
+        } else {
+          const int64_t k = arrayFlatIndex(obj, sp - 1, 1);
+          if (k < 0) HAND_BACK();
+          sp[-1] = arrayElement(*obj.as<ArrayObject>(), k);
+        }
         ++ip;
         break;
       }
@@ -213,6 +220,9 @@ TG_LOOP_ALIGN bool VM::runFastPath(FastRegs& r, size_t entryDepth) {
         const int64_t k = sp[-2].asInt();
         if (Value* slot = fastElement(obj, k)) {
           *slot = std::move(sp[-1]);
+        } else if (obj.isKind(ObjKind::Array)) {
+          const int64_t flat = arrayFlatIndex(obj, sp - 2, 1);
+          if (flat < 0 || !storeArrayElement(*obj.as<ArrayObject>(), flat, sp[-1])) HAND_BACK();
         } else {
           if (!obj.isKind(ObjKind::Table)) HAND_BACK();
           frames_.back().ip = ip + 1;  // appending may run out of memory
@@ -221,6 +231,24 @@ TG_LOOP_ALIGN bool VM::runFastPath(FastRegs& r, size_t entryDepth) {
         }
         sp = popTo(sp - 2, sp);
         ++ip;
+        break;
+      }
+      case Op::INDEX_GET_LN: {  // an untyped array in a local at n int keys (checked: ints)
+        const int n = ip[1];
+        const int64_t k = arrayFlatIndex(base[ip[0]], sp - n, n);
+        if (k < 0) HAND_BACK();
+        sp -= n;
+        *sp = arrayElement(*base[ip[0]].as<ArrayObject>(), k);
+        ++sp;
+        ip += 2;
+        break;
+      }
+      case Op::INDEX_SET_LN: {
+        const int n = ip[1];
+        const int64_t k = arrayFlatIndex(base[ip[0]], sp - n - 1, n);
+        if (k < 0 || !storeArrayElement(*base[ip[0]].as<ArrayObject>(), k, sp[-1])) HAND_BACK();
+        sp = popTo(sp - n - 1, sp);
+        ip += 2;
         break;
       }
       case Op::FIELD_GET: {
@@ -417,11 +445,7 @@ TG_LOOP_ALIGN bool VM::runFastPath(FastRegs& r, size_t entryDepth) {
         Value* obj = sp - n - 1;
         const int64_t k = arrayFlatIndex(*obj, obj + 1, n);
         if (k < 0) HAND_BACK();
-        const ArrayObject& a = *obj->as<ArrayObject>();
-        Value r = a.dtype == DType::Double ? Value::number(a.d[static_cast<size_t>(k)])
-                  : a.dtype == DType::Int  ? Value::integer(a.i[static_cast<size_t>(k)])
-                                           : Value::boolean(a.b[static_cast<size_t>(k)] != 0);
-        sp = popAndPush(obj, sp, std::move(r));
+        sp = popAndPush(obj, sp, arrayElement(*obj->as<ArrayObject>(), k));
         ++ip;
         break;
       }
@@ -430,13 +454,8 @@ TG_LOOP_ALIGN bool VM::runFastPath(FastRegs& r, size_t entryDepth) {
         Value* obj = sp - n - 2;
         const int64_t k = arrayFlatIndex(*obj, obj + 1, n);
         if (k < 0) HAND_BACK();
-        ArrayObject& a = *obj->as<ArrayObject>();
-        const Value& v = sp[-1];
         // only stores of the element's own type; conversions and type errors: full version
-        if (a.dtype == DType::Double && v.isDouble()) a.d[static_cast<size_t>(k)] = v.asDouble();
-        else if (a.dtype == DType::Int && v.isInt()) a.i[static_cast<size_t>(k)] = v.asInt();
-        else if (a.dtype == DType::Bool && v.isBool()) a.b[static_cast<size_t>(k)] = v.asBool() ? 1 : 0;
-        else HAND_BACK();
+        if (!storeArrayElement(*obj->as<ArrayObject>(), k, sp[-1])) HAND_BACK();
         sp = popTo(obj, sp);
         ++ip;
         break;

@@ -916,6 +916,26 @@ TG_LOOP_ALIGN bool VM::execute(size_t entryDepth, int64_t* budget) {
         }
         NEXT;
       }
+      CASE(INDEX_GET_LN) {
+        FAST_FIRST();
+        {  // scoped: locals must be destroyed before the dispatch jump
+          const int slot = *ip++, n = *ip++;
+          SYNC();
+          Value r = indexGet(base[slot], sp - n, n);
+          sp = popAndPush(sp - n, sp, std::move(r));
+        }
+        NEXT;
+      }
+      CASE(INDEX_SET_LN) {
+        FAST_FIRST();
+        {  // scoped: locals must be destroyed before the dispatch jump
+          const int slot = *ip++, n = *ip++;
+          SYNC();
+          indexSet(base[slot], sp - n - 1, n, std::move(sp[-1]));
+          sp = popTo(sp - n - 1, sp);
+        }
+        NEXT;
+      }
 #define ALOAD(name, DT, buf, setter)                                                     \
   CASE(name) {                                                                           \
     FAST_FIRST();                                                                        \

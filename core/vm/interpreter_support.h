@@ -53,7 +53,7 @@ namespace tg {
   X(ALOAD_LL_D) X(ALOAD_LL_I) X(ASTORE_LL_D) X(ASTORE_LL_I) X(INDEX_GET_L) X(INDEX_SET_L)    \
   X(FIELD_GET) X(FIELD_SET) X(CALL) X(RETURN) X(RETURN_NONE) X(STORE_GLOBAL)   \
   X(ALOAD_D) X(ALOAD_I) X(ALOAD_B) X(ASTORE_D) X(ASTORE_I) X(ASTORE_B) X(ADD_TO_GLOBAL_I)    \
-  X(ADD_TO_GLOBAL_D) X(INDEX_GET) X(INDEX_SET)
+  X(ADD_TO_GLOBAL_D) X(INDEX_GET) X(INDEX_SET) X(INDEX_GET_LN) X(INDEX_SET_LN)
 
 // The interpreter registers handed between execute() and the fast path.
 struct FastRegs {
@@ -129,6 +129,23 @@ inline Value* fastElement(const Value& obj, int64_t k) {
   }
   if (obj.isKind(ObjKind::Table)) return obj.as<TableObject>()->denseSlot(k);
   return nullptr;
+}
+
+// Element k of an array as a value, and storing v there when v already has the element
+// type (false: a conversion or a type error, for the full INDEX_SET).
+inline Value arrayElement(const ArrayObject& a, int64_t k) {
+  const auto i = static_cast<size_t>(k);
+  return a.dtype == DType::Double ? Value::number(a.d[i])
+         : a.dtype == DType::Int  ? Value::integer(a.i[i])
+                                  : Value::boolean(a.b[i] != 0);
+}
+inline bool storeArrayElement(ArrayObject& a, int64_t k, const Value& v) {
+  const auto i = static_cast<size_t>(k);
+  if (a.dtype == DType::Double && v.isDouble()) a.d[i] = v.asDouble();
+  else if (a.dtype == DType::Int && v.isInt()) a.i[i] = v.asInt();
+  else if (a.dtype == DType::Bool && v.isBool()) a.b[i] = v.asBool() ? 1 : 0;
+  else return false;
+  return true;
 }
 
 // The flat element offset of obj[idx[0], ..., idx[n-1]] when obj is an array of rank n
