@@ -462,9 +462,9 @@ class Compiler {
                 {t.object->slot, t.args[0]->slot});
         return;
       }
-      if (!typedArray(at) && localRef(*t.object)) {
-        // c[k] = v on a local container (or an untyped array's a[i, j] = v): no reference
-        // count traffic for the container
+      if ((!typedArray(at) || t.args.size() >= 2) && localRef(*t.object)) {
+        // c[k] = v on a local container (or an array's a[i, j] = v): no reference count
+        // traffic for the container (typed rank-1 arrays have ASTORE_*)
         for (const ExprPtr& i : t.args) expr(*i);
         expr(v);
         em.at(t.range.begin);
@@ -1200,7 +1200,7 @@ class Compiler {
       em.emit(at.elem == ElemType::Double ? Op::ALOAD_LL_D : Op::ALOAD_LL_I, {e.object->slot, e.args[0]->slot});
       return;
     }
-    if (!typedArray(at) && localRef(*e.object)) {
+    if ((!typedArray(at) || e.args.size() >= 2) && localRef(*e.object)) {
       for (const ExprPtr& a : e.args) expr(*a);
       em.at(e.range.begin);
       if (e.args.size() == 1) em.emit(Op::INDEX_GET_L, {e.object->slot});

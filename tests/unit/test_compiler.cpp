@@ -221,10 +221,13 @@ TEST(Compiler, TypedArrayElementAccess) {
   const FunctionProto* getd = findFunction(p, "getd");
   EXPECT_TRUE(hasOp(*getd, "ALOAD_D")) << listing(*getd);
   EXPECT_FALSE(hasAny(*getd, kGeneric)) << listing(*getd);
+  // two subscripts on a local array: the local-container form, no load of the array, no
+  // CHECK_TYPE on the element (its type is known)
   const FunctionProto* getd2 = findFunction(p, "getd2");
-  EXPECT_TRUE(hasOp(*getd2, "ALOAD_D")) << listing(*getd2);
+  EXPECT_TRUE(hasOp(*getd2, "INDEX_GET_LN")) << listing(*getd2);
+  EXPECT_FALSE(hasAny(*getd2, kGeneric)) << listing(*getd2);
   for (const Insn& in : decode(*getd2))
-    if (in.op == Op::ALOAD_D) EXPECT_EQ(in.operands[0], 2);  // two subscripts
+    if (in.op == Op::INDEX_GET_LN) EXPECT_EQ(in.operands[1], 2);
   {  // typed store: ASTORE_I, or the fused local-array / local-index form
     const FunctionProto* seti = findFunction(p, "seti");
     EXPECT_TRUE(hasOp(*seti, "ASTORE_I") || hasOp(*seti, "ASTORE_LL_I")) << listing(*seti);
