@@ -32,7 +32,9 @@ class HalfedgeBuilder {
   }
 
   bool addFace(const int* v, size_t n);
-  void writeTo(OMesh& om) const;
+  // Fills the empty `om` (positions: x y z per vertex, freed once read when `consumed`
+  // points to them) and empties the builder.
+  void writeTo(OMesh& om, const std::vector<double>& positions, std::vector<double>* consumed);
 
  private:
   struct Corner {
@@ -46,6 +48,7 @@ class HalfedgeBuilder {
     return h == kNone || isBoundaryHalfedge(h);
   }
   int next(int h) const { return next_[static_cast<size_t>(h)]; }
+  static void release(std::vector<int>& v) { std::vector<int>().swap(v); }
   int prev(int h) const { return prev_[static_cast<size_t>(h)]; }
   void setNext(int h, int n) {
     next_[static_cast<size_t>(h)] = n;
@@ -168,26 +171,44 @@ bool HalfedgeBuilder::addFace(const int* v, size_t n) {
   return true;
 }
 
-void HalfedgeBuilder::writeTo(OMesh& om) const {
+void HalfedgeBuilder::writeTo(OMesh& om, const std::vector<double>& positions, std::vector<double>* consumed) {
   using VH = OMesh::VertexHandle;
   using HH = OMesh::HalfedgeHandle;
   using FH = OMesh::FaceHandle;
-  om.resize(outgoing_.size(), to_.size() / 2, faceHalfedge_.size());
-  for (size_t h = 0; h < to_.size(); ++h) {
-    const HH hh(static_cast<int>(h));
-    om.set_vertex_handle(hh, VH(to_[h]));
-    if (face_[h] != kNone) om.set_face_handle(hh, FH(face_[h]));
-    if (next_[h] != kNone) om.set_next_halfedge_handle(hh, HH(next_[h]));
+  // Each array (the builder's, the soup's positions when consumed) is freed once written,
+  // and the kernel's edges (its largest arrays) are added last: a loaded mesh's peak memory
+  // is the kernel's arrays plus three of the builder's (the load's bytes per triangle).
+  release(prev_);  // set_next_halfedge_handle sets the prev links
+  om.resize(outgoing_.size(), 0, faceHalfedge_.size());
+  for (size_t v = 0; v < outgoing_.size(); ++v) {
+    const double* p = &positions[3 * v];
+    om.set_point(VH(static_cast<int>(v)), P3(p[0], p[1], p[2]));
   }
+  if (consumed) std::vector<double>().swap(*consumed);
+  om.resize(outgoing_.size(), to_.size() / 2, faceHalfedge_.size());
   for (size_t v = 0; v < outgoing_.size(); ++v)
     if (outgoing_[v] != kNone) om.set_halfedge_handle(VH(static_cast<int>(v)), HH(outgoing_[v]));
+  release(outgoing_);
   for (size_t f = 0; f < faceHalfedge_.size(); ++f)
     om.set_halfedge_handle(FH(static_cast<int>(f)), HH(faceHalfedge_[f]));
+  release(faceHalfedge_);
+  for (size_t h = 0; h < to_.size(); ++h) om.set_vertex_handle(HH(static_cast<int>(h)), VH(to_[h]));
+  release(to_);
+  for (size_t h = 0; h < face_.size(); ++h)
+    if (face_[h] != kNone) om.set_face_handle(HH(static_cast<int>(h)), FH(face_[h]));
+  release(face_);
+  for (size_t h = 0; h < next_.size(); ++h)
+    if (next_[h] != kNone) om.set_next_halfedge_handle(HH(static_cast<int>(h)), HH(next_[h]));
+  release(next_);
 }
 
 }  // namespace
 
-FaceBuildCounts buildConnectivity(OMesh& om, const PolygonSoup& soup) {
+namespace {
+
+// The faces into the builder, then (faces released first when the soup is the caller's
+// to consume) the builder into `om`.
+FaceBuildCounts build(OMesh& om, const PolygonSoup& soup, PolygonSoup* consumed) {
   FaceBuildCounts counts;
   const int64_t nv = soup.vertexCount();
   HalfedgeBuilder builder(static_cast<int>(nv), static_cast<size_t>(soup.faceCount()),
@@ -223,12 +244,17 @@ FaceBuildCounts buildConnectivity(OMesh& om, const PolygonSoup& soup) {
     }
     if (!builder.addFace(corners.data(), corners.size())) ++counts.nonManifold;
   }
-  builder.writeTo(om);
-  for (int64_t v = 0; v < nv; ++v) {
-    const double* p = &soup.positions[static_cast<size_t>(3 * v)];
-    om.set_point(OMesh::VertexHandle(static_cast<int>(v)), P3(p[0], p[1], p[2]));
+  if (consumed) {
+    std::vector<int64_t>().swap(consumed->faceIndices);
+    std::vector<int64_t>().swap(consumed->faceStart);
   }
+  builder.writeTo(om, soup.positions, consumed ? &consumed->positions : nullptr);
   return counts;
 }
+
+}  // namespace
+
+FaceBuildCounts buildConnectivity(OMesh& om, const PolygonSoup& soup) { return build(om, soup, nullptr); }
+FaceBuildCounts buildConnectivity(OMesh& om, PolygonSoup&& soup) { return build(om, soup, &soup); }
 
 }  // namespace tg::geom

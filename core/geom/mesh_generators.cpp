@@ -34,7 +34,7 @@ SurfaceMesh makeBox(const Vec3& size) {
     s.addTriangle(q[0], q[1], q[2]);
     s.addTriangle(q[0], q[2], q[3]);
   }
-  return SurfaceMesh::fromSoup(s);
+  return SurfaceMesh::fromSoup(std::move(s));
 }
 
 SurfaceMesh makeIcosphere(double radius, int subdivisions) {
@@ -72,7 +72,7 @@ SurfaceMesh makeIcosphere(double radius, int subdivisions) {
   PolygonSoup s;
   for (const auto& p : v) s.addVertex(radius * p[0], radius * p[1], radius * p[2]);
   for (const auto& t3 : f) s.addTriangle(t3[0], t3[1], t3[2]);
-  return SurfaceMesh::fromSoup(s);
+  return SurfaceMesh::fromSoup(std::move(s));
 }
 
 SurfaceMesh makeUVSphere(double radius, int slices, int stacks) {
@@ -100,7 +100,7 @@ SurfaceMesh makeUVSphere(double radius, int slices, int stacks) {
     }
   }
   for (int j = 0; j < slices; ++j) s.addTriangle(south, ring(stacks - 1, j + 1), ring(stacks - 1, j));
-  return SurfaceMesh::fromSoup(s);
+  return SurfaceMesh::fromSoup(std::move(s));
 }
 
 SurfaceMesh makeCylinder(double radius, double height, int segments, bool capped) {
@@ -126,7 +126,7 @@ SurfaceMesh makeCylinder(double radius, double height, int segments, bool capped
     s.addFace(bottom.data(), segments);
     s.addFace(top.data(), segments);
   }
-  return SurfaceMesh::fromSoup(s);
+  return SurfaceMesh::fromSoup(std::move(s));
 }
 
 SurfaceMesh makeTorus(double R, double r, int nu, int nv) {
@@ -148,7 +148,7 @@ SurfaceMesh makeTorus(double R, double r, int nu, int nv) {
       const int64_t q[4] = {id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)};
       s.addFace(q, 4);
     }
-  return SurfaceMesh::fromSoup(s);
+  return SurfaceMesh::fromSoup(std::move(s));
 }
 
 SurfaceMesh makePlaneGrid(double width, double height, int nx, int ny) {
@@ -166,7 +166,7 @@ SurfaceMesh makePlaneGrid(double width, double height, int nx, int ny) {
       const int64_t q[4] = {id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)};
       s.addFace(q, 4);
     }
-  return SurfaceMesh::fromSoup(s);
+  return SurfaceMesh::fromSoup(std::move(s));
 }
 
 }  // namespace tg::geom

@@ -63,12 +63,23 @@ SurfaceMesh& SurfaceMesh::operator=(const SurfaceMesh& other) {
 }
 
 SurfaceMesh SurfaceMesh::fromSoup(const PolygonSoup& soup, LoadReport* report) {
+  SurfaceMesh mesh;
+  mesh.finishBuild(buildConnectivity(mesh.m_->om, soup), report);
+  return mesh;
+}
+
+SurfaceMesh SurfaceMesh::fromSoup(PolygonSoup&& soup, LoadReport* report) {
+  SurfaceMesh mesh;
+  mesh.finishBuild(buildConnectivity(mesh.m_->om, std::move(soup)), report);
+  return mesh;
+}
+
+void SurfaceMesh::finishBuild(const FaceBuildCounts& counts, LoadReport* report) {
   // OpenMesh prints each face it cannot add ("complex edge") to its error stream; we
   // count them in the report instead.
   static const bool quiet = (omerr().disable(), true);
   (void)quiet;
-  SurfaceMesh mesh;
-  const auto [badIndex, degenerate, nonManifold] = buildConnectivity(mesh.m_->om, soup);
+  const auto [badIndex, degenerate, nonManifold] = counts;
   if (report) {
     const int64_t dropped = badIndex + degenerate + nonManifold;
     report->facesDropped += dropped;
@@ -78,9 +89,8 @@ SurfaceMesh SurfaceMesh::fromSoup(const PolygonSoup& soup, LoadReport* report) {
       report->notes.push_back(std::to_string(nonManifold) +
                               " faces dropped to keep the mesh manifold (a third face on an edge, or a flipped neighbour)");
     }
-    mesh.m_->report = *report;
+    m_->report = *report;
   }
-  return mesh;
 }
 
 PolygonSoup SurfaceMesh::toSoup() const {

@@ -26,6 +26,7 @@ namespace tg::geom {
 using Vec3 = std::array<double, 3>;
 
 enum class MeshElement { Vertex, Edge, Face };
+struct FaceBuildCounts;
 
 class SurfaceMesh {
  public:
@@ -40,6 +41,8 @@ class SurfaceMesh {
   // flipped neighbour, repeated or out-of-range vertices) are dropped and counted in
   // report->facesDropped with a note.
   static SurfaceMesh fromSoup(const PolygonSoup& soup, LoadReport* report = nullptr);
+  // The same, freeing the soup's arrays as soon as they are read (a loaded file's peak memory).
+  static SurfaceMesh fromSoup(PolygonSoup&& soup, LoadReport* report = nullptr);
   PolygonSoup toSoup() const;  // live elements only, renumbered densely
 
   // ---- counts (slots: deleted elements count until compact())
@@ -164,6 +167,8 @@ class SurfaceMesh {
   const Impl& impl() const { return *m_; }
 
  private:
+  // The report's notes for the faces the builder dropped (fromSoup).
+  void finishBuild(const FaceBuildCounts& counts, LoadReport* report);
   std::unique_ptr<Impl> m_;
 };
 

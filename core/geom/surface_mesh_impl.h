@@ -55,6 +55,7 @@ struct FaceBuildCounts {
 // Fills an empty `om` with the soup's vertices and the faces OpenMesh's add_face accepts,
 // added in order: the same mesh as add_face gives, built in one pass (halfedge_builder.cpp).
 FaceBuildCounts buildConnectivity(OMesh& om, const PolygonSoup& soup);
+FaceBuildCounts buildConnectivity(OMesh& om, PolygonSoup&& soup);  // frees the soup as it goes
 
 inline Vec3 toVec(const P3& p) { return {p[0], p[1], p[2]}; }
 inline P3 toP3(const Vec3& v) { return P3(v[0], v[1], v[2]); }

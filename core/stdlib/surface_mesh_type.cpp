@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "geom/mesh_io.h"
 #include "stdlib/geom_util.h"
@@ -290,7 +291,7 @@ Value loadMesh(NativeContext& ctx, const std::string& path, const char* what) {
     geom::LoadReport report;
     geom::PolygonSoup soup = geom::readMesh(path, &report);
     report.file = path;
-    SurfaceMesh m = SurfaceMesh::fromSoup(soup, &report);
+    SurfaceMesh m = SurfaceMesh::fromSoup(std::move(soup), &report);
     if (report.facesDropped || report.nonFiniteVertices) {  // welding STL corners is normal: no warning
       std::string msg = "warning: " + path + ":";
       for (const auto& s : report.notes) msg += " " + s + ";";
@@ -343,7 +344,7 @@ Value fFromArrays(NativeContext&, Value* a, int n) {
     }
     geom::LoadReport r;
     r.format = "arrays";
-    SurfaceMesh m = SurfaceMesh::fromSoup(s, &r);
+    SurfaceMesh m = SurfaceMesh::fromSoup(std::move(s), &r);
     if (r.facesDropped) {
       throwError(errc::Value, "fromArrays: " + std::to_string(r.facesDropped) + " faces cannot form a manifold mesh (" +
                                   r.notes.front() + ")");
