@@ -44,7 +44,11 @@ Value none() { return Value(); }
 Value num(double x) { return Value::number(x); }
 Value integer(int64_t x) { return Value::integer(x); }
 Value boolean(bool x) { return Value::boolean(x); }
-Value vec3(const geom::Vec3& p) { return doubleArray({p[0], p[1], p[2]}, {3}); }
+Value vec3(const geom::Vec3& p) {  // made at its size: no vectors built and moved in
+  auto a = makeArray(DType::Double, {3});
+  for (size_t k = 0; k < 3; ++k) a->d[k] = p[k];
+  return a.value();
+}
 
 int64_t V(const SurfaceMesh& m) { return m.vertexCount(); }
 int64_t E(const SurfaceMesh& m) { return m.edgeCount(); }
