@@ -48,8 +48,8 @@ class HalfedgeBuilder {
     return h == kNone || isBoundaryHalfedge(h);
   }
   int next(int h) const { return next_[static_cast<size_t>(h)]; }
-  static void release(std::vector<int>& v) { std::vector<int>().swap(v); }
   int prev(int h) const { return prev_[static_cast<size_t>(h)]; }
+  static void release(std::vector<int>& v) { std::vector<int>().swap(v); }
   void setNext(int h, int n) {
     next_[static_cast<size_t>(h)] = n;
     prev_[static_cast<size_t>(n)] = h;

@@ -392,26 +392,12 @@ std::string writePly(const PolygonSoup& soup, bool ascii) {
   out += wideCount ? "uint " : "uchar ";
   out += wideIndex ? "uint" : "int";
   out += " vertex_indices\nend_header\n";
-  const double* p = soup.positions.data();
   if (ascii) {
-    for (int64_t v = 0; v < nv; ++v) {
-      appendDouble(out, p[3 * v]);
-      out += ' ';
-      appendDouble(out, p[3 * v + 1]);
-      out += ' ';
-      appendDouble(out, p[3 * v + 2]);
-      out += '\n';
-    }
-    for (int64_t f = 0; f < nf; ++f) {
-      appendInt(out, soup.faceSize(f));
-      for (int64_t i = soup.faceStart[f]; i < soup.faceStart[f + 1]; ++i) {
-        out += ' ';
-        appendInt(out, soup.faceIndices[static_cast<size_t>(i)]);
-      }
-      out += '\n';
-    }
+    appendPositionRows(out, soup, "");
+    appendFaceRows(out, soup, "", 0);
     return out;
   }
+  const double* p = soup.positions.data();
   for (size_t i = 0; i < soup.positions.size(); ++i) appendLE<double>(out, p[i]);
   for (int64_t f = 0; f < nf; ++f) {
     if (wideCount) appendLE<uint32_t>(out, static_cast<uint32_t>(soup.faceSize(f)));

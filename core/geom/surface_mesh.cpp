@@ -75,8 +75,8 @@ SurfaceMesh SurfaceMesh::fromSoup(PolygonSoup&& soup, LoadReport* report) {
 }
 
 void SurfaceMesh::finishBuild(const FaceBuildCounts& counts, LoadReport* report) {
-  // OpenMesh prints each face it cannot add ("complex edge") to its error stream; we
-  // count them in the report instead.
+  // OpenMesh prints its complaints (a face add_face rejects, as merge may meet) to its
+  // error stream; the library reports through its own errors and load reports instead.
   static const bool quiet = (omerr().disable(), true);
   (void)quiet;
   const auto [badIndex, degenerate, nonManifold] = counts;
