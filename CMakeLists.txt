@@ -168,6 +168,9 @@ else()
   endif()
   target_compile_definitions(tg_config INTERFACE TG_HAVE_THREADS=1)
 endif()
+# trig.cpp's vector lanes take square roots that are never of negatives: without errno
+# to set, sqrt is one instruction per lane instead of a call guard (atan2's array form 2x).
+set_property(SOURCE "${CMAKE_CURRENT_SOURCE_DIR}/core/util/trig.cpp" APPEND PROPERTY COMPILE_OPTIONS -fno-math-errno)
 
 # ---------------------------------------------------------------- fuzzing build
 if(TG_FUZZ)

@@ -90,13 +90,16 @@ inline P3 unit(const P3& v) {
   return l > 0 ? v / l : P3(0, 0, 0);
 }
 
-// The angle at the corner of halfedge h's face between h's target's two edges.
-inline double cornerAngle(const OMesh& m, OMesh::HalfedgeHandle hIn) {
+// The angle at the corner of halfedge h's face between h's target's two edges is
+// atan2(y, x) of these two (|a x b| and a . b): kernels that need many corners batch them
+// into trig's array atan2 (the same bits as one call each).
+inline void cornerAngleArgs(const OMesh& m, OMesh::HalfedgeHandle hIn, double& y, double& x) {
   const auto hOut = m.next_halfedge_handle(hIn);
   const P3& c = m.point(m.to_vertex_handle(hIn));
   const P3 a = m.point(m.from_vertex_handle(hIn)) - c;
   const P3 b = m.point(m.to_vertex_handle(hOut)) - c;
-  return trig::atan2(OpenMesh::cross(a, b).norm(), OpenMesh::dot(a, b));
+  y = OpenMesh::cross(a, b).norm();
+  x = OpenMesh::dot(a, b);
 }
 
 }  // namespace tg::geom

@@ -323,32 +323,63 @@ void cos(const double* x, double* out, size_t n) { cos(x, out, n, kTargetPlan); 
 
 namespace {
 
+// The series' coefficients (-1)^k / (2k + 1), divided once at compile time (a correctly
+// rounded division either way, so the same doubles as dividing in the loop).
+constexpr auto kAtanCoeff = [] {
+  std::array<double, 17> c{};
+  for (int k = 0; k < 17; ++k) c[static_cast<size_t>(k)] = ((k & 1) ? -1.0 : 1.0) / static_cast<double>(2 * k + 1);
+  return c;
+}();
+constexpr double kPi = 3.14159265358979323846, kPi2 = 1.57079632679489661923, kPi4 = 0.78539816339744830962;
+constexpr double kTanPi8 = 0.41421356237309503;
+
+// 2 atan(u) / 2u's series in u^2 for |u| <= 0.199; D is double or a vector.
+template <class D>
+TG_INLINE D atanSeries(D u2) {
+  D s = u2 * 0.0;
+  for (int k = 16; k >= 0; --k) s = s * u2 + kAtanCoeff[static_cast<size_t>(k)];
+  return s;
+}
+
 // atan(t) for 0 <= t <= 1.
 double atanUnit(double t) {
-  constexpr double kPi4 = 0.78539816339744830962;
   double base = 0.0;
-  if (t > 0.41421356237309503) {  // tan(pi/8): atan t = pi/4 + atan((t - 1) / (t + 1))
+  if (t > kTanPi8) {  // tan(pi/8): atan t = pi/4 + atan((t - 1) / (t + 1))
     base = kPi4;
     t = (t - 1.0) / (t + 1.0);
   }
   const double u = t / (1.0 + std::sqrt(1.0 + t * t));  // |u| <= 0.199
-  const double u2 = u * u;
-  // The series' coefficients (-1)^k / (2k + 1), divided once at compile time (a correctly
-  // rounded division either way, so the same doubles as dividing in the loop).
-  static constexpr auto kCoeff = [] {
-    std::array<double, 17> c{};
-    for (int k = 0; k < 17; ++k) c[static_cast<size_t>(k)] = ((k & 1) ? -1.0 : 1.0) / static_cast<double>(2 * k + 1);
-    return c;
-  }();
-  double s = 0.0;
-  for (int k = 16; k >= 0; --k) s = s * u2 + kCoeff[static_cast<size_t>(k)];
-  return base + 2.0 * u * s;
+  return base + 2.0 * u * atanSeries(u * u);
+}
+
+TG_INLINE VD sqrtLanes(VD v) {
+  for (int l = 0; l < kLanes; ++l) v[l] = std::sqrt(v[l]);
+  return v;
+}
+
+// atan2 of kLanes pairs with the scalar form's operations, selects for its branches. Lanes
+// that are nan, both zero or both infinite (the scalar form's special cases) come back
+// flagged in `special` for the caller to redo.
+TG_INLINE VD atan2Lanes(VD y, VD x, VU& special) {
+  const VU absMask = VU{} + ~kSign;
+  const VD ax = fromBits(bitsOf(x) & absMask), ay = fromBits(bitsOf(y) & absMask);
+  const VD inf = VD{} + INFINITY;
+  special = (VU)((x != x) | (y != y) | ((ax == 0.0) & (ay == 0.0)) | ((ax == inf) & (ay == inf)));
+  const auto low = ay <= ax;  // octant: atan(ay / ax), else pi/2 - atan(ax / ay)
+  VD t = (low ? ay : ax) / (low ? ax : ay);
+  const auto shifted = t > kTanPi8;
+  const VD base = shifted ? VD{} + kPi4 : VD{};
+  t = shifted ? (t - 1.0) / (t + 1.0) : t;
+  const VD u = t / (1.0 + sqrtLanes(1.0 + t * t));
+  const VD unitAtan = base + 2.0 * u * atanSeries(u * u);
+  VD r = low ? unitAtan : kPi2 - unitAtan;
+  r = (VI)bitsOf(x) < 0 ? kPi - r : r;
+  return fromBits((bitsOf(r) & absMask) | (bitsOf(y) & kSign));
 }
 
 }  // namespace
 
 double atan2(double y, double x) {
-  constexpr double kPi = 3.14159265358979323846, kPi2 = 1.57079632679489661923;
   if (std::isnan(x) || std::isnan(y)) return x + y;
   const double ax = std::fabs(x), ay = std::fabs(y);
   double r;
@@ -358,6 +389,40 @@ double atan2(double y, double x) {
   else r = kPi2 - atanUnit(ax / ay);
   if (std::signbit(x)) r = kPi - r;
   return std::copysign(r, y);
+}
+
+namespace {
+
+bool isAtan2Special(double y, double x) {
+  return std::isnan(x) || std::isnan(y) || (x == 0.0 && y == 0.0) || (std::isinf(x) && std::isinf(y));
+}
+
+// The whole vectors of the array form; whether a lane was special (its result is garbage).
+// Calls nothing: a call out of the AVX2 clone would run SSE code with the upper halves
+// dirty (and leave them so), which slowed every later scalar kernel 2x.
+#if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+bool atan2Vectors(const double* y, const double* x, double* out, size_t n) {
+  VU specialAny{};
+  for (size_t k = 0; k + kLanes <= n; k += kLanes) {
+    VU special;
+    store(out + k, atan2Lanes(load<VD>(y + k), load<VD>(x + k), special));
+    specialAny |= special;
+  }
+  uint64_t any = 0;
+  for (int l = 0; l < kLanes; ++l) any |= specialAny[l];
+  return any != 0;
+}
+
+}  // namespace
+
+void atan2(const double* y, const double* x, double* out, size_t n) {
+  const size_t whole = n / kLanes * kLanes;
+  if (atan2Vectors(y, x, out, whole))
+    for (size_t k = 0; k < whole; ++k)
+      if (isAtan2Special(y[k], x[k])) out[k] = atan2(y[k], x[k]);
+  for (size_t k = whole; k < n; ++k) out[k] = atan2(y[k], x[k]);
 }
 
 }  // namespace tg::trig

@@ -21,6 +21,9 @@ double cos(double x);
 // argument halving (atan t = 2 atan(t / (1 + sqrt(1 + t^2)))) and an odd series to u^33;
 // within a few ulp of the true value. C's rules for zeros, infinities and NaN.
 double atan2(double y, double x);
+// out[k] = atan2(y[k], x[k]), bit-identical to the scalar form, several lanes at a time.
+// out must not overlap y or x.
+void atan2(const double* y, const double* x, double* out, size_t n);
 // out[k] = sin(x[k]) / cos(x[k]), bit-identical to the scalar forms. x and out must not
 // overlap unless they are equal.
 void sin(const double* x, double* out, size_t n);

@@ -177,4 +177,29 @@ TEST(TrigAtan2, WithinAFewUlpOfLibmAndItsSpecialCases) {
   EXPECT_TRUE(std::isnan(tg::trig::atan2(NAN, 1.0)));
 }
 
+TEST(TrigAtan2, ArrayFormGivesTheScalarBits) {
+  // Random pairs over many magnitudes, both signs, and every special value mixed in at
+  // every lane position; odd lengths leave a scalar tail.
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), expo(-40.0, 40.0);
+  const double specials[] = {0.0, -0.0, INFINITY, -INFINITY, NAN, 1e-310, -1e-310, 1.0, -1.0, 0.41421356237309503};
+  std::vector<double> ys, xs;
+  for (int k = 0; k < 100003; ++k) {
+    ys.push_back(unit(rng) * std::exp2(expo(rng)));
+    xs.push_back(unit(rng) * std::exp2(expo(rng)));
+    if (k % 7 == 0) ys.back() = specials[rng() % 10];
+    if (k % 5 == 0) xs.back() = specials[rng() % 10];
+  }
+  std::vector<double> out(ys.size());
+  tg::trig::atan2(ys.data(), xs.data(), out.data(), ys.size());
+  for (size_t k = 0; k < ys.size(); ++k) {
+    const double want = tg::trig::atan2(ys[k], xs[k]);
+    uint64_t a, b;
+    std::memcpy(&a, &out[k], 8);
+    std::memcpy(&b, &want, 8);
+    if (std::isnan(want)) EXPECT_TRUE(std::isnan(out[k])) << k;
+    else ASSERT_EQ(a, b) << "y " << ys[k] << " x " << xs[k];
+  }
+}
+
 }  // namespace
