@@ -1,11 +1,13 @@
 #include "geom/geom_error.h"
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
 namespace tg::geom {
 
 std::string formatNumber(double x) {
+  if (std::isnan(x)) return "nan";  // (printf's sign of a nan is the platform's)
   char buf[32];
   for (int precision = 1; precision <= 17; ++precision) {
     std::snprintf(buf, sizeof buf, "%.*g", precision, x);

@@ -1380,7 +1380,10 @@ Type Checker::indexType(Expr& e) {
 int Checker::argCost(const Type& param, const Type& arg) {
   if (isInvalid(arg)) return 0;
   if (param.is(TypeKind::Any)) return 3;
-  if (arg.is(TypeKind::Any)) return 4;
+  // An `any` argument (an untyped array's element, say) is only known at run time: of
+  // overloads for int and for double, the double one takes every number, the int one would
+  // fail on a double.
+  if (arg.is(TypeKind::Any)) return param.is(TypeKind::Int) ? 5 : 4;
   if (param.is(TypeKind::Number)) return arg.isNumeric() ? 1 : -1;
   if (param.is(TypeKind::Double) && arg.is(TypeKind::Int)) return 1;
   if (param.is(TypeKind::Array) && arg.is(TypeKind::Array)) {

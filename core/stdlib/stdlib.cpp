@@ -5,7 +5,7 @@
 namespace tg {
 
 void registerStandardLibrary(Registry& r) {
-  r.reserveFunctions(r.functions().size() + 320);  // about 290 today: no entry is moved while registering
+  r.reserveFunctions(r.functions().size() + 520);  // about 400 today: no entry is moved while registering
   registerMathModule(r);
   registerMathConstants(r);
   registerTestingModule(r);
@@ -27,6 +27,7 @@ void registerStandardLibrary(Registry& r) {
   registerPointCloud(r);
   registerCurveNetwork(r);
   registerPlot(r);
+  registerCellGrids(r);
 }
 
 const Registry& standardRegistry() {

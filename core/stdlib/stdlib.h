@@ -35,5 +35,6 @@ void registerSurfaceMesh(Registry& r);  // surfaceMesh.*, "geometry/surface_mesh
 void registerPointCloud(Registry& r);   // pointCloud.*, "geometry/pointcloud"
 void registerCurveNetwork(Registry& r);  // curveNetwork.*, "geometry/curve"
 void registerPlot(Registry& r);          // plot.* (.tgvis scenes)
+void registerCellGrids(Registry& r);     // lineGrid, squareGrid, cubeGrid; "grid/line", "grid/square", "grid/cube"
 
 }  // namespace tg
