@@ -29,6 +29,11 @@ Value ArrayView::detachLocked(bool copy) {
   return std::move(owner_);
 }
 
+Value ArrayView::viewOwner() const {
+  std::lock_guard<std::mutex> lock(viewMutex());
+  return viewing_.load(std::memory_order_relaxed) ? owner_ : Value();
+}
+
 void ArrayView::detach(bool copy) {
   Value owner;  // dropped after the lock: the last reference may free the owner
   std::lock_guard<std::mutex> lock(viewMutex());

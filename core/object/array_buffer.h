@@ -32,6 +32,9 @@ class ArrayView {
  public:
   virtual ~ArrayView() = default;
   bool isView() const { return viewing_.load(std::memory_order_acquire); }
+  // The object whose memory this views (none when not a view): a binding may read what the
+  // data is (an fdm grid's field knows its grid's extent).
+  Value viewOwner() const;
 
  protected:
   ArrayView() = default;

@@ -12,6 +12,8 @@
 //   p.save("part.tgvis");
 #include <cmath>
 
+#include "stdlib/cell_grid_type.h"
+#include "stdlib/fdm_grid_type.h"
 #include "stdlib/geom_util.h"
 #include "stdlib/point_cloud_type.h"
 #include "stdlib/stdlib.h"
@@ -140,12 +142,56 @@ Value pAddCurveNetwork(NativeContext&, Value* a, int n) {
   return Value();
 }
 
-// addHeatmap(name, values [ny,nx]) over [0,nx] x [0,ny], or with origin and size [x, y].
+// A node field of an fdm grid, [nx, ny] x-major, as heatmap rows [ny][nx]: one pixel per
+// node, centred on it, so the image spans [origin - h/2, origin + L + h/2].
+vis::Structure fdmHeatmap(const std::string& name, const geom::FdmGrid& grid, const ArrayObject& v) {
+  const auto nx = static_cast<size_t>(grid.dims()[0]), ny = static_cast<size_t>(grid.dims()[1]);
+  std::vector<double> rows(nx * ny);
+  for (size_t i = 0; i < nx; ++i)
+    for (size_t j = 0; j < ny; ++j) rows[j * nx + i] = v.getDouble(static_cast<int64_t>(i * ny + j));
+  const double h = grid.spacing();
+  return vis::heatmap(name, nx, ny, std::move(rows), {grid.origin()[0] - h / 2, grid.origin()[1] - h / 2},
+                      {h * static_cast<double>(nx), h * static_cast<double>(ny)});
+}
+
+// Cell values of a squareGrid [cellCount()] as an image at its finest level: each cell
+// fills its 2^(finest - level) pixels square.
+vis::Structure squareGridHeatmap(const std::string& name, const geom::CellGrid& grid, const ArrayObject& v) {
+  if (v.size() != grid.cellCount() || v.dtype == DType::Bool)
+    plotFail("addHeatmap", "expected " + std::to_string(grid.cellCount()) + " numbers (one per cell), got " +
+                               std::string(dtypeName(v.dtype)) + " array of shape " + shapeString(v.shape));
+  const int finest = grid.maxLevel();
+  const auto nx = static_cast<size_t>(grid.baseCounts()[0] << finest), ny = static_cast<size_t>(grid.baseCounts()[1] << finest);
+  if (static_cast<double>(nx) * static_cast<double>(ny) > 64e6) plotFail("addHeatmap", "the grid's finest level needs more than 64M pixels");
+  std::vector<double> rows(nx * ny);
+  const geom::Box3 b = grid.bounds();
+  const double px = grid.baseSize() / static_cast<double>(int64_t{1} << finest);
+  for (int64_t c = 0; c < grid.cellCount(); ++c) {
+    const geom::Point3 ctr = grid.center(c);
+    const auto span = static_cast<size_t>(int64_t{1} << (finest - grid.level(c)));
+    const auto i0 = static_cast<size_t>(std::llround((ctr[0] - b.min[0]) / px - 0.5 * static_cast<double>(span)));
+    const auto j0 = static_cast<size_t>(std::llround((ctr[1] - b.min[1]) / px - 0.5 * static_cast<double>(span)));
+    for (size_t j = j0; j < j0 + span && j < ny; ++j)
+      for (size_t i = i0; i < i0 + span && i < nx; ++i) rows[j * nx + i] = v.getDouble(c);
+  }
+  return vis::heatmap(name, nx, ny, std::move(rows), {b.min[0], b.min[1]}, {b.max[0] - b.min[0], b.max[1] - b.min[1]});
+}
+
+// addHeatmap(name, values [ny,nx]) over [0,nx] x [0,ny], or with origin and size [x, y];
+// a field an fdm grid handed out (a view of its memory) is placed at the grid's extent.
 Value pAddHeatmap(NativeContext&, Value* a, int n) {
   Args g(a, n, "plot.addHeatmap", true);
   PlotObject* p = g.native<PlotObject>(0);
   ArrayObject* v = g.array(2);
   if (v->rank() != 2 || v->dtype == DType::Bool) plotFail("addHeatmap", "expected a numeric 2-D array [ny,nx], got shape " + shapeString(v->shape));
+  if (g.count() <= 3 && v->dtype == DType::Double && v->d.isView()) {
+    const Value owner = v->d.viewOwner();
+    if (FdmGridObject* f = nativeCast<FdmGridObject>(owner);
+        f && v->shape[0] == f->grid.dims()[0] && v->shape[1] == f->grid.dims()[1]) {
+      put(p, fdmHeatmap(g.str(1), f->grid, *v));
+      return Value();
+    }
+  }
   const auto ny = static_cast<size_t>(v->shape[0]), nx = static_cast<size_t>(v->shape[1]);
   std::vector<double> values(static_cast<size_t>(v->size()));
   for (int64_t i = 0; i < v->size(); ++i) values[static_cast<size_t>(i)] = v->getDouble(i);
@@ -157,6 +203,26 @@ Value pAddHeatmap(NativeContext&, Value* a, int n) {
     size = {s[0], s[1]};
   }
   put(p, vis::heatmap(g.str(1), nx, ny, std::move(values), origin, size));
+  return Value();
+}
+
+// addHeatmap(name, grid, values): a field of an fdm grid ([nx, ny]) or the cell values of a
+// square grid ([cellCount()]) at the grid's extent.
+Value pAddGridHeatmap(NativeContext&, Value* a, int n) {
+  Args g(a, n, "plot.addHeatmap", true);
+  PlotObject* p = g.native<PlotObject>(0);
+  ArrayObject* v = g.array(3);
+  if (FdmGridObject* f = nativeCast<FdmGridObject>(g[2])) {
+    if (!f->grid.initialized()) plotFail("addHeatmap", "the fdm grid has no nodes");
+    if (v->size() != f->grid.nodeCount() || v->dtype == DType::Bool)
+      plotFail("addHeatmap", "expected " + std::to_string(f->grid.nodeCount()) + " numbers (one per node), got " +
+                                 std::string(dtypeName(v->dtype)) + " array of shape " + shapeString(v->shape));
+    put(p, fdmHeatmap(g.str(1), f->grid, *v));
+    return Value();
+  }
+  const geom::CellGrid& grid = g.native<CellGridObject<2>>(2)->grid;
+  if (!grid.initialized()) plotFail("addHeatmap", "the square grid has no cells");
+  put(p, squareGridHeatmap(g.str(1), grid, *v));
   return Value();
 }
 
@@ -272,6 +338,8 @@ void registerPlot(Registry& r) {
       .method<pAddCurveNetwork>("addCurveNetwork", "(string, curveNetwork) -> none", "Adds a curve network (with its node properties).")
       .method<pAddHeatmap>("addHeatmap", "(string, array) -> none", "addHeatmap(name, values [ny,nx]) over [0,nx] x [0,ny].")
       .method<pAddHeatmap>("addHeatmap", "(string, array, array, array) -> none", "addHeatmap(name, values, origin [x,y], size [w,h]).")
+      .method<pAddGridHeatmap>("addHeatmap", "(string, fdmGrid<2>, array) -> none", "addHeatmap(name, grid, field [nx,ny]): a node field at the grid's extent.")
+      .method<pAddGridHeatmap>("addHeatmap", "(string, squareGrid, array) -> none", "addHeatmap(name, grid, values [cellCount()]): cell values at the grid's extent (refined cells drawn at the finest level).")
       .method<pAddQuantity<QuantityKind::Scalar>>("addScalar", "(string, string, string, array) -> none", "addScalar(structure, name, on, values): on is \"vertex\"/\"face\" (mesh), \"point\", \"node\"/\"edge\".")
       .method<pAddQuantity<QuantityKind::Scalar>>("addScalar", "(string, string, string, array, string) -> none", "... with a colormap (viridis, coolwarm, blues, reds, ...).")
       .method<pAddQuantity<QuantityKind::Scalar>>("addScalar", "(string, string, string, array, string, double, double) -> none", "... with a colormap and a fixed range [min, max].")

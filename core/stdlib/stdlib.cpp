@@ -28,6 +28,7 @@ void registerStandardLibrary(Registry& r) {
   registerCurveNetwork(r);
   registerPlot(r);
   registerCellGrids(r);
+  registerFdmGrids(r);
 }
 
 const Registry& standardRegistry() {

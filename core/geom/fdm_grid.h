@@ -1,0 +1,79 @@
+// A uniform node grid for finite-difference fields: tgLang's `fdmGrid<2>` and `fdmGrid<3>`
+// (docs/grids.md).
+//
+// n[a] nodes per axis at origin + i * h (h = length / (n - 1), the same on every axis), so
+// the nodes span the square (cube) [origin, origin + length] corner to corner. A field is
+// one double per node, stored x-major: node (i, j) of a 2-D grid is value i * ny + j and
+// node (i, j, k) of a 3-D one (i * ny + j) * nz + k, so a field read as an array of shape
+// [nx, ny] (or [nx, ny, nz]) is indexed phi[i, j] with i along x.
+//
+// Shapes: closed curves (2-D, as segments) whose inside is the region an odd number of
+// them encloses (even-odd rule; holes work). Nodes exactly on a curve count as inside and
+// get distance 0; the decisions are exact (orient2d), so a node on the boundary is found
+// on it whatever the rounding of the curve's coordinates.
+//
+// Signed distance to the shapes' boundary, negative inside:
+// - FastMarching (the default): exact point-to-segment distances in a band of nodes
+//   within 1.5 h of the curves, then Sethian's fast marching outwards with the
+//   second-order upwind stencil where two known nodes line up (first order elsewhere).
+#pragma once
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "geom/point3.h"
+
+namespace tg::geom {
+
+enum class DistanceMethod { FastMarching };
+
+class FdmGrid {
+ public:
+  explicit FdmGrid(int dim = 2);
+
+  // n nodes per axis over [origin, origin + length]; GeomError(Value) unless length is
+  // finite and positive and 2 <= n, GeomError(Memory) for more than maxNodes nodes.
+  void initializeUniform(const Point3& origin, double length, int64_t n, int64_t maxNodes);
+
+  int dimension() const { return dim_; }
+  bool initialized() const { return h_ > 0; }
+  const std::array<int64_t, 3>& dims() const { return n_; }  // unused axes: 1
+  double spacing() const { return h_; }
+  const Point3& origin() const { return origin_; }
+  int64_t nodeCount() const { return n_[0] * n_[1] * n_[2]; }
+  Point3 node(int64_t i, int64_t j, int64_t k = 0) const;
+
+  // ---- shapes
+  // A closed 2-D curve: positions [N, 3] (z ignored), edges [E, 2]. GeomError(Value) for a
+  // 3-D grid, a curve that is not closed (a node not on exactly two edge ends: an open end
+  // or a branch), or no edges.
+  void addCurve(const std::vector<double>& positions, const std::vector<int64_t>& edges);
+  int64_t shapeCount() const { return shapes_; }
+  // 1 for nodes inside a shape or on its boundary, per node in field order.
+  const std::vector<uint8_t>& insideMask() const { return mask_; }
+
+  // ---- fields
+  std::vector<double> distanceField(DistanceMethod method = DistanceMethod::FastMarching) const;
+  // Central differences inside, one-sided at the sides: [nodeCount(), dim] values.
+  std::vector<double> gradient(const std::vector<double>& field) const;
+
+  size_t byteSize() const;
+  std::string describe() const;  // "fdmGrid<2>(256x256 nodes, h=0.0047, 1 shape)"
+
+ private:
+  int64_t index(int64_t i, int64_t j, int64_t k) const { return (i * n_[1] + j) * n_[2] + k; }
+  void requireShapes(const char* what) const;
+
+  int dim_;
+  Point3 origin_{0, 0, 0};
+  double h_ = 0;
+  std::array<int64_t, 3> n_{1, 1, 1};
+  std::vector<double> segments_;  // x0 y0 x1 y1 per boundary segment, every shape's
+  std::vector<uint8_t> inside_;   // per node: parity of enclosing shapes, or on a boundary
+  std::vector<uint8_t> onBoundary_;
+  std::vector<uint8_t> mask_;     // inside_ or onBoundary_
+  int64_t shapes_ = 0;
+};
+
+}  // namespace tg::geom
