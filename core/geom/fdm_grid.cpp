@@ -154,14 +154,32 @@ void FdmGrid::requireShapes(const char* what) const {
 
 // ---------------------------------------------------------------- distance
 
-std::vector<double> FdmGrid::distanceField(DistanceMethod) const {
+std::vector<double> FdmGrid::distanceField(DistanceMethod method) const {
   requireShapes("distanceField");
+  if (method == DistanceMethod::Heat) {
+    std::vector<double> d = heatDistance();  // signed already; the sign test decides at the curves
+    for (size_t v = 0; v < d.size(); ++v) {
+      if (onBoundary_[v]) d[v] = 0.0;
+      else if ((inside_[v] != 0) != (d[v] < 0)) d[v] = inside_[v] ? -0.0 : 0.0;  // (never the wrong sign)
+    }
+    return d;
+  }
+  std::vector<double> d = fastMarching();
+  applySign(d);
+  return d;
+}
+
+void FdmGrid::applySign(std::vector<double>& d) const {
+  for (size_t v = 0; v < d.size(); ++v) {
+    if (onBoundary_[v]) d[v] = 0.0;
+    else if (inside_[v]) d[v] = -d[v];
+  }
+}
+
+std::vector<double> FdmGrid::bandDistances(double R) const {
   const auto N = static_cast<size_t>(nodeCount());
   std::vector<double> d(N, kInf);
-  std::vector<uint8_t> known(N, 0);
-  // The band: exact distances to the nearest segment for nodes within 1.5 h of one. Long
-  // segments are visited piece by piece (pieces of length <= h) so the boxes stay small.
-  const double R = 1.5 * h_;
+  // Long segments are visited piece by piece (pieces of length <= h) so the boxes stay small.
   const size_t S = segments_.size() / 4;
   for (size_t s = 0; s < S; ++s) {
     const double ax = segments_[4 * s], ay = segments_[4 * s + 1], bx = segments_[4 * s + 2], by = segments_[4 * s + 3];
@@ -185,10 +203,17 @@ std::vector<double> FdmGrid::distanceField(DistanceMethod) const {
   }
   for (size_t v = 0; v < N; ++v) {
     if (onBoundary_[v]) d[v] = 0;
-    if (d[v] <= R) known[v] = 1;
-    else d[v] = kInf;
+    if (d[v] > R) d[v] = kInf;
   }
+  return d;
+}
 
+std::vector<double> FdmGrid::fastMarching() const {
+  const auto N = static_cast<size_t>(nodeCount());
+  const double R = 1.5 * h_;
+  std::vector<double> d = bandDistances(R);
+  std::vector<uint8_t> known(N, 0);
+  for (size_t v = 0; v < N; ++v) known[v] = d[v] <= R;
   // Fast marching from the band (Sethian 1996): the smallest tentative value becomes known
   // and updates its neighbours; ties go by node index, so the result is deterministic.
   const std::array<int64_t, 3> stride{n_[1] * n_[2], n_[2], 1};
@@ -274,10 +299,6 @@ std::vector<double> FdmGrid::distanceField(DistanceMethod) const {
     known[static_cast<size_t>(v)] = 1;
     relaxNeighbors(v);
   }
-  for (size_t v = 0; v < N; ++v)
-    if (inside_[v] || onBoundary_[v]) d[v] = -d[v];
-  for (size_t v = 0; v < N; ++v)
-    if (onBoundary_[v]) d[v] = 0.0;  // (not -0)
   return d;
 }
 

@@ -16,9 +16,16 @@
 // - FastMarching (the default): exact point-to-segment distances in a band of nodes
 //   within 1.5 h of the curves, then Sethian's fast marching outwards with the
 //   second-order upwind stencil where two known nodes line up (first order elsewhere).
+// - Heat (Crane, Weischedel & Wardetzky 2013): heat from the curves diffused for t = h^2
+//   ((I - t L) u = u0), its normalised negative gradient X, then the Poisson problem
+//   L phi = div X, shifted to the exact distances of the band. Smooth, and slightly
+//   biased (docs/grids.md). Both sparse factorisations depend only on the grid: they are
+//   made on first use and kept for every later call on the same grid (copies share them).
 #pragma once
 #include <array>
 #include <cstdint>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -26,7 +33,7 @@
 
 namespace tg::geom {
 
-enum class DistanceMethod { FastMarching };
+enum class DistanceMethod { FastMarching, Heat };
 
 class FdmGrid {
  public:
@@ -63,6 +70,12 @@ class FdmGrid {
 
  private:
   int64_t index(int64_t i, int64_t j, int64_t k) const { return (i * n_[1] + j) * n_[2] + k; }
+  // Exact distances to the nearest segment for nodes within R of one (infinity elsewhere;
+  // 0 on a boundary).
+  std::vector<double> bandDistances(double R) const;
+  std::vector<double> fastMarching() const;
+  std::vector<double> heatDistance() const;
+  void applySign(std::vector<double>& d) const;
   void requireShapes(const char* what) const;
 
   int dim_;
@@ -74,6 +87,18 @@ class FdmGrid {
   std::vector<uint8_t> onBoundary_;
   std::vector<uint8_t> mask_;     // inside_ or onBoundary_
   int64_t shapes_ = 0;
+  struct HeatSolver;  // heat_distance.cpp: the two factorisations
+  struct HeatCache {
+    std::mutex mutex;
+    std::shared_ptr<const HeatSolver> solver;
+    HeatCache() = default;
+    HeatCache(const HeatCache& o) : solver(o.solver) {}
+    HeatCache& operator=(const HeatCache& o) {
+      if (this != &o) solver = o.solver;
+      return *this;
+    }
+  };
+  mutable HeatCache heat_;
 };
 
 }  // namespace tg::geom

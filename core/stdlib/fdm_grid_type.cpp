@@ -102,8 +102,9 @@ FDM_METHOD(mDistance, "distanceField",
            geom::DistanceMethod method = geom::DistanceMethod::FastMarching;
            if (c.g.count() > 2) {
              const std::string& m = c.g.str(2);
-             if (m != "fmm" && m != "fastMarching")
-               throwError(errc::Value, std::string(c.what) + ": unknown method \"" + m + "\" (fmm)");
+             if (m == "heat") method = geom::DistanceMethod::Heat;
+             else if (m != "fmm" && m != "fastMarching")
+               throwError(errc::Value, std::string(c.what) + ": unknown method \"" + m + "\" (fmm or heat)");
            }
            geomb::reserveBudget(static_cast<double>(c.grid().nodeCount()) * 40.0);
            return c.putField(c.g.str(1), c.grid().distanceField(method)))
@@ -202,7 +203,7 @@ void registerFdmGrids(Registry& r) {
       .query<mInsideMask>("insideMask", "() -> array<bool,2>", "[nx, ny]: inside a shape or on its boundary.")
       .method<mDistance>("distanceField", "(string) -> array<double,2>",
                          "distanceField(name): the signed distance to the shapes' boundary [nx, ny] (negative inside) by fast marching, stored as field `name`; phi[i, j] is node (i, j).")
-      .method<mDistance>("distanceField", "(string, string) -> array<double,2>", "distanceField(name, method): method \"fmm\" (the default).")
+      .method<mDistance>("distanceField", "(string, string) -> array<double,2>", "distanceField(name, method): \"fmm\" (fast marching, the default) or \"heat\" (the heat method; its factorisations are kept for later calls on the grid).")
       .query<mField>("field", "(string) -> array<double,2>", "A stored field [nx, ny].")
       .method<mSetField>("setField", "(string, array) -> array<double,2>", "Stores nx * ny values as a field; returns it.")
       .query<mGradient>("gradient", "(array) -> array<double,3>", "gradient(field): [nx, ny, 2] central differences (one-sided at the sides).")

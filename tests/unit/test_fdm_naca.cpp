@@ -98,6 +98,33 @@ TEST(FdmGrid, FastMarchingIsSecondOrderOutsideACircle) {
   }
 }
 
+// The heat method: close to the exact distance (its known bias: a fraction of a cell on
+// average), the right sign everywhere, and the same field on a second call, which reuses
+// the factorisations.
+TEST(FdmGrid, HeatMethodIsCloseAndReusesItsFactorisations) {
+  FdmGrid g(2);
+  g.initializeUniform({0, 0, 0}, 1.0, 129, 1 << 24);
+  std::vector<std::array<double, 2>> pts;
+  for (int k = 0; k < 1024; ++k) pts.push_back({0.5 + 0.3 * std::cos(2 * kPi * k / 1024), 0.5 + 0.3 * std::sin(2 * kPi * k / 1024)});
+  addPolygon(g, pts);
+  const auto d = g.distanceField(DistanceMethod::Heat);
+  const double h = g.spacing();
+  double sum = 0;
+  bool signs = true;
+  for (int i = 0; i < 129; ++i)
+    for (int j = 0; j < 129; ++j) {
+      const double exact = std::hypot(i * h - 0.5, j * h - 0.5) - 0.3;
+      const double v = d[static_cast<size_t>(i * 129 + j)];
+      sum += std::fabs(v - exact);
+      if (std::fabs(exact) > h && (v < 0) != (exact < 0)) signs = false;
+    }
+  EXPECT_LT(sum / (129.0 * 129.0), 0.3 * h);
+  EXPECT_TRUE(signs);
+  FdmGrid copy = g;  // shares the factorisations
+  EXPECT_EQ(copy.distanceField(DistanceMethod::Heat), d);
+  EXPECT_EQ(g.distanceField(DistanceMethod::Heat), d);
+}
+
 TEST(FdmGrid, GradientOfALinearFieldIsExact) {
   FdmGrid g(2);
   g.initializeUniform({0, 0, 0}, 2.0, 9, 1 << 20);
