@@ -65,6 +65,7 @@ class Workload:
     #   --profile-natives splits the time between the VM and the kernels.
     listing: str = ""
     args: tuple = ()      # "{data}" stands for the inputs' directory
+    reference: str = "Open3D"  # what a "kernel" row's <name>.py runs
     thesis_ms: float = 0.0
     # "process" workloads are timed from outside as whole processes (start-up, compile,
     # run, exit: what `time tglang run x.tg` shows); `size` is then the number of process
@@ -103,6 +104,17 @@ WORKLOADS = [
              listing="ch6_polar_web_restored.tg", thesis_ms=40.0),
     Workload("thesis_voxel_downsampling", "thesis", 5, 1, "ch6_voxel_downsampling's functions, 100k points",
              listing="ch6_voxel_downsampling.tg", thesis_ms=2300.0),
+    # grids (thesis Table 8; the two workloads the thesis does not print are our examples)
+    Workload("thesis_mean_camber", "thesis", 5, 1, "ch5_mean_camber (as printed: 256 x 256; Table 8 says 128 x 128)",
+             listing="ch5_mean_camber.tg", thesis_ms=210.0),
+    Workload("thesis_line_grid_heat", "thesis", 5, 1, "examples/line_grid_heat: 4096 cells, 2000 steps",
+             listing="examples/line_grid_heat.tg", thesis_ms=739.0),
+    Workload("thesis_cube_grid_sphere", "thesis", 5, 1, "examples/cube_grid_sphere: octree refined 4x at a sphere, 114k cells",
+             listing="examples/cube_grid_sphere.tg", thesis_ms=150.0),
+    Workload("fmm_1m", "kernel", 0, 0, "signed distance by fast marching, 1000 x 1000 nodes (SciPy: exact EDT of the mask)",
+             reference="SciPy"),
+    Workload("heat_1m", "kernel", 0, 0, "signed distance by the heat method, 1000 x 1000 nodes, factorisations reused (SciPy: SuperLU)",
+             reference="SciPy"),
 ]
 KERNEL_KINDS = ("kernel", "thesis")  # rows with geometry inputs (bench/data/make_inputs.py)
 LISTINGS_DIR = os.path.join(os.path.dirname(ROOT), "shared", "seed", "listings")
@@ -327,7 +339,9 @@ class Impls:
     def thesis_program(self, w):
         """The listing as a runnable file: itself, or (a fragment) composed with
         bench/thesis/<name>.prelude.tg and .epilogue.tg in the scratch directory."""
-        listing = os.path.join(LISTINGS_DIR, w.listing)
+        # a thesis listing, or (the workloads Table 8 names but the thesis does not print)
+        # an example of ours
+        listing = os.path.join(ROOT, w.listing) if w.listing.startswith("examples/") else os.path.join(LISTINGS_DIR, w.listing)
         stem = os.path.join(BENCH, "thesis", os.path.splitext(w.listing)[0])
         parts = [stem + ".prelude.tg", listing, stem + ".epilogue.tg"]
         if not any(os.path.exists(x) for x in (parts[0], parts[2])):
@@ -419,7 +433,7 @@ def target_cell(w, tg, lua, py, main_tg=None):
                 + ("met" if tg <= goal else "not met") + f" ({w.thesis_ms / tg:.1f}x the thesis)")
     if w.kind == "process":
         return "—"
-    base, label = {"array": (py, "NumPy"), "kernel": (py, "Open3D")}.get(w.kind, (lua, "Lua"))
+    base, label = {"array": (py, "NumPy"), "kernel": (py, w.reference)}.get(w.kind, (lua, "Lua"))
     if base is None:
         return "—"
     r = tg / base
@@ -717,7 +731,7 @@ def render_table(rows, baseline=False):
              "|" + "|".join(["---"] + ["---:"] * (len(head) - 2) + ["---"]) + "|"]
     main_tg = next((m["tg"] for w, _, m, _ in rows if w.name == "main_loop"), None)
     for w, t, m, _ in rows:
-        py_label = fmt_ms(m["py"]) + ({"array": " (NumPy)", "parfor": " (NumPy)", "kernel": " (Open3D)"}
+        py_label = fmt_ms(m["py"]) + ({"array": " (NumPy)", "parfor": " (NumPy)", "kernel": f" ({w.reference})"}
                                       .get(w.kind, "") if m["py"] else "")
         cells = [row_name(w, t), fmt_ms(m["tg"]), fmt_ms(m["lua"]), py_label,
                  fmt_ratio(m["tg"], m["lua"]), fmt_ratio(m["tg"], m["py"]),
@@ -769,7 +783,7 @@ def render_notes(rows, cpu_clock_lua, failures, args, impls):
                        f"VM {vm:.1f} ms ({100 * vm / run:.0f}%); largest natives: "
                        + ", ".join(f"{n} {ms:.1f} ms ({c} calls)" for n, c, ms in top))
     if OTHER_RESULTS:
-        out.append("Open3D rows' results (their own algorithms, not compared with tgLang's): "
+        out.append("Reference rows' results (their own algorithms, not compared with tgLang's): "
                    + ", ".join(f"{k} {v}" for k, v in OTHER_RESULTS.items()))
     for key, label in (("wasm", "wasm/native"), ("wasmtf", "wasm-TF/native")):
         pairs = [(row_name(w, t), m[key] / m["tg"]) for w, t, m, _ in rows

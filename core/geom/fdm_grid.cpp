@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <queue>
 #include <unordered_map>
 
 #include "geom/geom_error.h"
@@ -44,6 +43,7 @@ void FdmGrid::initializeUniform(const Point3& origin, double length, int64_t n, 
   h_ = length / static_cast<double>(n - 1);
   n_ = {n, n, dim_ == 3 ? n : 1};
   segments_.clear();
+  triangles_.clear();
   shapes_ = 0;
   inside_.assign(static_cast<size_t>(nodeCount()), 0);
   onBoundary_.assign(static_cast<size_t>(nodeCount()), 0);
@@ -201,6 +201,7 @@ std::vector<double> FdmGrid::bandDistances(double R) const {
         }
     }
   }
+  if (dim_ == 3) surfaceBand(R, d);
   for (size_t v = 0; v < N; ++v) {
     if (onBoundary_[v]) d[v] = 0;
     if (d[v] > R) d[v] = kInf;
@@ -217,7 +218,13 @@ std::vector<double> FdmGrid::fastMarching() const {
   // Fast marching from the band (Sethian 1996): the smallest tentative value becomes known
   // and updates its neighbours; ties go by node index, so the result is deterministic.
   const std::array<int64_t, 3> stride{n_[1] * n_[2], n_[2], 1};
-  auto coord = [&](int64_t v, int a) { return (v / stride[static_cast<size_t>(a)]) % n_[static_cast<size_t>(a)]; };
+  // every node's coordinates, once (a division per axis per look was a third of the time)
+  std::vector<int32_t> coords(N * static_cast<size_t>(dim_));
+  for (size_t v = 0; v < N; ++v)
+    for (int a = 0; a < dim_; ++a)
+      coords[v * static_cast<size_t>(dim_) + static_cast<size_t>(a)] =
+          static_cast<int32_t>((static_cast<int64_t>(v) / stride[static_cast<size_t>(a)]) % n_[static_cast<size_t>(a)]);
+  auto coord = [&](int64_t v, int a) -> int64_t { return coords[static_cast<size_t>(v) * static_cast<size_t>(dim_) + static_cast<size_t>(a)]; };
   auto sameSide = [&](int64_t v, int64_t w) {
     const auto a = static_cast<size_t>(v), b = static_cast<size_t>(w);
     return onBoundary_[b] || (!onBoundary_[a] && inside_[a] == inside_[b]);
@@ -272,8 +279,39 @@ std::vector<double> FdmGrid::fastMarching() const {
     if (u == kInf && m > 0) u = ref[order[0]] + h_;  // (degenerate: one-sided first order)
     return u;
   };
-  using Item = std::pair<double, int64_t>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
+  // The trial nodes in a binary heap indexed by node (slot[v]: v's place, -1 if not in
+  // it), ordered by (d, node): a changed value moves its node up or down, so the heap holds
+  // the narrow band once, not every stale value (a lazy heap popped 3x as often).
+  std::vector<int64_t> heap;
+  std::vector<int32_t> slot(N, -1);
+  auto before = [&](int64_t a, int64_t b) {
+    const double da = d[static_cast<size_t>(a)], db = d[static_cast<size_t>(b)];
+    return da < db || (da == db && a < b);
+  };
+  auto place = [&](size_t k, int64_t v) {
+    heap[k] = v;
+    slot[static_cast<size_t>(v)] = static_cast<int32_t>(k);
+  };
+  auto siftUp = [&](size_t k) {
+    const int64_t v = heap[k];
+    while (k > 0 && before(v, heap[(k - 1) / 2])) {
+      place(k, heap[(k - 1) / 2]);
+      k = (k - 1) / 2;
+    }
+    place(k, v);
+  };
+  auto siftDown = [&](size_t k) {
+    const int64_t v = heap[k];
+    for (;;) {
+      size_t c = 2 * k + 1;
+      if (c >= heap.size()) break;
+      if (c + 1 < heap.size() && before(heap[c + 1], heap[c])) ++c;
+      if (!before(heap[c], v)) break;
+      place(k, heap[c]);
+      k = c;
+    }
+    place(k, v);
+  };
   auto relaxNeighbors = [&](int64_t v) {
     for (int a = 0; a < dim_; ++a)
       for (int dir = -1; dir <= 1; dir += 2) {
@@ -284,18 +322,31 @@ std::vector<double> FdmGrid::fastMarching() const {
         // recomputed from the known neighbours as they stand: with the second-order
         // stencil a later neighbour may raise the value as well as lower it
         const double u = solve(nb);
-        if (u != d[static_cast<size_t>(nb)]) {
-          d[static_cast<size_t>(nb)] = u;
-          heap.push({u, nb});
+        const double old = d[static_cast<size_t>(nb)];
+        if (u == old) continue;
+        d[static_cast<size_t>(nb)] = u;
+        const int32_t k = slot[static_cast<size_t>(nb)];
+        if (k < 0) {
+          heap.push_back(nb);
+          siftUp(heap.size() - 1);
+        } else if (u < old) {
+          siftUp(static_cast<size_t>(k));
+        } else {
+          siftDown(static_cast<size_t>(k));
         }
       }
   };
   for (size_t v = 0; v < N; ++v)
     if (known[v]) relaxNeighbors(static_cast<int64_t>(v));
   while (!heap.empty()) {
-    const auto [u, v] = heap.top();
-    heap.pop();
-    if (known[static_cast<size_t>(v)] || u != d[static_cast<size_t>(v)]) continue;  // stale
+    const int64_t v = heap.front();
+    slot[static_cast<size_t>(v)] = -1;
+    const int64_t last = heap.back();
+    heap.pop_back();
+    if (!heap.empty()) {
+      place(0, last);
+      siftDown(0);
+    }
     known[static_cast<size_t>(v)] = 1;
     relaxNeighbors(v);
   }
@@ -318,7 +369,7 @@ std::vector<double> FdmGrid::gradient(const std::vector<double>& field) const {
 }
 
 size_t FdmGrid::byteSize() const {
-  return segments_.capacity() * sizeof(double) + inside_.capacity() + onBoundary_.capacity() + mask_.capacity();
+  return (segments_.capacity() + triangles_.capacity()) * sizeof(double) + inside_.capacity() + onBoundary_.capacity() + mask_.capacity();
 }
 
 std::string FdmGrid::describe() const {

@@ -7,8 +7,8 @@
 // node (i, j, k) of a 3-D one (i * ny + j) * nz + k, so a field read as an array of shape
 // [nx, ny] (or [nx, ny, nz]) is indexed phi[i, j] with i along x.
 //
-// Shapes: closed curves (2-D, as segments) whose inside is the region an odd number of
-// them encloses (even-odd rule; holes work). Nodes exactly on a curve count as inside and
+// Shapes: closed curves (2-D, as segments) or closed triangle surfaces (3-D) whose inside
+// is the region an odd number of them encloses (even-odd rule; holes work). Nodes exactly on a curve count as inside and
 // get distance 0; the decisions are exact (orient2d), so a node on the boundary is found
 // on it whatever the rounding of the curve's coordinates.
 //
@@ -56,6 +56,10 @@ class FdmGrid {
   // 3-D grid, a curve that is not closed (a node not on exactly two edge ends: an open end
   // or a branch), or no edges.
   void addCurve(const std::vector<double>& positions, const std::vector<int64_t>& edges);
+  // A closed triangle surface (3-D grids): positions [V, 3], triangles [F, 3]; every edge on
+  // exactly two triangles (GeomError(Value) otherwise: a hole, a fin, no faces). Inside as
+  // for curves: what an odd number of surfaces enclose (fdm_surface.cpp).
+  void addSurface(const std::vector<double>& positions, const std::vector<int64_t>& triangles);
   int64_t shapeCount() const { return shapes_; }
   // 1 for nodes inside a shape or on its boundary, per node in field order.
   const std::vector<uint8_t>& insideMask() const { return mask_; }
@@ -73,6 +77,8 @@ class FdmGrid {
   // Exact distances to the nearest segment for nodes within R of one (infinity elsewhere;
   // 0 on a boundary).
   std::vector<double> bandDistances(double R) const;
+  void surfaceBand(double R, std::vector<double>& d) const;  // fdm_surface.cpp
+  void markOnVerticalTriangle(const double* a, const double* b, const double* c);
   std::vector<double> fastMarching() const;
   std::vector<double> heatDistance() const;
   void applySign(std::vector<double>& d) const;
@@ -82,7 +88,8 @@ class FdmGrid {
   Point3 origin_{0, 0, 0};
   double h_ = 0;
   std::array<int64_t, 3> n_{1, 1, 1};
-  std::vector<double> segments_;  // x0 y0 x1 y1 per boundary segment, every shape's
+  std::vector<double> segments_;  // x0 y0 x1 y1 per boundary segment, every shape's (2-D)
+  std::vector<double> triangles_; // 9 doubles per boundary triangle (3-D)
   std::vector<uint8_t> inside_;   // per node: parity of enclosing shapes, or on a boundary
   std::vector<uint8_t> onBoundary_;
   std::vector<uint8_t> mask_;     // inside_ or onBoundary_

@@ -18,9 +18,13 @@
 //      exact signed distances there.
 //
 // Both matrices depend only on the grid: their sparse LDL^T factorisations (Eigen,
-// AMD ordering) are made once per grid and reused.
+// AMD ordering) are made once per grid and reused. In 3-D a direct factor fills in far
+// too much (a 65^3 grid's would take gigabytes), so there the solves are conjugate
+// gradients preconditioned by an incomplete Cholesky factorisation, itself made once.
+#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -32,9 +36,23 @@ namespace tg::geom {
 using SparseMatrix = Eigen::SparseMatrix<double>;
 using Factorization = Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>>;
 
+using Iterative = Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower, Eigen::IncompleteCholesky<double, Eigen::Lower>>;
+
+// One of the two systems: factorised (2-D) or by preconditioned conjugate gradients (3-D).
+struct HeatSystem {
+  bool direct = true;
+  SparseMatrix matrix;  // kept: the iterative solver refers to it
+  Factorization ldlt;
+  Iterative cg;
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) const {
+    if (direct) return ldlt.solve(b);
+    return cg.solve(b);
+  }
+};
+
 struct FdmGrid::HeatSolver {
-  Factorization diffusion;  // (I - t L) h^2 / t = h^2 / t I + (degree - adjacency)
-  Factorization poisson;    // -h^2 L with node 0 pinned (rows and columns of the others)
+  HeatSystem diffusion;  // (I - t L) h^2 / t = h^2 / t I + (degree - adjacency)
+  HeatSystem poisson;    // -h^2 L with node 0 pinned (rows and columns of the others)
 };
 
 namespace {
@@ -69,9 +87,18 @@ SparseMatrix gridLaplacian(const std::array<int64_t, 3>& n, int dim, double shif
   return m;
 }
 
-void factor(Factorization& f, const SparseMatrix& m, const char* what) {
-  f.compute(m);
-  if (f.info() != Eigen::Success) fail(ErrorKind::Memory, std::string("the heat method's ") + what + " factorisation failed");
+void prepare(HeatSystem& s, SparseMatrix&& m, bool direct, const char* what) {
+  s.direct = direct;
+  if (direct) {
+    s.ldlt.compute(m);
+    if (s.ldlt.info() != Eigen::Success) fail(ErrorKind::Memory, std::string("the heat method's ") + what + " factorisation failed");
+  } else {
+    s.cg.setTolerance(1e-12);
+    s.cg.setMaxIterations(std::max<Eigen::Index>(1000, 4 * m.rows() / 1000));
+    s.matrix = std::move(m);
+    s.cg.compute(s.matrix);
+    if (s.cg.info() != Eigen::Success) fail(ErrorKind::Memory, std::string("the heat method's ") + what + " preconditioner failed");
+  }
 }
 
 }  // namespace
@@ -83,8 +110,9 @@ std::vector<double> FdmGrid::heatDistance() const {
     std::lock_guard<std::mutex> lock(heat_.mutex);
     if (!heat_.solver) {
       auto s = std::make_shared<HeatSolver>();
-      factor(s->diffusion, gridLaplacian(n_, dim_, 1.0 / kTimeStepCells, -1), "diffusion");
-      factor(s->poisson, gridLaplacian(n_, dim_, 0.0, 0), "Poisson");
+      const bool direct = dim_ == 2;
+      prepare(s->diffusion, gridLaplacian(n_, dim_, 1.0 / kTimeStepCells, -1), direct, "diffusion");
+      prepare(s->poisson, gridLaplacian(n_, dim_, 0.0, 0), direct, "Poisson");
       heat_.solver = std::move(s);
     }
     solver = heat_.solver;

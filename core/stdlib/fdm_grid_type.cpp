@@ -5,11 +5,19 @@
 #include "geom/naca.h"
 #include "stdlib/geom_util.h"
 #include "stdlib/point_cloud_type.h"
+#include "stdlib/surface_mesh_type.h"
 #include "stdlib/stdlib.h"
 
 namespace tg {
 
-const NativeType FdmGridObject::kType{"fdmGrid", 2};
+const NativeType FdmGridObject::kType2{"fdmGrid", 2};
+const NativeType FdmGridObject::kType3{"fdmGrid", 3};
+
+FdmGridObject* fdmGridCast(const Value& v) {
+  if (!v.isKind(ObjKind::Native)) return nullptr;
+  auto* o = v.as<NativeObject>();
+  return o->type == &FdmGridObject::kType2 || o->type == &FdmGridObject::kType3 ? static_cast<FdmGridObject*>(o) : nullptr;
+}
 
 size_t FdmGridObject::byteSize() const {
   size_t n = grid.byteSize();
@@ -33,7 +41,9 @@ int64_t nodeBudget() {
 }
 
 struct FdmCall {
-  FdmCall(Value* a, int n, const char* what) : g(a, n, what, true), self(a[0]), obj(g.native<FdmGridObject>(0)), what(what) {}
+  FdmCall(Value* a, int n, const char* what) : g(a, n, what, true), self(a[0]), obj(fdmGridCast(a[0])), what(what) {
+    if (!obj) throwError(errc::Type, std::string(what) + ": the receiver is not an fdmGrid");
+  }
   geom::FdmGrid& grid() {
     if (!obj->grid.initialized())
       throwError(errc::Value, std::string(what) + ": the grid has no nodes yet (fdm::uniform2d makes one)");
@@ -82,15 +92,39 @@ FDM_METHOD(mOrigin, "origin",
 FDM_METHOD(mNodeCount, "nodeCount", return Value::integer(c.grid().nodeCount()))
 FDM_METHOD(mNodePosition, "nodePosition",
            const auto& d = c.grid().dims();
-           const int64_t i = c.g.integer(1), j = c.g.integer(2);
-           if (i < 0 || i >= d[0] || j < 0 || j >= d[1])
-             throwError(errc::Bounds, std::string(c.what) + ": node (" + std::to_string(i) + ", " + std::to_string(j) +
-                                          ") is outside the " + std::to_string(d[0]) + "x" + std::to_string(d[1]) + " grid");
-           const geom::Point3 p = c.grid().node(i, j);
-           return doubleArray({p[0], p[1]}, {2}))
+           const int D = c.grid().dimension();
+           if (c.g.count() - 1 != D)
+             throwError(errc::Value, std::string(c.what) + ": a " + std::to_string(D) + "-D grid's node has " + std::to_string(D) + " indices");
+           int64_t ijk[3] = {0, 0, 0};
+           bool ok = true;
+           for (int a = 0; a < D; ++a) {
+             ijk[a] = c.g.integer(a + 1);
+             ok = ok && ijk[a] >= 0 && ijk[a] < d[static_cast<size_t>(a)];
+           }
+           if (!ok) {
+             std::string at, size;
+             for (int a = 0; a < D; ++a) {
+               at += (a ? ", " : "") + std::to_string(ijk[a]);
+               size += (a ? "x" : "") + std::to_string(d[static_cast<size_t>(a)]);
+             }
+             throwError(errc::Bounds, std::string(c.what) + ": node (" + at + ") is outside the " + size + " grid");
+           }
+           const geom::Point3 p = c.grid().node(ijk[0], ijk[1], ijk[2]);
+           return doubleArray(std::vector<double>(p.begin(), p.begin() + D), {D}))
 FDM_METHOD(mAddShape, "addShape",
-           const geom::CurveNetwork& net = c.g.native<CurveNetworkObject>(1)->net;
-           c.grid().addCurve(net.positions(), net.edges());
+           if (auto* net = nativeCast<CurveNetworkObject>(c.g[1])) {
+             c.grid().addCurve(net->net.positions(), net->net.edges());
+           } else {
+             const geom::SurfaceMesh& m = c.g.native<MeshObject>(1)->mesh;
+             geom::PolygonSoup soup = m.toSoup();
+             std::vector<int64_t> tris;  // polygons fan-triangulated
+             for (int64_t f = 0; f < soup.faceCount(); ++f)
+               for (int64_t k = 1; k + 1 < soup.faceSize(f); ++k)
+                 tris.insert(tris.end(), {soup.faceIndices[static_cast<size_t>(soup.faceStart[static_cast<size_t>(f)])],
+                                          soup.faceIndices[static_cast<size_t>(soup.faceStart[static_cast<size_t>(f)] + k)],
+                                          soup.faceIndices[static_cast<size_t>(soup.faceStart[static_cast<size_t>(f)] + k + 1)]});
+             c.grid().addSurface(soup.positions, tris);
+           }
            return Value())
 FDM_METHOD(mShapeCount, "shapeCount", return Value::integer(c.grid().shapeCount()))
 FDM_METHOD(mInsideMask, "insideMask",
@@ -139,17 +173,20 @@ FDM_METHOD(mGradient, "gradient",
 FDM_METHOD(mToString, "toString", return makeString(c.obj->grid.describe()))
 #undef FDM_METHOD
 
-Value fdmNew2(NativeContext&, Value*, int) { return makeNative<FdmGridObject>(FdmGridObject::kType, 2).value(); }
+template <int D>
+Value fdmNew(NativeContext&, Value*, int) { return makeNative<FdmGridObject>(D).value(); }
 
-Value fdmUniform2d(NativeContext&, Value* a, int n) {
-  Args g(a, n, "grid/fdm::uniform2d");
-  return guarded("grid/fdm::uniform2d", [&] {
+template <int D>
+Value fdmUniform(NativeContext&, Value* a, int n) {
+  const char* what = D == 2 ? "grid/fdm::uniform2d" : "grid/fdm::uniform3d";
+  Args g(a, n, what);
+  return guarded(what, [&] {
     ArrayObject* o = g.array(0);
-    if (o->size() != 2 || o->dtype == DType::Bool)
-      throwError(errc::Value, "grid/fdm::uniform2d: expected an origin of 2 numbers, got " + std::string(dtypeName(o->dtype)) +
-                                  " array of shape " + shapeString(o->shape));
-    auto obj = makeNative<FdmGridObject>(FdmGridObject::kType, 2);
-    obj->grid.initializeUniform({o->getDouble(0), o->getDouble(1), 0.0}, g.number(1), g.integer(2), nodeBudget());
+    if (o->size() != D || o->dtype == DType::Bool)
+      throwError(errc::Value, std::string(what) + ": expected an origin of " + std::to_string(D) + " numbers, got " +
+                                  std::string(dtypeName(o->dtype)) + " array of shape " + shapeString(o->shape));
+    auto obj = makeNative<FdmGridObject>(D);
+    obj->grid.initializeUniform({o->getDouble(0), o->getDouble(1), D == 3 ? o->getDouble(2) : 0.0}, g.number(1), g.integer(2), nodeBudget());
     obj->recharge();
     return obj.value();
   });
@@ -185,28 +222,34 @@ Value meanLine(NativeContext&, Value* a, int n) {
 }  // namespace
 
 void registerFdmGrids(Registry& r) {
-  r.addModule("grid/fdm", "Finite-difference node grids (fdmGrid<2>): shapes, signed distance fields, gradients.");
+  r.addModule("grid/fdm", "Finite-difference node grids (fdmGrid<2>, fdmGrid<3>): shapes, signed distance fields, gradients.");
   native::addFunctions(r, "grid/fdm", {
-      {"uniform2d", "(array, double, int) -> fdmGrid<2>", fdmUniform2d,
+      {"uniform2d", "(array, double, int) -> fdmGrid<2>", fdmUniform<2>,
        "uniform2d(origin, length, n): n x n nodes spaced length / (n - 1) over the square [origin, origin + length]."},
+      {"uniform3d", "(array, double, int) -> fdmGrid<3>", fdmUniform<3>,
+       "uniform3d(origin, length, n): n x n x n nodes spaced length / (n - 1) over the cube [origin, origin + length]."},
   });
-  r.type({"fdmGrid", {2}, "", "A uniform node grid for finite differences: closed shapes, their inside mask and signed distance fields (negative inside)."})
-      .constructor("() -> fdmGrid<2>", "A grid without nodes (grid/fdm::uniform2d makes one with nodes).", fdmNew2)
-      .query<mDims>("dims", "() -> array<int,1>", "Nodes per axis [nx, ny].")
-      .query<mSpacing>("spacing", "() -> array<double,1>", "Node spacing per axis [hx, hy] (equal).")
-      .query<mOrigin>("origin", "() -> array<double,1>", "The position of node (0, 0).")
-      .query<mNodeCount>("nodeCount", "() -> int", "nx * ny.")
+  r.type({"fdmGrid", {2, 3}, "", "A uniform node grid for finite differences: closed shapes (curves in 2-D, surfaces in 3-D), their inside mask and signed distance fields (negative inside)."})
+      .constructor("() -> fdmGrid<2>", "A 2-D grid without nodes (grid/fdm::uniform2d makes one with nodes).", fdmNew<2>)
+      .constructor("() -> fdmGrid<3>", "A 3-D grid without nodes (grid/fdm::uniform3d makes one with nodes).", fdmNew<3>)
+      .query<mDims>("dims", "() -> array<int,1>", "Nodes per axis [nx, ny(, nz)].")
+      .query<mSpacing>("spacing", "() -> array<double,1>", "Node spacing per axis (equal).")
+      .query<mOrigin>("origin", "() -> array<double,1>", "The position of node (0, 0(, 0)).")
+      .query<mNodeCount>("nodeCount", "() -> int", "nx * ny (* nz).")
       .query<mNodePosition>("nodePosition", "(int, int) -> array<double,1>", "nodePosition(i, j): origin + (i, j) * h.")
+      .query<mNodePosition>("nodePosition", "(int, int, int) -> array<double,1>", "nodePosition(i, j, k) (3-D).")
       .method<mAddShape>("addShape", "(curveNetwork) -> none",
-                         "Adds a closed curve (every node on two edges; several loops allowed): inside is what an odd number of curves enclose; nodes on a curve count as inside (exact predicates).")
+                         "Adds a closed curve to a 2-D grid (every node on two edges; several loops allowed): inside is what an odd number of shapes enclose; nodes on a curve count as inside (exact predicates).")
+      .method<mAddShape>("addShape", "(surfaceMesh) -> none",
+                         "Adds a closed surface to a 3-D grid (every edge on two faces; polygons are fan-triangulated): inside as for curves; nodes on the surface count as inside.")
       .query<mShapeCount>("shapeCount", "() -> int", "Shapes added.")
-      .query<mInsideMask>("insideMask", "() -> array<bool,2>", "[nx, ny]: inside a shape or on its boundary.")
-      .method<mDistance>("distanceField", "(string) -> array<double,2>",
-                         "distanceField(name): the signed distance to the shapes' boundary [nx, ny] (negative inside) by fast marching, stored as field `name`; phi[i, j] is node (i, j).")
-      .method<mDistance>("distanceField", "(string, string) -> array<double,2>", "distanceField(name, method): \"fmm\" (fast marching, the default) or \"heat\" (the heat method; its factorisations are kept for later calls on the grid).")
-      .query<mField>("field", "(string) -> array<double,2>", "A stored field [nx, ny].")
-      .method<mSetField>("setField", "(string, array) -> array<double,2>", "Stores nx * ny values as a field; returns it.")
-      .query<mGradient>("gradient", "(array) -> array<double,3>", "gradient(field): [nx, ny, 2] central differences (one-sided at the sides).")
+      .query<mInsideMask>("insideMask", "() -> array", "[nx, ny(, nz)] bools: inside a shape or on its boundary.")
+      .method<mDistance>("distanceField", "(string) -> array",
+                         "distanceField(name): the signed distance to the shapes' boundary [nx, ny(, nz)] (negative inside) by fast marching, stored as field `name`; phi[i, j] is node (i, j).")
+      .method<mDistance>("distanceField", "(string, string) -> array", "distanceField(name, method): \"fmm\" (fast marching, the default) or \"heat\" (the heat method; its factorisations are kept for later calls on the grid).")
+      .query<mField>("field", "(string) -> array", "A stored field [nx, ny(, nz)].")
+      .method<mSetField>("setField", "(string, array) -> array", "Stores one value per node as a field; returns it.")
+      .query<mGradient>("gradient", "(array) -> array", "gradient(field): [nx, ny(, nz), dim] central differences (one-sided at the sides).")
       .query<mToString>("toString", "() -> string", "\"fdmGrid<2>(NxN nodes, h, shapes)\".");
 
   r.addModule("shape/2d/curve", "Closed 2-D curves of standard shapes: NACA 4-, 5- and 6-series airfoils (docs/naca.md).");

@@ -186,8 +186,8 @@ Value pAddHeatmap(NativeContext&, Value* a, int n) {
   if (v->rank() != 2 || v->dtype == DType::Bool) plotFail("addHeatmap", "expected a numeric 2-D array [ny,nx], got shape " + shapeString(v->shape));
   if (g.count() <= 3 && v->dtype == DType::Double && v->d.isView()) {
     const Value owner = v->d.viewOwner();
-    if (FdmGridObject* f = nativeCast<FdmGridObject>(owner);
-        f && v->shape[0] == f->grid.dims()[0] && v->shape[1] == f->grid.dims()[1]) {
+    if (FdmGridObject* f = fdmGridCast(owner);
+        f && f->grid.dimension() == 2 && v->shape[0] == f->grid.dims()[0] && v->shape[1] == f->grid.dims()[1]) {
       put(p, fdmHeatmap(g.str(1), f->grid, *v));
       return Value();
     }
@@ -212,7 +212,7 @@ Value pAddGridHeatmap(NativeContext&, Value* a, int n) {
   Args g(a, n, "plot.addHeatmap", true);
   PlotObject* p = g.native<PlotObject>(0);
   ArrayObject* v = g.array(3);
-  if (FdmGridObject* f = nativeCast<FdmGridObject>(g[2])) {
+  if (FdmGridObject* f = fdmGridCast(g[2])) {
     if (!f->grid.initialized()) plotFail("addHeatmap", "the fdm grid has no nodes");
     if (v->size() != f->grid.nodeCount() || v->dtype == DType::Bool)
       plotFail("addHeatmap", "expected " + std::to_string(f->grid.nodeCount()) + " numbers (one per node), got " +

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cmath>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -136,6 +137,93 @@ TEST(FdmGrid, GradientOfALinearFieldIsExact) {
     EXPECT_NEAR(gr[2 * k], 3.0, 1e-12);
     EXPECT_NEAR(gr[2 * k + 1], -2.0, 1e-12);
   }
+}
+
+// ---------------------------------------------------------------- 3-D surfaces
+
+// An axis-aligned box [-0.25, 0.25]^3 as 12 triangles, outward.
+void addBox(FdmGrid& g) {
+  std::vector<double> P;
+  for (int k = 0; k < 8; ++k) P.insert(P.end(), {k & 1 ? 0.25 : -0.25, k & 2 ? 0.25 : -0.25, k & 4 ? 0.25 : -0.25});
+  const std::vector<int64_t> T{0, 2, 1, 1, 2, 3, 4, 5, 6, 5, 7, 6, 0, 1, 4, 1, 5, 4, 2, 6, 3, 3, 6, 7, 0, 4, 2, 2, 4, 6, 1, 3, 5, 3, 7, 5};
+  g.addSurface(P, T);
+}
+
+TEST(FdmGrid3, NodesOnABoxAreFoundOnItWhateverTheFace) {
+  FdmGrid g(3);
+  g.initializeUniform({-0.5, -0.5, -0.5}, 1.0, 9, 1 << 20);  // h = 0.125: the faces pass through nodes
+  addBox(g);
+  const auto& m = g.insideMask();
+  int64_t count = 0;
+  for (uint8_t v : m) count += v;
+  EXPECT_EQ(count, 125);  // 5^3 nodes in [-0.25, 0.25]^3, the 98 on the faces included
+  const auto d = g.distanceField();
+  auto at = [](int i, int j, int k) { return static_cast<size_t>((i * 9 + j) * 9 + k); };
+  for (int i = 2; i <= 6; ++i) EXPECT_EQ(d[at(i, 2, 4)], 0.0) << i;  // on the y = -0.25 face
+  EXPECT_EQ(d[at(6, 6, 6)], 0.0);                                   // a corner
+  EXPECT_NEAR(d[at(1, 4, 4)], 0.125, 1e-12);
+  EXPECT_LT(d[at(4, 4, 4)], -0.2);
+}
+
+TEST(FdmGrid3, FastMarchingAroundASphereIsWithinACellAndTheHeatMethodClose) {
+  // an octahedron subdivided three times and pushed onto the sphere of radius 0.3
+  std::vector<std::array<double, 3>> V{{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  std::vector<std::array<int64_t, 3>> F{{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+  for (int level = 0; level < 4; ++level) {
+    std::map<std::pair<int64_t, int64_t>, int64_t> mid;
+    auto midpoint = [&](int64_t a, int64_t b) {
+      auto key = std::minmax(a, b);
+      auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      std::array<double, 3> p{V[a][0] + V[b][0], V[a][1] + V[b][1], V[a][2] + V[b][2]};
+      const double l = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+      V.push_back({p[0] / l, p[1] / l, p[2] / l});
+      return mid[key] = static_cast<int64_t>(V.size() - 1);
+    };
+    std::vector<std::array<int64_t, 3>> next;
+    for (const auto& f : F) {
+      const int64_t a = midpoint(f[0], f[1]), b = midpoint(f[1], f[2]), c = midpoint(f[2], f[0]);
+      next.insert(next.end(), {{f[0], a, c}, {a, f[1], b}, {c, b, f[2]}, {a, b, c}});
+    }
+    F = next;
+  }
+  std::vector<double> P;
+  for (const auto& v : V) P.insert(P.end(), {0.3 * v[0], 0.3 * v[1], 0.3 * v[2]});
+  std::vector<int64_t> T;
+  for (const auto& f : F) T.insert(T.end(), f.begin(), f.end());
+  FdmGrid g(3);
+  g.initializeUniform({-0.5, -0.5, -0.5}, 1.0, 41, 1 << 24);
+  g.addSurface(P, T);
+  const double h = g.spacing();
+  for (auto method : {DistanceMethod::FastMarching, DistanceMethod::Heat}) {
+    const auto d = g.distanceField(method);
+    double worst = 0, sum = 0;
+    for (int i = 0; i < 41; ++i)
+      for (int j = 0; j < 41; ++j)
+        for (int k = 0; k < 41; ++k) {
+          const double exact = std::sqrt(std::pow(i * h - 0.5, 2) + std::pow(j * h - 0.5, 2) + std::pow(k * h - 0.5, 2)) - 0.3;
+          const double e = std::fabs(d[static_cast<size_t>((i * 41 + j) * 41 + k)] - exact);
+          worst = std::max(worst, e);
+          sum += e;
+        }
+    const double mean = sum / (41.0 * 41 * 41);
+    if (method == DistanceMethod::FastMarching) {
+      EXPECT_LT(worst, 0.6 * h);
+      EXPECT_LT(mean, 0.05 * h);
+    } else {
+      EXPECT_LT(mean, 0.5 * h);
+    }
+  }
+}
+
+TEST(FdmGrid3, OpenSurfacesAndWrongDimensionsAreRefused) {
+  FdmGrid g(3);
+  g.initializeUniform({0, 0, 0}, 1.0, 5, 1 << 20);
+  EXPECT_THROW(g.addSurface({0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 1, 2}), GeomError);  // one triangle: open
+  EXPECT_THROW(g.addCurve({0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 1, 1, 2, 2, 0}), GeomError);
+  FdmGrid flat(2);
+  flat.initializeUniform({0, 0, 0}, 1.0, 5, 1 << 20);
+  EXPECT_THROW(addBox(flat), GeomError);
 }
 
 // ---------------------------------------------------------------- NACA
