@@ -218,6 +218,14 @@ std::vector<int64_t> CellGrid::faceNeighbors(int64_t cell) const {
   return out;
 }
 
+std::vector<int64_t> CellGrid::faceNeighbors(int64_t cell, int side) const {
+  requireCell(cell, "faceNeighbors");
+  if (side < 0 || side >= 2 * dim_) fail(ErrorKind::Value, "side " + std::to_string(side) + " does not exist on a " + std::to_string(dim_) + "-D grid");
+  std::vector<int64_t> out;
+  neighborsAcross(cell, side, out);
+  return out;
+}
+
 bool CellGrid::isBoundaryCell(int64_t cell) const {
   requireCell(cell, "isBoundaryCell");
   const Cell& me = cells_[static_cast<size_t>(cell)];

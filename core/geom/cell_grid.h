@@ -79,6 +79,8 @@ class CellGrid {
   // The cells sharing a face with `cell`, face by face (-x, +x, -y, +y, -z, +z; the finer
   // cells across a face in Morton order).
   std::vector<int64_t> faceNeighbors(int64_t cell) const;
+  // The cells across one side of `cell` (none at the grid's side).
+  std::vector<int64_t> faceNeighbors(int64_t cell, int side) const;
   bool isBoundaryCell(int64_t cell) const;  // touches a side of the grid
   int maxLevel() const;
   std::vector<int64_t> cellsPerLevel() const;  // [maxLevel() + 1]

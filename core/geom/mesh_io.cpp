@@ -216,6 +216,13 @@ std::string writeMeshBytes(const PolygonSoup& soup, const std::string& format,
 
 namespace meshio {
 
+void withFileBytes(const std::string& path, const std::function<void(std::string_view)>& use) {
+  const FileBytes bytes(path);
+  use(bytes.view());
+}
+
+void writeFileBytes(const std::string& path, std::string_view bytes) { writeWholeFile(path, bytes); }
+
 void finishSoup(PolygonSoup& soup, LoadReport& report) {
   const int64_t nv = soup.vertexCount();
   const double* pos = soup.positions.data();

@@ -5,6 +5,7 @@
 #include <bit>
 #include <cstdint>
 #include <cstring>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -20,6 +21,11 @@ namespace tg::geom::meshio {
 [[noreturn]] void failLine(const std::string& name, int64_t line, const std::string& message);  // "name:7: message"
 [[noreturn]] void failByte(const std::string& name, uint64_t offset, const std::string& message);  // "name: byte 84: message"
 std::string quoted(std::string_view token);  // "abc" with escapes, long tokens shortened
+
+// A file's bytes for `use` (mapped or read; GeomError(IO) "cannot open ...: reason"), and a
+// whole file written (other geometry files' readers and writers share these).
+void withFileBytes(const std::string& path, const std::function<void(std::string_view)>& use);
+void writeFileBytes(const std::string& path, std::string_view bytes);
 
 // ---------------------------------------------------------------- numbers
 // The whole token as a double (decimal or scientific, optional sign, inf, infinity, nan;

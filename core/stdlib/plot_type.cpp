@@ -18,6 +18,7 @@
 #include "stdlib/point_cloud_type.h"
 #include "stdlib/stdlib.h"
 #include "stdlib/surface_mesh_type.h"
+#include "stdlib/volume_mesh_type.h"
 #include "vis/scene.h"
 #include "vis/tgvis_error.h"
 #include "vis/tgvis_writer.h"
@@ -118,6 +119,32 @@ Value pAddMesh(NativeContext&, Value* a, int n) {
       addProperties(s, kind == geom::MeshElement::Vertex ? vis::Location::Vertex : vis::Location::Face, name, width, std::move(v));
     }
   }
+  put(p, std::move(s));
+  return Value();
+}
+
+// A volume mesh is drawn as its boundary; its cell properties, with its cells' quality
+// and volume, become face quantities (each face shows the cell it bounds).
+Value pAddVolumeMesh(NativeContext&, Value* a, int n) {
+  Args g(a, n, "plot.addVolumeMesh", true);
+  PlotObject* p = g.native<PlotObject>(0);
+  const geom::VolumeMesh& vm = g.native<VolumeMeshObject>(2)->mesh;
+  std::vector<int64_t> faceCell;
+  const geom::SurfaceMesh surface = geomb::guarded("plot.addVolumeMesh", [&] { return vm.boundary(&faceCell); });
+  geom::PolygonSoup soup = surface.toSoup();
+  vis::Structure s = soup.allTriangles()
+                         ? vis::surfaceMesh(g.str(1), std::move(soup.positions), toU32(soup.faceIndices, "addVolumeMesh"))
+                         : vis::polygonMesh(g.str(1), std::move(soup.positions), toU32(soup.faceStart, "addVolumeMesh"),
+                                            toU32(soup.faceIndices, "addVolumeMesh"));
+  auto perFace = [&](const std::vector<double>& perCell) {
+    std::vector<double> v(faceCell.size());
+    for (size_t f = 0; f < faceCell.size(); ++f) v[f] = perCell[static_cast<size_t>(faceCell[f])];
+    return v;
+  };
+  addProperties(s, vis::Location::Face, "cell quality", 1, perFace(vm.cellQuality()));
+  addProperties(s, vis::Location::Face, "cell volume", 1, perFace(vm.cellVolumes()));
+  for (const auto& [name, prop] : vm.cellProperties().all())
+    if (prop.width == 1) addProperties(s, vis::Location::Face, name, 1, perFace(prop.values));
   put(p, std::move(s));
   return Value();
 }
@@ -335,6 +362,7 @@ void registerPlot(Registry& r) {
       .constructor("(string) -> plot", "plot p(\"title\").", pNew)
       .method<pAddMesh>("addMesh", "(string, surfaceMesh) -> none", "Adds a surface mesh (a copy as it is now; its properties become quantities).")
       .method<pAddPointCloud>("addPointCloud", "(string, pointCloud) -> none", "Adds a point cloud (with its properties).")
+      .method<pAddVolumeMesh>("addVolumeMesh", "(string, volumeMesh) -> none", "Adds a volume mesh as its boundary, with cell quality, volume and properties as face quantities.")
       .method<pAddCurveNetwork>("addCurveNetwork", "(string, curveNetwork) -> none", "Adds a curve network (with its node properties).")
       .method<pAddHeatmap>("addHeatmap", "(string, array) -> none", "addHeatmap(name, values [ny,nx]) over [0,nx] x [0,ny].")
       .method<pAddHeatmap>("addHeatmap", "(string, array, array, array) -> none", "addHeatmap(name, values, origin [x,y], size [w,h]).")

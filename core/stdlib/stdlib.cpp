@@ -29,6 +29,7 @@ void registerStandardLibrary(Registry& r) {
   registerPlot(r);
   registerCellGrids(r);
   registerFdmGrids(r);
+  registerVolumeMesh(r);
 }
 
 const Registry& standardRegistry() {

@@ -36,6 +36,7 @@ void registerPointCloud(Registry& r);   // pointCloud.*, "geometry/pointcloud"
 void registerCurveNetwork(Registry& r);  // curveNetwork.*, "geometry/curve"
 void registerPlot(Registry& r);          // plot.* (.tgvis scenes)
 void registerFdmGrids(Registry& r);      // fdmGrid<2>, "grid/fdm"; "shape/2d/curve" (NACA airfoils)
+void registerVolumeMesh(Registry& r);     // volumeMesh, "geometry/volume_mesh"
 void registerCellGrids(Registry& r);     // lineGrid, squareGrid, cubeGrid; "grid/line", "grid/square", "grid/cube"
 
 }  // namespace tg

@@ -9,7 +9,7 @@
 # geom/'s headers and util/'s, like the layer itself.
 # Seeds: scripts/test.sh copies tests/fuzz/corpus/<target>/ into the corpus before a run.
 file(GLOB TG_FUZZ_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.cpp")
-set(TG_FUZZ_GEOM fuzz_mesh_io)
+set(TG_FUZZ_GEOM fuzz_mesh_io fuzz_volume_io)
 set(TG_FUZZ_TARGETS "")
 foreach(_src ${TG_FUZZ_SOURCES})
   get_filename_component(_name "${_src}" NAME_WE)
