@@ -107,6 +107,75 @@ Box3 CellGrid::bounds() const {
 
 // ---------------------------------------------------------------- tree lookups
 
+int64_t CellGrid::NodeTable::get(uint64_t key) const {
+  if (keys_.empty()) return -2;
+  const size_t mask = keys_.size() - 1;
+  for (size_t i = home(key);; i = (i + 1) & mask) {
+    if (keys_[i] == key) return values_[i];
+    if (keys_[i] == kEmpty) return -2;
+  }
+}
+
+void CellGrid::NodeTable::set(uint64_t key, int64_t value) {
+  if (2 * (count_ + 1) > keys_.size()) grow();  // at most half full
+  const size_t mask = keys_.size() - 1;
+  for (size_t i = home(key);; i = (i + 1) & mask) {
+    if (keys_[i] == key) {
+      values_[i] = value;
+      return;
+    }
+    if (keys_[i] == kEmpty) {
+      keys_[i] = key;
+      values_[i] = value;
+      ++count_;
+      return;
+    }
+  }
+}
+
+void CellGrid::NodeTable::erase(uint64_t key) {
+  if (keys_.empty()) return;
+  const size_t mask = keys_.size() - 1;
+  size_t i = home(key);
+  while (keys_[i] != key) {
+    if (keys_[i] == kEmpty) return;
+    i = (i + 1) & mask;
+  }
+  // backward-shift deletion: move later entries of the run into the hole when their home
+  // does not lie (cyclically) between the hole and them
+  for (size_t j = (i + 1) & mask;; j = (j + 1) & mask) {
+    if (keys_[j] == kEmpty) break;
+    const size_t h = home(keys_[j]);
+    const bool stays = i <= j ? (h > i && h <= j) : (h > i || h <= j);
+    if (stays) continue;
+    keys_[i] = keys_[j];
+    values_[i] = values_[j];
+    i = j;
+  }
+  keys_[i] = kEmpty;
+  --count_;
+}
+
+void CellGrid::NodeTable::clear() {
+  keys_.clear();
+  values_.clear();
+  count_ = 0;
+  shift_ = 64;
+}
+
+void CellGrid::NodeTable::grow() {
+  std::vector<uint64_t> oldKeys = std::move(keys_);
+  std::vector<int64_t> oldValues = std::move(values_);
+  const size_t size = oldKeys.empty() ? 64 : 2 * oldKeys.size();
+  keys_.assign(size, kEmpty);
+  values_.assign(size, 0);
+  shift_ = 64;
+  for (size_t s = size; s > 1; s >>= 1) --shift_;
+  count_ = 0;
+  for (size_t k = 0; k < oldKeys.size(); ++k)
+    if (oldKeys[k] != kEmpty) set(oldKeys[k], oldValues[k]);
+}
+
 uint64_t CellGrid::key(int level, const std::array<int64_t, 3>& c) const {
   const int bits = bitsPerAxis(dim_);
   uint64_t k = static_cast<uint64_t>(level);
@@ -125,8 +194,7 @@ bool CellGrid::inside(int level, const std::array<int64_t, 3>& c) const {
 int64_t CellGrid::find(int level, const std::array<int64_t, 3>& c) const {
   if (!inside(level, c)) return -2;
   if (level == 0) return baseLeaf_[static_cast<size_t>(c[0] + n_[0] * (c[1] + n_[1] * c[2]))];
-  const auto it = nodes_.find(key(level, c));
-  return it == nodes_.end() ? -2 : it->second;
+  return nodes_.get(key(level, c));
 }
 
 void CellGrid::requireCell(int64_t cell, const char* what) const {
@@ -254,11 +322,11 @@ std::vector<int64_t> CellGrid::cellsPerLevel() const {
 void CellGrid::split(int64_t cell) {
   const Cell me = cells_[static_cast<size_t>(cell)];
   if (me.level == 0) baseLeaf_[static_cast<size_t>(me.c[0] + n_[0] * (me.c[1] + n_[1] * me.c[2]))] = -1;
-  else nodes_[key(me.level, me.c)] = -1;
+  else nodes_.set(key(me.level, me.c), -1);
   for (int child = 0; child < (1 << dim_); ++child) {
     Cell cc{me.level + 1, {0, 0, 0}};
     for (int a = 0; a < dim_; ++a) cc.c[static_cast<size_t>(a)] = 2 * me.c[static_cast<size_t>(a)] + ((child >> a) & 1);
-    nodes_[key(cc.level, cc.c)] = static_cast<int64_t>(cells_.size());
+    nodes_.set(key(cc.level, cc.c), static_cast<int64_t>(cells_.size()));
     cells_.push_back(cc);
   }
   cells_[static_cast<size_t>(cell)].level = -1;  // gone once renumbered
@@ -350,7 +418,7 @@ int64_t CellGrid::coarsen(const std::vector<int64_t>& cells) {
     const auto parentId = static_cast<int64_t>(cells_.size());
     cells_.push_back(Cell{level, p});
     if (level == 0) baseLeaf_[static_cast<size_t>(p[0] + n_[0] * (p[1] + n_[1] * p[2]))] = parentId;
-    else nodes_[key(level, p)] = parentId;
+    else nodes_.set(key(level, p), parentId);
     ++merged;
   }
   if (merged) renumber();
@@ -384,7 +452,7 @@ void CellGrid::renumber() {
   for (size_t id = 0; id < cells_.size(); ++id) {
     const Cell& c = cells_[id];
     if (c.level == 0) baseLeaf_[static_cast<size_t>(c.c[0] + n_[0] * (c.c[1] + n_[1] * c.c[2]))] = static_cast<int64_t>(id);
-    else nodes_[key(c.level, c.c)] = static_cast<int64_t>(id);
+    else nodes_.set(key(c.level, c.c), static_cast<int64_t>(id));
   }
   std::lock_guard<std::mutex> lock(cache_.mutex);
   cache_.stencil.reset();
@@ -473,7 +541,7 @@ std::vector<double> CellGrid::applyFaceSum(const double* T, int64_t count, doubl
 }
 
 size_t CellGrid::byteSize() const {
-  size_t bytes = cells_.capacity() * sizeof(Cell) + baseLeaf_.capacity() * sizeof(int64_t) + nodes_.size() * 32;
+  size_t bytes = cells_.capacity() * sizeof(Cell) + baseLeaf_.capacity() * sizeof(int64_t) + nodes_.capacity() * 16;
   return bytes + cells_.size() * (2 * dim_) * 16;  // the stencil once built
 }
 

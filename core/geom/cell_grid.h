@@ -30,7 +30,6 @@
 #include <memory>
 #include <mutex>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include "geom/point3.h"
@@ -112,6 +111,26 @@ class CellGrid {
     int level;
     std::array<int64_t, 3> c;  // integer coordinates at its level
   };
+  // Node key -> leaf id or -1 (refined): open addressing with linear probing (the grid's
+  // lookups were most of a refinement's time in std::unordered_map).
+  class NodeTable {
+   public:
+    static constexpr uint64_t kEmpty = ~uint64_t{0};
+    int64_t get(uint64_t key) const;  // -2 if absent
+    void set(uint64_t key, int64_t value);
+    void erase(uint64_t key);
+    void clear();
+    size_t size() const { return count_; }
+    size_t capacity() const { return keys_.size(); }
+
+   private:
+    size_t home(uint64_t key) const { return static_cast<size_t>((key * 0x9E3779B97F4A7C15ull) >> shift_); }
+    void grow();
+    std::vector<uint64_t> keys_;
+    std::vector<int64_t> values_;
+    size_t count_ = 0;
+    int shift_ = 64;
+  };
   struct Stencil;  // the faces' geometry per cell, built on first use after a change
   struct StencilCache {
     StencilCache() = default;
@@ -142,7 +161,7 @@ class CellGrid {
   std::array<int64_t, 3> n_{0, 1, 1};
   std::vector<Cell> cells_;
   std::vector<int64_t> baseLeaf_;                 // per base cell: its leaf id, -1 if refined
-  std::unordered_map<uint64_t, int64_t> nodes_;   // level >= 1: leaf id or -1 (refined)
+  NodeTable nodes_;                               // level >= 1: leaf id or -1 (refined)
   std::array<BoundaryCondition, 6> bc_{};
   mutable StencilCache cache_;
 };
