@@ -351,23 +351,31 @@ int64_t CellGrid::refine(const std::vector<int64_t>& cells, int64_t maxCells) {
     fail(ErrorKind::Memory, "out of memory: refining " + std::to_string(work.size()) + " of " + std::to_string(cellCount()) +
                                 " cells would pass the heap limit");
   int64_t splits = 0;
-  std::vector<int64_t> across;
-  // Split the listed cells, then (ripple) every coarser neighbour of a new child that is two
-  // levels above it; each split is checked against the budget first.
+  // Split the listed cells, then (ripple) every leaf that a split left two levels coarser
+  // than a neighbour.
   for (size_t w = 0; w < work.size(); ++w) {
     const int64_t c = work[w];
     if (cells_[static_cast<size_t>(c)].level < 0) continue;  // already split
-    const int childLevel = cells_[static_cast<size_t>(c)].level + 1;
-    const size_t firstChild = cells_.size();
+    const Cell me = cells_[static_cast<size_t>(c)];
     split(c);
     ++splits;
-    for (size_t k = firstChild; k < cells_.size(); ++k)
-      for (int side = 0; side < 2 * dim_; ++side) {
-        across.clear();
-        neighborsAcross(static_cast<int64_t>(k), side, across);
-        for (int64_t nb : across)
-          if (cells_[static_cast<size_t>(nb)].level >= 0 && cells_[static_cast<size_t>(nb)].level < childLevel - 1) work.push_back(nb);
+    // The children (level L + 1) need every face neighbour at level L or finer: a leaf
+    // across a side of the parent that is coarser than the parent must split too. (One
+    // look per side of the parent, not per side of each child.)
+    for (int side = 0; side < 2 * dim_; ++side) {
+      std::array<int64_t, 3> nc = me.c;
+      nc[static_cast<size_t>(side / 2)] += side % 2 ? 1 : -1;
+      if (!inside(me.level, nc)) continue;
+      for (int level = me.level; level >= 0; --level) {
+        const int64_t id = find(level, nc);
+        if (id >= 0) {
+          if (level < me.level) work.push_back(id);
+          break;
+        }
+        if (id == -1) break;  // refined there: the neighbours are at least as fine
+        for (int a = 0; a < dim_; ++a) nc[static_cast<size_t>(a)] >>= 1;
       }
+    }
   }
   if (splits) renumber();
   return splits;
