@@ -106,10 +106,7 @@ Value gridCall(Value* a, int n, const char* what, F&& f) {
 
 template <int D>
 Value gridValue(geom::CellGrid&& grid) {
-  auto o = makeNative<CellGridObject<D>>();
-  o->grid = std::move(grid);
-  o->recharge();
-  return o.value();
+  return geomb::nativeHolding(&CellGridObject<D>::grid, std::move(grid));
 }
 
 // The methods, one function template each; M is the method's name for messages.

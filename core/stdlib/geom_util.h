@@ -10,6 +10,7 @@
 
 #include "geom/geom_error.h"
 #include "object/heap_account.h"
+#include "object/native_object.h"
 #include "stdlib/native_util.h"
 
 namespace tg::geomb {
@@ -73,6 +74,16 @@ template <class C, class F>
 Value methodCall(Value* a, int n, const char* what, F&& f) {
   C c(a, n, what);
   return guarded(what, [&] { return f(c); });
+}
+
+// A new native object of type Obj holding `data` in its member (moved in), charged to the
+// heap account at its size: how the bindings return a kernel's mesh, cloud or grid.
+template <class Obj, class T>
+Value nativeHolding(T Obj::*member, T&& data) {
+  auto o = makeNative<Obj>();
+  (*o).*member = std::move(data);
+  o->recharge();
+  return o.value();
 }
 
 // The vector becomes the array's buffer (moved, not copied).

@@ -44,19 +44,8 @@ size_t CurveNetworkObject::byteSize() const {
          static_cast<size_t>(net.nodeCount()) * 16;
 }
 
-Value pointCloudValue(geom::PointCloud&& c) {
-  auto o = makeNative<PointCloudObject>();
-  o->cloud = std::move(c);
-  o->recharge();
-  return o.value();
-}
-
-Value curveNetworkValue(geom::CurveNetwork&& n) {
-  auto o = makeNative<CurveNetworkObject>();
-  o->net = std::move(n);
-  o->recharge();
-  return o.value();
-}
+Value pointCloudValue(geom::PointCloud&& c) { return geomb::nativeHolding(&PointCloudObject::cloud, std::move(c)); }
+Value curveNetworkValue(geom::CurveNetwork&& n) { return geomb::nativeHolding(&CurveNetworkObject::net, std::move(n)); }
 
 namespace {
 

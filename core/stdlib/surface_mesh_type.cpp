@@ -54,12 +54,7 @@ int64_t V(const SurfaceMesh& m) { return m.vertexCount(); }
 int64_t E(const SurfaceMesh& m) { return m.edgeCount(); }
 int64_t F(const SurfaceMesh& m) { return m.faceCount(); }
 
-Value meshValue(SurfaceMesh&& m) {
-  auto o = makeNative<MeshObject>();
-  o->mesh = std::move(m);
-  o->recharge();
-  return o.value();
-}
+Value meshValue(SurfaceMesh&& m) { return geomb::nativeHolding(&MeshObject::mesh, std::move(m)); }
 
 // ---------------------------------------------------------------- counts and ids
 

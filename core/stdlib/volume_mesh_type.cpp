@@ -12,12 +12,7 @@ namespace tg {
 
 const NativeType VolumeMeshObject::kType{"volumeMesh"};
 
-Value volumeMeshValue(geom::VolumeMesh&& m) {
-  auto o = makeNative<VolumeMeshObject>();
-  o->mesh = std::move(m);
-  o->recharge();
-  return o.value();
-}
+Value volumeMeshValue(geom::VolumeMesh&& m) { return geomb::nativeHolding(&VolumeMeshObject::mesh, std::move(m)); }
 
 namespace {
 
@@ -60,11 +55,7 @@ VM_METHOD(mCellVertices, "cellVertices", return intArray(o->mesh.cellVertices(g.
 VM_METHOD(mPositions, "positionsArray",
           std::vector<double> p = o->mesh.positions();
           return doubleArray(std::move(p), {o->mesh.vertexCount(), 3}))
-VM_METHOD(mBoundary, "boundary",
-          auto m = makeNative<MeshObject>();
-          m->mesh = o->mesh.boundary();
-          m->recharge();
-          return m.value())
+VM_METHOD(mBoundary, "boundary", return geomb::nativeHolding(&MeshObject::mesh, o->mesh.boundary()))
 VM_METHOD(mSetCellProperty, "setCellProperty",
           const int64_t N = o->mesh.cellCount();
           std::vector<double> v = geomb::rowsArg(g, 2, N, 1, what);
