@@ -323,11 +323,14 @@ void CellGrid::split(int64_t cell) {
   const Cell me = cells_[static_cast<size_t>(cell)];
   if (me.level == 0) baseLeaf_[static_cast<size_t>(me.c[0] + n_[0] * (me.c[1] + n_[1] * me.c[2]))] = -1;
   else nodes_.set(key(me.level, me.c), -1);
+  if (firstChild_.size() < cells_.size()) firstChild_.resize(cells_.size(), -1);
+  firstChild_[static_cast<size_t>(cell)] = static_cast<int64_t>(cells_.size());
   for (int child = 0; child < (1 << dim_); ++child) {
     Cell cc{me.level + 1, {0, 0, 0}};
     for (int a = 0; a < dim_; ++a) cc.c[static_cast<size_t>(a)] = 2 * me.c[static_cast<size_t>(a)] + ((child >> a) & 1);
     nodes_.set(key(cc.level, cc.c), static_cast<int64_t>(cells_.size()));
     cells_.push_back(cc);
+    firstChild_.push_back(-1);
   }
   cells_[static_cast<size_t>(cell)].level = -1;  // gone once renumbered
 }
@@ -351,6 +354,8 @@ int64_t CellGrid::refine(const std::vector<int64_t>& cells, int64_t maxCells) {
     fail(ErrorKind::Memory, "out of memory: refining " + std::to_string(work.size()) + " of " + std::to_string(cellCount()) +
                                 " cells would pass the heap limit");
   int64_t splits = 0;
+  const size_t before = cells_.size();
+  firstChild_.assign(before, -1);
   // Split the listed cells, then (ripple) every leaf that a split left two levels coarser
   // than a neighbour.
   for (size_t w = 0; w < work.size(); ++w) {
@@ -377,8 +382,46 @@ int64_t CellGrid::refine(const std::vector<int64_t>& cells, int64_t maxCells) {
       }
     }
   }
-  if (splits) renumber();
+  if (splits) {
+    size_t firstChanged = before;
+    for (size_t k = 0; k < before; ++k)
+      if (firstChild_[k] >= 0) {
+        firstChanged = k;
+        break;
+      }
+    renumberSplits(firstChanged, before);
+  }
+  firstChild_.clear();
   return splits;
+}
+
+void CellGrid::renumberSplits(size_t firstChanged, size_t oldLeaves) {
+  // Depth first over the old leaves in id order, a split cell standing for its children in
+  // Morton order (split() appends them in that order).
+  std::vector<Cell> order(cells_.begin(), cells_.begin() + static_cast<std::ptrdiff_t>(firstChanged));
+  order.reserve(cells_.size());
+  std::vector<int64_t> stack;
+  for (size_t k = firstChanged; k < oldLeaves; ++k) {
+    stack.push_back(static_cast<int64_t>(k));
+    while (!stack.empty()) {
+      const int64_t i = stack.back();
+      stack.pop_back();
+      const int64_t child = firstChild_[static_cast<size_t>(i)];
+      if (child < 0) {
+        order.push_back(cells_[static_cast<size_t>(i)]);
+        continue;
+      }
+      for (int64_t c = (int64_t{1} << dim_) - 1; c >= 0; --c) stack.push_back(child + c);
+    }
+  }
+  cells_ = std::move(order);
+  for (size_t id = firstChanged; id < cells_.size(); ++id) {
+    const Cell& c = cells_[id];
+    if (c.level == 0) baseLeaf_[static_cast<size_t>(c.c[0] + n_[0] * (c.c[1] + n_[1] * c.c[2]))] = static_cast<int64_t>(id);
+    else nodes_.set(key(c.level, c.c), static_cast<int64_t>(id));
+  }
+  std::lock_guard<std::mutex> lock(cache_.mutex);
+  cache_.stencil.reset();
 }
 
 int64_t CellGrid::coarsen(const std::vector<int64_t>& cells) {

@@ -152,6 +152,9 @@ class CellGrid {
   void neighborsAcross(int64_t cell, int side, std::vector<int64_t>& out) const;
   void split(int64_t cell);
   void renumber();  // rebuilds cells_ in id order from the tree and invalidates the stencil
+  // The same after refine()'s splits alone, from firstChild_ (no tree lookups): the cells
+  // before `firstChanged` keep their ids; oldLeaves is the leaf count before the splits.
+  void renumberSplits(size_t firstChanged, size_t oldLeaves);
   std::shared_ptr<const Stencil> stencil() const;
   void requireCell(int64_t cell, const char* what) const;
 
@@ -162,6 +165,7 @@ class CellGrid {
   std::vector<Cell> cells_;
   std::vector<int64_t> baseLeaf_;                 // per base cell: its leaf id, -1 if refined
   NodeTable nodes_;                               // level >= 1: leaf id or -1 (refined)
+  std::vector<int64_t> firstChild_;               // during refine(): a split cell's first child
   std::array<BoundaryCondition, 6> bc_{};
   mutable StencilCache cache_;
 };
