@@ -66,6 +66,7 @@ class Workload:
     listing: str = ""
     args: tuple = ()      # "{data}" stands for the inputs' directory
     reference: str = "Open3D"  # what a "kernel" row's <name>.py runs
+    max_procs: int = 0         # at most this many processes per repetition (0: --procs)
     thesis_ms: float = 0.0
     # "process" workloads are timed from outside as whole processes (start-up, compile,
     # run, exit: what `time tglang run x.tg` shows); `size` is then the number of process
@@ -113,8 +114,9 @@ WORKLOADS = [
              listing="examples/cube_grid_sphere.tg", thesis_ms=150.0),
     Workload("fmm_1m", "kernel", 0, 0, "signed distance by fast marching, 1000 x 1000 nodes (SciPy: exact EDT of the mask)",
              reference="SciPy"),
+    # (its warm-up factorises: ~16 s here, SciPy's ~55 s, so one process per repetition)
     Workload("heat_1m", "kernel", 0, 0, "signed distance by the heat method, 1000 x 1000 nodes, factorisations reused (SciPy: SuperLU)",
-             reference="SciPy"),
+             reference="SciPy", max_procs=1),
 ]
 KERNEL_KINDS = ("kernel", "thesis")  # rows with geometry inputs (bench/data/make_inputs.py)
 LISTINGS_DIR = os.path.join(os.path.dirname(ROOT), "shared", "seed", "listings")
@@ -619,7 +621,7 @@ def main():
             # program's fastest process of the repetition is its sample (whole-process
             # rows run their own n processes and take the median: one round)
             whole = w.kind in ("process", "thesis")  # timed from outside, n processes
-            rounds = 1 if whole else procs
+            rounds = 1 if whole else (min(procs, w.max_procs) if w.max_procs else procs)
             best = {}
             for rnd in range(rounds):
                 this_round = {}
