@@ -37,6 +37,9 @@ endif()
 # so a back-edge (say vm/ including lang/) fails to compile instead of growing silently.
 # tg_layer(NAME [DEPS ...]): target tg_NAME from core/NAME/*.cpp (INTERFACE if none yet).
 add_library(tg_config INTERFACE)  # flags every layer shares (targets, threads)
+# Eigen's SIMD paths sum in a different order natively (SSE/AVX) than in the wasm build
+# (scalar): its results must be the same bits on every target.
+target_compile_definitions(tg_config INTERFACE EIGEN_DONT_VECTORIZE)
 set(TG_LAYER_ROOT "${CMAKE_CURRENT_BINARY_DIR}/layers")
 # tg_layer_includes(TARGET NAME DEPS...): TARGET compiles with the headers of NAME and the
 # closure of DEPS (each dep must be a layer declared before).

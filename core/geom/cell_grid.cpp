@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <new>
 #include <unordered_set>
 
 #include "geom/geom_error.h"
@@ -60,7 +61,8 @@ CellGrid& CellGrid::operator=(CellGrid&& other) noexcept {
 CellGrid::~CellGrid() = default;
 
 void CellGrid::initializeUniform(const Point3& origin, const Point3& lengths, double h, int64_t maxCells) {
-  if (!(std::isfinite(h) && h > 0)) fail(ErrorKind::Value, "the cell size h must be finite and positive, got " + formatNumber(h));
+  if (!(std::isfinite(h) && h >= std::numeric_limits<double>::min()))
+    fail(ErrorKind::Value, "the cell size h must be finite and positive (and not subnormal), got " + formatNumber(h));
   std::array<int64_t, 3> n{1, 1, 1};
   double cells = 1;
   for (int a = 0; a < dim_; ++a) {
@@ -78,20 +80,34 @@ void CellGrid::initializeUniform(const Point3& origin, const Point3& lengths, do
   }
   if (cells > static_cast<double>(maxCells))
     fail(ErrorKind::Memory, "out of memory: " + formatNumber(cells) + " cells would pass the heap limit");
-  origin_ = {0, 0, 0};
-  for (int a = 0; a < dim_; ++a) origin_[static_cast<size_t>(a)] = origin[static_cast<size_t>(a)];
-  h_ = h;
-  n_ = n;
-  nodes_.clear();
-  const auto total = static_cast<size_t>(n[0] * n[1] * n[2]);
-  baseLeaf_.resize(total);
-  cells_.resize(total);
+  Point3 o{0, 0, 0};
+  for (int a = 0; a < dim_; ++a) {
+    o[static_cast<size_t>(a)] = origin[static_cast<size_t>(a)];
+    if (!std::isfinite(o[static_cast<size_t>(a)] + static_cast<double>(n[static_cast<size_t>(a)]) * h))
+      fail(ErrorKind::Value, "the grid would reach past the largest double (origin + length is not finite)");
+  }
+  // built aside, so a failed allocation leaves the grid as it was
+  std::vector<int64_t> baseLeaf;
+  std::vector<Cell> cellList;
+  try {
+    const auto total = static_cast<size_t>(n[0] * n[1] * n[2]);
+    baseLeaf.resize(total);
+    cellList.resize(total);
+  } catch (const std::bad_alloc&) {
+    fail(ErrorKind::Memory, "out of memory: " + formatNumber(cells) + " cells do not fit in memory");
+  }
   for (int64_t k = 0, id = 0; k < n[2]; ++k)
     for (int64_t j = 0; j < n[1]; ++j)
       for (int64_t i = 0; i < n[0]; ++i, ++id) {
-        baseLeaf_[static_cast<size_t>(id)] = id;
-        cells_[static_cast<size_t>(id)] = Cell{0, {i, j, k}};
+        baseLeaf[static_cast<size_t>(id)] = id;
+        cellList[static_cast<size_t>(id)] = Cell{0, {i, j, k}};
       }
+  origin_ = o;
+  h_ = h;
+  n_ = n;
+  nodes_.clear();
+  baseLeaf_ = std::move(baseLeaf);
+  cells_ = std::move(cellList);
   std::lock_guard<std::mutex> lock(cache_.mutex);
   cache_.stencil.reset();
 }
@@ -163,17 +179,21 @@ void CellGrid::NodeTable::clear() {
   shift_ = 64;
 }
 
+void CellGrid::NodeTable::reserve(size_t entries) {
+  while (2 * entries > keys_.size()) grow();
+}
+
 void CellGrid::NodeTable::grow() {
-  std::vector<uint64_t> oldKeys = std::move(keys_);
-  std::vector<int64_t> oldValues = std::move(values_);
-  const size_t size = oldKeys.empty() ? 64 : 2 * oldKeys.size();
-  keys_.assign(size, kEmpty);
-  values_.assign(size, 0);
+  const size_t size = keys_.empty() ? 64 : 2 * keys_.size();
+  std::vector<uint64_t> keys(size, kEmpty);  // (allocated before anything changes)
+  std::vector<int64_t> values(size, 0);
+  keys.swap(keys_);
+  values.swap(values_);
   shift_ = 64;
   for (size_t s = size; s > 1; s >>= 1) --shift_;
   count_ = 0;
-  for (size_t k = 0; k < oldKeys.size(); ++k)
-    if (oldKeys[k] != kEmpty) set(oldKeys[k], oldValues[k]);
+  for (size_t k = 0; k < keys.size(); ++k)
+    if (keys[k] != kEmpty) set(keys[k], values[k]);
 }
 
 uint64_t CellGrid::key(int level, const std::array<int64_t, 3>& c) const {
@@ -321,9 +341,14 @@ std::vector<int64_t> CellGrid::cellsPerLevel() const {
 // Marks cell's node as refined and adds its children as leaves (ids fixed by renumber()).
 void CellGrid::split(int64_t cell) {
   const Cell me = cells_[static_cast<size_t>(cell)];
+  // every allocation first, so a split either happens whole or throws with nothing changed
+  const size_t kids = size_t{1} << dim_;
+  if (cells_.capacity() < cells_.size() + kids) cells_.reserve(std::max(2 * cells_.capacity(), cells_.size() + kids));
+  if (firstChild_.capacity() < cells_.size() + kids) firstChild_.reserve(std::max(2 * firstChild_.capacity(), cells_.size() + kids));
+  if (firstChild_.size() < cells_.size()) firstChild_.resize(cells_.size(), -1);
+  nodes_.reserve(nodes_.size() + kids + 1);
   if (me.level == 0) baseLeaf_[static_cast<size_t>(me.c[0] + n_[0] * (me.c[1] + n_[1] * me.c[2]))] = -1;
   else nodes_.set(key(me.level, me.c), -1);
-  if (firstChild_.size() < cells_.size()) firstChild_.resize(cells_.size(), -1);
   firstChild_[static_cast<size_t>(cell)] = static_cast<int64_t>(cells_.size());
   for (int child = 0; child < (1 << dim_); ++child) {
     Cell cc{me.level + 1, {0, 0, 0}};
@@ -356,12 +381,15 @@ int64_t CellGrid::refine(const std::vector<int64_t>& cells, int64_t maxCells) {
   int64_t splits = 0;
   const size_t before = cells_.size();
   firstChild_.assign(before, -1);
+  std::vector<int64_t> splitOrder;
+  try {
   // Split the listed cells, then (ripple) every leaf that a split left two levels coarser
   // than a neighbour.
   for (size_t w = 0; w < work.size(); ++w) {
     const int64_t c = work[w];
     if (cells_[static_cast<size_t>(c)].level < 0) continue;  // already split
     const Cell me = cells_[static_cast<size_t>(c)];
+    splitOrder.push_back(c);
     split(c);
     ++splits;
     // The children (level L + 1) need every face neighbour at level L or finer: a leaf
@@ -382,6 +410,13 @@ int64_t CellGrid::refine(const std::vector<int64_t>& cells, int64_t maxCells) {
       }
     }
   }
+  } catch (const std::bad_alloc&) {
+    undoSplits(splitOrder, before);
+    fail(ErrorKind::Memory, "out of memory: refining past " + std::to_string(before) + " cells did not fit in memory (the grid is unchanged)");
+  } catch (...) {
+    undoSplits(splitOrder, before);
+    throw;
+  }
   if (splits) {
     size_t firstChanged = before;
     for (size_t k = 0; k < before; ++k)
@@ -393,6 +428,24 @@ int64_t CellGrid::refine(const std::vector<int64_t>& cells, int64_t maxCells) {
   }
   firstChild_.clear();
   return splits;
+}
+
+// Puts back the cells refine() split, last first: their children leave the tree and they
+// are leaves again at their ids (the ids before the refinement: nothing was renumbered).
+void CellGrid::undoSplits(const std::vector<int64_t>& splitOrder, size_t oldLeaves) {
+  for (auto it = splitOrder.rbegin(); it != splitOrder.rend(); ++it) {
+    const int64_t c = *it;
+    if (static_cast<size_t>(c) >= firstChild_.size() || firstChild_[static_cast<size_t>(c)] < 0) continue;  // its split did not happen
+    const auto child = static_cast<size_t>(firstChild_[static_cast<size_t>(c)]);
+    Cell& me = cells_[static_cast<size_t>(c)];
+    me.level = cells_[child].level - 1;
+    for (int k = 0; k < (1 << dim_) && child + static_cast<size_t>(k) < cells_.size(); ++k)
+      nodes_.erase(key(cells_[child + static_cast<size_t>(k)].level, cells_[child + static_cast<size_t>(k)].c));
+    if (me.level == 0) baseLeaf_[static_cast<size_t>(me.c[0] + n_[0] * (me.c[1] + n_[1] * me.c[2]))] = c;
+    else nodes_.set(key(me.level, me.c), c);
+  }
+  cells_.resize(oldLeaves);
+  firstChild_.clear();
 }
 
 void CellGrid::renumberSplits(size_t firstChanged, size_t oldLeaves) {

@@ -120,6 +120,7 @@ class CellGrid {
     void set(uint64_t key, int64_t value);
     void erase(uint64_t key);
     void clear();
+    void reserve(size_t entries);  // room for that many without growing
     size_t size() const { return count_; }
     size_t capacity() const { return keys_.size(); }
 
@@ -155,6 +156,7 @@ class CellGrid {
   // The same after refine()'s splits alone, from firstChild_ (no tree lookups): the cells
   // before `firstChanged` keep their ids; oldLeaves is the leaf count before the splits.
   void renumberSplits(size_t firstChanged, size_t oldLeaves);
+  void undoSplits(const std::vector<int64_t>& splitOrder, size_t oldLeaves);
   std::shared_ptr<const Stencil> stencil() const;
   void requireCell(int64_t cell, const char* what) const;
 

@@ -38,6 +38,11 @@ void FdmGrid::initializeUniform(const Point3& origin, double length, int64_t n, 
   const double nodes = std::pow(static_cast<double>(n), dim_);
   if (nodes > static_cast<double>(maxNodes))
     fail(ErrorKind::Memory, "out of memory: " + formatNumber(nodes) + " nodes would pass the heap limit");
+  if (!std::isfinite(length / static_cast<double>(n - 1)) || length / static_cast<double>(n - 1) < std::numeric_limits<double>::min())
+    fail(ErrorKind::Value, "the spacing length / (n - 1) = " + formatNumber(length / static_cast<double>(n - 1)) + " is not a normal double");
+  for (int a = 0; a < dim_; ++a)
+    if (!std::isfinite(origin[static_cast<size_t>(a)] + length))
+      fail(ErrorKind::Value, "the grid would reach past the largest double (origin + length is not finite)");
   origin_ = {0, 0, 0};
   for (int a = 0; a < dim_; ++a) origin_[static_cast<size_t>(a)] = origin[static_cast<size_t>(a)];
   h_ = length / static_cast<double>(n - 1);
@@ -69,11 +74,13 @@ void FdmGrid::addCurve(const std::vector<double>& positions, const std::vector<i
     ++ends[static_cast<size_t>(a)];
     ++ends[static_cast<size_t>(b)];
   }
-  for (int64_t v = 0; v < nodes; ++v)
-    if (ends[static_cast<size_t>(v)] != 0 && ends[static_cast<size_t>(v)] != 2)
-      fail(ErrorKind::Value, "the curve is not closed: node " + std::to_string(v) + " is on " +
-                                 std::to_string(ends[static_cast<size_t>(v)]) + (ends[static_cast<size_t>(v)] == 1 ? " edge" : " edges") +
-                                 " (a closed curve has 2 at every node)");
+  for (int64_t v = 0; v < nodes; ++v) {
+    const int k = ends[static_cast<size_t>(v)];
+    if (k == 1) fail(ErrorKind::Value, "the curve is not closed: node " + std::to_string(v) + " is an open end (on 1 edge; a closed curve has 2 at every node)");
+    if (k > 2)
+      fail(ErrorKind::Value, "the curve branches at node " + std::to_string(v) + " (" + std::to_string(k) +
+                                 " edges meet there; a shape is closed loops, 2 edges at every node: split the curve into loops)");
+  }
 
   // This shape's segments, and the parity of each node's rightward ray crossings with them.
   std::vector<double> seg;
@@ -183,7 +190,7 @@ std::vector<double> FdmGrid::bandDistances(double R) const {
   const size_t S = segments_.size() / 4;
   for (size_t s = 0; s < S; ++s) {
     const double ax = segments_[4 * s], ay = segments_[4 * s + 1], bx = segments_[4 * s + 2], by = segments_[4 * s + 3];
-    const double len = std::hypot(bx - ax, by - ay);
+    const double len = std::sqrt((bx - ax) * (bx - ax) + (by - ay) * (by - ay));
     const auto pieces = static_cast<int64_t>(std::min(1e7, std::ceil(len / h_))) + 1;
     for (int64_t k = 0; k < pieces; ++k) {
       const double t0 = static_cast<double>(k) / static_cast<double>(pieces), t1 = static_cast<double>(k + 1) / static_cast<double>(pieces);
@@ -209,12 +216,38 @@ std::vector<double> FdmGrid::bandDistances(double R) const {
   return d;
 }
 
+double FdmGrid::exactDistance(int64_t v) const {
+  const int64_t k = v % n_[2], j = (v / n_[2]) % n_[1], i = v / (n_[1] * n_[2]);
+  const Point3 p = node(i, j, k);
+  double best = kInf;
+  for (size_t s = 0; s + 3 < segments_.size(); s += 4)
+    best = std::min(best, segmentDistance(p[0], p[1], segments_[s], segments_[s + 1], segments_[s + 2], segments_[s + 3]));
+  if (dim_ == 3) best = std::min(best, surfaceDistance(p));
+  return best;
+}
+
 std::vector<double> FdmGrid::fastMarching() const {
   const auto N = static_cast<size_t>(nodeCount());
   const double R = 1.5 * h_;
   std::vector<double> d = bandDistances(R);
   std::vector<uint8_t> known(N, 0);
-  for (size_t v = 0; v < N; ++v) known[v] = d[v] <= R;
+  size_t band = 0;
+  for (size_t v = 0; v < N; ++v) band += (known[v] = d[v] <= R);
+  if (band == 0) {
+    // No node within 1.5 h of a shape (the shapes lie outside the grid, or enclose it):
+    // the grid's outer nodes get their exact distances and the marching goes inwards.
+    for (size_t v = 0; v < N; ++v) {
+      bool outer = false;
+      for (int a = 0; a < dim_; ++a) {
+        const int64_t st = (a == 0 ? n_[1] * n_[2] : a == 1 ? n_[2] : 1);
+        const int64_t c = (static_cast<int64_t>(v) / st) % n_[static_cast<size_t>(a)];
+        outer = outer || c == 0 || c == n_[static_cast<size_t>(a)] - 1;
+      }
+      if (!outer) continue;
+      d[v] = exactDistance(static_cast<int64_t>(v));
+      known[v] = 1;
+    }
+  }
   // Fast marching from the band (Sethian 1996): the smallest tentative value becomes known
   // and updates its neighbours; ties go by node index, so the result is deterministic.
   const std::array<int64_t, 3> stride{n_[1] * n_[2], n_[2], 1};

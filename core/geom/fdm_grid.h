@@ -78,6 +78,8 @@ class FdmGrid {
   // 0 on a boundary).
   std::vector<double> bandDistances(double R) const;
   void surfaceBand(double R, std::vector<double>& d) const;  // fdm_surface.cpp
+  double surfaceDistance(const Point3& p) const;             // to the nearest triangle (fdm_surface.cpp)
+  double exactDistance(int64_t node) const;                  // to the nearest shape element
   void markOnVerticalTriangle(const double* a, const double* b, const double* c);
   std::vector<double> fastMarching() const;
   std::vector<double> heatDistance() const;

@@ -175,6 +175,15 @@ void FdmGrid::markOnVerticalTriangle(const double* a, const double* b, const dou
     }
 }
 
+double FdmGrid::surfaceDistance(const Point3& q) const {
+  double best = std::numeric_limits<double>::infinity();
+  for (size_t t = 0; t + 8 < triangles_.size(); t += 9) {
+    const double* p = &triangles_[t];
+    best = std::min(best, triangleDistance({q[0], q[1], q[2]}, {p[0], p[1], p[2]}, {p[3], p[4], p[5]}, {p[6], p[7], p[8]}));
+  }
+  return best;
+}
+
 void FdmGrid::surfaceBand(double R, std::vector<double>& d) const {
   const size_t T = triangles_.size() / 9;
   for (size_t t = 0; t < T; ++t) {

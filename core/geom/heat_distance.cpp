@@ -105,6 +105,9 @@ void prepare(HeatSystem& s, SparseMatrix&& m, bool direct, const char* what) {
 
 std::vector<double> FdmGrid::heatDistance() const {
   if (nodeCount() > int64_t{1} << 30) fail(ErrorKind::Value, "the heat method takes grids of up to 2^30 nodes");
+  for (int a = 0; a < dim_; ++a)
+    if (n_[static_cast<size_t>(a)] < 8)
+      fail(ErrorKind::Value, "the heat method needs at least 8 nodes per axis (its heat spreads over ~4 cells); use \"fmm\" on smaller grids");
   std::shared_ptr<const HeatSolver> solver;
   {
     std::lock_guard<std::mutex> lock(heat_.mutex);
@@ -119,6 +122,9 @@ std::vector<double> FdmGrid::heatDistance() const {
   }
   const auto N = static_cast<size_t>(nodeCount());
   const std::vector<double> band = bandDistances(1.5 * h_);
+  bool any = false;
+  for (double b : band) any = any || b < std::numeric_limits<double>::infinity();
+  if (!any) fail(ErrorKind::Value, "the heat method needs the shapes to pass within 1.5 h of a node (its heat starts there); use \"fmm\"");
   Eigen::VectorXd u0(static_cast<Eigen::Index>(N));
   for (size_t v = 0; v < N; ++v) u0[static_cast<Eigen::Index>(v)] = band[v] < h_ ? 1.0 - band[v] / h_ : 0.0;
   const Eigen::VectorXd u = solver->diffusion.solve(u0);

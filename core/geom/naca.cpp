@@ -8,6 +8,7 @@
 #include <tuple>
 
 #include "geom/geom_error.h"
+#include "util/trig.h"
 
 namespace tg::geom {
 
@@ -122,7 +123,7 @@ double fourier(const std::function<double(double)>& slope, int n) {
   for (int k = 0; k <= panels; ++k) {
     const double th = kPi * k / panels;
     const double w = (k == 0 || k == panels) ? 1 : (k % 2 ? 4 : 2);
-    s += w * slope(0.5 * (1 - std::cos(th))) * std::cos(n * th);
+    s += w * slope(0.5 * (1 - trig::cos(th))) * trig::cos(n * th);
   }
   return 2.0 / kPi * s * (kPi / panels) / 3.0;
 }
@@ -182,22 +183,22 @@ Five fiveDigit(double cl, double p, bool reflexed) {
 //   g = -(a^2 (ln(a) / 2 - 1/4) + 1/4) / (1 - a),
 //   h = ((1-a)^2 ln(1-a) / 2 - (1-a)^2 / 4) / (1 - a) + g;
 // a = 1: y = -cl / (4 pi) ((1-x) ln(1-x) + x ln x).
-double xlogx(double x) { return x > 0 ? x * std::log(x) : 0.0; }
-double x2logx(double x) { return x != 0 ? x * x * std::log(std::fabs(x)) : 0.0; }
+double xlogx(double x) { return x > 0 ? x * trig::log(x) : 0.0; }
+double x2logx(double x) { return x != 0 ? x * x * trig::log(std::fabs(x)) : 0.0; }
 MeanLinePoint camberA(double a, double cl, double x) {
   if (cl == 0) return {};
   x = std::clamp(x, 0.0, 1.0);
   if (a >= 1.0) {
     const double k = -cl / (4 * kPi);
-    const double ln1 = x < 1 ? std::log1p(-x) : 0.0, lnx = x > 0 ? std::log(x) : 0.0;
+    const double ln1 = x < 1 ? trig::log(1.0 - x) : 0.0, lnx = x > 0 ? trig::log(x) : 0.0;
     return {k * (xlogx(1 - x) + xlogx(x)), k * (lnx - ln1)};
   }
-  const double g = -(a * a * (0.5 * std::log(a) - 0.25) + 0.25) / (1 - a);
+  const double g = -(a * a * (0.5 * trig::log(a) - 0.25) + 0.25) / (1 - a);
   const double h = (0.5 * x2logx(1 - a) - 0.25 * (1 - a) * (1 - a)) / (1 - a) + g;
   const double k = cl / (2 * kPi * (a + 1));
   const double y = k * ((0.5 * x2logx(a - x) - 0.5 * x2logx(1 - x) + 0.25 * (1 - x) * (1 - x) - 0.25 * (a - x) * (a - x)) / (1 - a) -
                         xlogx(x) + g - h * x);
-  const double lnam = a != x ? std::log(std::fabs(a - x)) : 0.0, ln1 = x < 1 ? std::log1p(-x) : 0.0, lnx = x > 0 ? std::log(x) : 0.0;
+  const double lnam = a != x ? trig::log(std::fabs(a - x)) : 0.0, ln1 = x < 1 ? trig::log(1.0 - x) : 0.0, lnx = x > 0 ? trig::log(x) : 0.0;
   const double slope = k * (((1 - x) * ln1 - (a - x) * lnam) / (1 - a) - lnx - 1 - h);
   return {y, slope};
 }
@@ -296,14 +297,14 @@ Airfoil build(const Parsed& p, const AirfoilOptions& o) {
   if (n > 10000000) fail(ErrorKind::Value, "at most 10000000 points per side, got " + std::to_string(n));
   std::vector<double> ux(static_cast<size_t>(n)), uy(ux.size()), lx(ux.size()), ly(ux.size());
   for (int64_t k = 0; k < n; ++k) {
-    const double x = k == n - 1 ? 1.0 : 0.5 * (1.0 - std::cos(kPi * static_cast<double>(k) / static_cast<double>(n - 1)));
+    const double x = k == n - 1 ? 1.0 : 0.5 * (1.0 - trig::cos(kPi * static_cast<double>(k) / static_cast<double>(n - 1)));
     const MeanLinePoint c = p.camber(x);
     const double yt = k == 0 ? 0.0 : p.thickness(x, o.closedTrailingEdge);
-    const double th = std::atan(c.slope);
-    ux[static_cast<size_t>(k)] = x - yt * std::sin(th);
-    uy[static_cast<size_t>(k)] = c.y + yt * std::cos(th);
-    lx[static_cast<size_t>(k)] = x + yt * std::sin(th);
-    ly[static_cast<size_t>(k)] = c.y - yt * std::cos(th);
+    const double th = trig::atan2(c.slope, 1.0);
+    ux[static_cast<size_t>(k)] = x - yt * trig::sin(th);
+    uy[static_cast<size_t>(k)] = c.y + yt * trig::cos(th);
+    lx[static_cast<size_t>(k)] = x + yt * trig::sin(th);
+    ly[static_cast<size_t>(k)] = c.y - yt * trig::cos(th);
   }
   Airfoil a;
   a.name = p.name;
@@ -324,6 +325,7 @@ Airfoil naca5(const std::string& code, const AirfoilOptions& o) { return build(p
 Airfoil naca6(const std::string& code, const AirfoilOptions& o) { return build(parse6(code), o); }
 
 MeanLinePoint nacaMeanLine(const std::string& series, const std::string& code, double x) {
+  if (!(x >= 0.0 && x <= 1.0)) fail(ErrorKind::Value, "x must lie in [0, 1] (a fraction of the chord), got " + formatNumber(x));
   if (series == "naca4") return parse4(code).camber(x);
   if (series == "naca5") return parse5(code).camber(x);
   if (series == "naca6") return parse6(code).camber(x);

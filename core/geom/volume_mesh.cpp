@@ -27,6 +27,19 @@ double det3(const V3& a, const V3& b, const V3& c) {
 }
 double norm3(const V3& a) { return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
 
+// The real cube root by Newton's method from IEEE operations only (libm's cbrt differs
+// between targets in the last bit; this gives the same bits on all): within an ulp or two.
+double cubeRoot(double a) {
+  if (a == 0 || !std::isfinite(a)) return a;
+  const double x = std::fabs(a);
+  int e;
+  const double m = std::frexp(x, &e);  // x = m 2^e
+  const int r = ((e % 3) + 3) % 3;
+  double y = std::ldexp(0.7937005259840998 + 0.2 * m, (e - r) / 3) * (r == 0 ? 1.0 : r == 1 ? 1.2599210498948732 : 1.5874010519681994);
+  for (int k = 0; k < 8; ++k) y = y - (y * y * y - x) / (3.0 * y * y);
+  return std::copysign(y, a);
+}
+
 }  // namespace
 
 int64_t VolumeMesh::addVertex(const Point3& p) {
@@ -49,11 +62,11 @@ int64_t VolumeMesh::addCell(VolumeCellKind kind, const int64_t* ids) {
   return cellCount() - 1;
 }
 
-VolumeMesh VolumeMesh::fromCellGrid(const CellGrid& grid, const std::vector<int64_t>& cellList) {
+VolumeMesh VolumeMesh::fromCellGrid(const CellGrid& grid, const std::vector<int64_t>* cellList) {
   if (grid.dimension() != 3) fail(ErrorKind::Value, "a volume mesh comes from a cubeGrid (3-D)");
   if (!grid.initialized()) fail(ErrorKind::Value, "the grid has no cells");
-  std::vector<int64_t> cells = cellList;
-  if (cells.empty()) {
+  std::vector<int64_t> cells = cellList ? *cellList : std::vector<int64_t>();
+  if (!cellList) {
     cells.resize(static_cast<size_t>(grid.cellCount()));
     for (int64_t c = 0; c < grid.cellCount(); ++c) cells[static_cast<size_t>(c)] = c;
   }
@@ -155,7 +168,7 @@ std::vector<double> VolumeMesh::cellQuality() const {
           const V3 e = minus(p(b2), p(a));
           edges += e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
         }
-      q = edges > 0 ? std::copysign(12.0 * std::cbrt(9.0 * vol * vol) / edges, vol) : 0.0;
+      q = edges > 0 ? std::copysign(12.0 * cubeRoot(9.0 * vol * vol) / edges, vol) : 0.0;
     } else {
       q = 1.0;
       for (int k = 0; k < 8; ++k) {

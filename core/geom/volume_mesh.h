@@ -30,10 +30,11 @@ class VolumeMesh {
   int64_t addVertex(const Point3& p);
   int64_t addCell(VolumeCellKind kind, const int64_t* ids);
 
-  // The hexahedra of a cube grid's cells (all, or the ids given): corners shared where
+  // The hexahedra of a cube grid's cells (all when `cells` is null, else those listed,
+  // possibly none): corners shared where
   // cells meet. A 2:1 grid has hanging corners where levels meet; those faces are matched
   // by the grid, not by vertex ids (boundary() knows).
-  static VolumeMesh fromCellGrid(const CellGrid& grid, const std::vector<int64_t>& cells);
+  static VolumeMesh fromCellGrid(const CellGrid& grid, const std::vector<int64_t>* cells);
 
   int64_t vertexCount() const { return static_cast<int64_t>(positions_.size() / 3); }
   int64_t cellCount() const { return static_cast<int64_t>(kinds_.size()); }

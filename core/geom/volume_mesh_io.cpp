@@ -99,7 +99,12 @@ VolumeMesh readMedit(std::string_view bytes, const std::string& name) {
       const int64_t n = countOf(t, tets ? "tetrahedra" : "hexahedra", static_cast<size_t>(2 * (k + 1)));
       for (int64_t c = 0; c < n; ++c) {
         int64_t ids[8];
-        for (int j = 0; j < k; ++j) ids[j] = nextInt(t, "a vertex id") - 1;
+        for (int j = 0; j < k; ++j) {
+          ids[j] = nextInt(t, "a vertex id");
+          if (ids[j] < 1 || ids[j] > m.vertexCount())
+            t.fail("vertex id " + std::to_string(ids[j]) + " out of range (Medit ids run from 1 to the " + std::to_string(m.vertexCount()) + " vertices)");
+          --ids[j];
+        }
         refs.push_back(static_cast<double>(nextInt(t, "a cell reference")));
         addCellChecked(m, t, tets ? VolumeCellKind::Tetrahedron : VolumeCellKind::Hexahedron, ids);
       }

@@ -50,7 +50,7 @@ int sideArg(const Args& g, int k, const char* what) {
 
 // A point of D coordinates: a numeric array of D elements (a lineGrid also takes a number).
 template <int D>
-geom::Point3 pointArg(const Args& g, int k, const char* what) {
+geom::Point3 pointArg(const Args& g, int k, const char* what, const char* noun = "coordinates") {
   geom::Point3 p{0, 0, 0};
   if (D == 1 && g[k].isNumber()) {
     p[0] = g[k].toDouble();
@@ -58,7 +58,7 @@ geom::Point3 pointArg(const Args& g, int k, const char* what) {
   }
   ArrayObject* a = g.array(k);
   if (a->size() != D || a->dtype == DType::Bool) {
-    throwError(errc::Value, std::string(what) + ": expected " + std::to_string(D) + " coordinates, got " +
+    throwError(errc::Value, std::string(what) + ": expected " + std::to_string(D) + " " + noun + ", got " +
                                 std::string(dtypeName(a->dtype)) + " array of shape " + shapeString(a->shape));
   }
   for (int i = 0; i < D; ++i) p[static_cast<size_t>(i)] = a->getDouble(i);
@@ -72,7 +72,7 @@ geom::Point3 lengthsArg(const Args& g, int k, const char* what) {
     const double L = g[k].toDouble();
     return {L, L, L};
   }
-  return pointArg<D>(g, k, what);
+  return pointArg<D>(g, k, what, "lengths");
 }
 
 std::vector<int64_t> idsArg(const Args& g, int k, const char* what) {

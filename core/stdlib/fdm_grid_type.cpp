@@ -263,7 +263,7 @@ void registerFdmGrids(Registry& r) {
        "naca6(\"63A012\", n): 6- and 6A-series codes; exact a-series mean lines, an approximate thickness form (docs/naca.md)."},
       {"naca6", "(string, int, bool) -> curveNetwork", airfoil<&geom::naca6>, "naca6(code, n, closedTrailingEdge)."},
       {"nacaMeanLine", "(string, string, double) -> double", meanLine,
-       "nacaMeanLine(series, code, x): the analytic mean line y_c(x) of a naca4 / naca5 / naca6 code (x in [0, 1])."},
+       "nacaMeanLine(series, code, x): the analytic mean line y_c(x), series \"naca4\", \"naca5\" or \"naca6\", x in [0, 1] (nacaMeanLine(\"naca4\", \"2412\", 0.4) is 0.02)."},
   });
 }
 

@@ -84,8 +84,8 @@ Value vmFromCubeGrid(NativeContext&, Value* a, int n) {
     const geom::CellGrid& grid = g.native<CellGridObject<3>>(0)->grid;
     std::vector<int64_t> cells;
     if (g.count() > 1) cells = idList(g, 1, what);
-    geomb::reserveBudget(static_cast<double>(cells.empty() ? grid.cellCount() : static_cast<int64_t>(cells.size())) * 200.0);
-    return volumeMeshValue(geom::VolumeMesh::fromCellGrid(grid, cells));
+    geomb::reserveBudget(static_cast<double>(g.count() > 1 ? static_cast<int64_t>(cells.size()) : grid.cellCount()) * 200.0);
+    return volumeMeshValue(geom::VolumeMesh::fromCellGrid(grid, g.count() > 1 ? &cells : nullptr));
   });
 }
 

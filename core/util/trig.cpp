@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 
 // The scalar and vector forms must round identically: no a * b + c contracted to an FMA.
 #ifdef __clang__
@@ -416,6 +417,26 @@ bool atan2Vectors(const double* y, const double* x, double* out, size_t n) {
 }
 
 }  // namespace
+
+double log(double x) {
+  if (std::isnan(x)) return x + x;
+  if (x < 0) return std::numeric_limits<double>::quiet_NaN();
+  if (x == 0) return -std::numeric_limits<double>::infinity();
+  if (std::isinf(x)) return x;
+  int e;
+  double m = std::frexp(x, &e);  // x = m 2^e, m in [0.5, 1): exact
+  if (m < 0.70710678118654752440) {
+    m *= 2.0;
+    --e;
+  }
+  // m in [sqrt(1/2), sqrt(2)): log m = 2 atanh(s) = 2 (s + s^3/3 + s^5/5 + ...), |s| <= 0.172
+  const double s = (m - 1.0) / (m + 1.0), s2 = s * s;
+  double t = 0.0;
+  for (int k = 12; k >= 0; --k) t = t * s2 + 1.0 / static_cast<double>(2 * k + 1);
+  constexpr double kLn2Hi = 6.93147180369123816490e-01, kLn2Lo = 1.90821492927058770002e-10;  // fdlibm's split of ln 2
+  const double de = static_cast<double>(e);
+  return de * kLn2Hi + (2.0 * s * t + de * kLn2Lo);
+}
 
 void atan2(const double* y, const double* x, double* out, size_t n) {
   const size_t whole = n / kLanes * kLanes;

@@ -21,6 +21,10 @@ double cos(double x);
 // argument halving (atan t = 2 atan(t / (1 + sqrt(1 + t^2)))) and an odd series to u^33;
 // within a few ulp of the true value. C's rules for zeros, infinities and NaN.
 double atan2(double y, double x);
+// Natural logarithm from IEEE basic operations only (frexp's exact split, then the atanh
+// series of the mantissa), the same bits on every target; within a few ulp. C's rules for
+// 0, negatives, infinity and NaN.
+double log(double x);
 // out[k] = atan2(y[k], x[k]), bit-identical to the scalar form, several lanes at a time.
 // out must not overlap y or x.
 void atan2(const double* y, const double* x, double* out, size_t n);

@@ -177,6 +177,24 @@ TEST(TrigAtan2, WithinAFewUlpOfLibmAndItsSpecialCases) {
   EXPECT_TRUE(std::isnan(tg::trig::atan2(NAN, 1.0)));
 }
 
+TEST(TrigLog, WithinAFewUlpOfLibmAndItsSpecialCases) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> expo(-1000.0, 1000.0);
+  double worst = 0;
+  for (int k = 0; k < 200000; ++k) {
+    const double x = std::exp2(expo(rng)) * (1.0 + 1e-3 * (rng() % 1000));
+    worst = std::max(worst, ulpDiff(tg::trig::log(x), std::log(x)));
+  }
+  for (double x : {1.0, 2.0, 0.5, 1e-310, 0.7071067811865476, 1.4142135623730951, 1.0000000000000002, 0.9999999999999999})
+    worst = std::max(worst, ulpDiff(tg::trig::log(x), std::log(x)));
+  EXPECT_LE(worst, 2.0);
+  EXPECT_EQ(tg::trig::log(1.0), 0.0);
+  EXPECT_EQ(tg::trig::log(0.0), -INFINITY);
+  EXPECT_EQ(tg::trig::log(INFINITY), INFINITY);
+  EXPECT_TRUE(std::isnan(tg::trig::log(-1.0)));
+  EXPECT_TRUE(std::isnan(tg::trig::log(NAN)));
+}
+
 TEST(TrigAtan2, ArrayFormGivesTheScalarBits) {
   // Random pairs over many magnitudes, both signs, and every special value mixed in at
   // every lane position; odd lengths leave a scalar tail.

@@ -41,7 +41,7 @@ TEST(VolumeMesh, GridHexahedraAreExactAndTheBoundaryIgnoresLevelChanges) {
   g.initializeUniform({0, 0, 0}, {1, 2, 1}, 0.5, 1 << 20);
   g.refine({g.locate({0.1, 0.1, 0.1})}, 1 << 20);
   g.refine({g.locate({0.05, 0.05, 0.05})}, 1 << 20);
-  const VolumeMesh m = VolumeMesh::fromCellGrid(g, {});
+  const VolumeMesh m = VolumeMesh::fromCellGrid(g, nullptr);
   EXPECT_EQ(m.cellCount(), g.cellCount());
   EXPECT_NEAR(m.volume(), 2.0, 1e-12);
   const QualityStats q = m.qualityStats(VolumeCellKind::Hexahedron);
@@ -52,14 +52,17 @@ TEST(VolumeMesh, GridHexahedraAreExactAndTheBoundaryIgnoresLevelChanges) {
   EXPECT_NEAR(b.area(), 2 * (1 * 2 + 1 * 1 + 2 * 1), 1e-12);  // the box's surface, no inner faces
   EXPECT_EQ(faceCell.size(), static_cast<size_t>(b.faceCount()));
   // a subset: two base cells side by side have a shared face inside
-  const VolumeMesh two = VolumeMesh::fromCellGrid(g, {g.locate({0.75, 0.25, 0.25}), g.locate({0.75, 0.75, 0.25})});
+  const std::vector<int64_t> pair{g.locate({0.75, 0.25, 0.25}), g.locate({0.75, 0.75, 0.25})};
+  const VolumeMesh two = VolumeMesh::fromCellGrid(g, &pair);
+  const std::vector<int64_t> none;
+  EXPECT_EQ(VolumeMesh::fromCellGrid(g, &none).cellCount(), 0);
   EXPECT_EQ(two.boundary().faceCount(), 10);
 }
 
 TEST(VolumeMesh, FilesRoundTripAndKeepCellValues) {
   CellGrid g(3);
   g.initializeUniform({-1, 0, 0}, {2, 1, 1}, 0.5, 1 << 20);
-  VolumeMesh m = VolumeMesh::fromCellGrid(g, {});
+  VolumeMesh m = VolumeMesh::fromCellGrid(g, nullptr);
   std::vector<double> level(static_cast<size_t>(m.cellCount()));
   for (size_t k = 0; k < level.size(); ++k) level[k] = 0.25 * static_cast<double>(k);
   m.cellProperties().set("heat", 1, level, m.cellCount());
@@ -90,7 +93,8 @@ TEST(VolumeMesh, MalformedFilesAreErrorsWithTheLine) {
   expectIOError("MeshVersionFormatted 2\nDimension 2\n", "mesh", "a volume mesh is 3-D");
   expectIOError("Dimension 3\nVertices\n99999999999\n", "mesh", "cannot fit");
   expectIOError("Dimension 3\nVertices\n1\n0 0 0 0\nTetrahedra\n1\n1 1 1 1 0\n", "mesh", "repeats");
-  expectIOError("Dimension 3\nVertices\n1\n0 0 0 0\nTetrahedra\n1\n1 2 3 4 0\n", "mesh", "bad:7: vertex 1 out of range");
+  expectIOError("Dimension 3\nVertices\n1\n0 0 0 0\nTetrahedra\n1\n1 2 3 4 0\n", "mesh", "bad:7: vertex id 2 out of range");
+  expectIOError("Dimension 3\nVertices\n1\n0 0 0 0\nTetrahedra\n1\n0 1 1 1 0\n", "mesh", "ids run from 1");
   expectIOError("Dimension 3\nVertices\n1\nnan 0 0 0\n", "mesh", "not finite");
   expectIOError("Dimension 3\nPrisms\n1\n", "mesh", "unknown section");
   expectIOError("hello", "vtk", "not a legacy VTK file");
