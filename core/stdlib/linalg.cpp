@@ -126,8 +126,12 @@ Value lLstsq(NativeContext&, Value* a, int n) {
     const Eigen::MatrixXd x = qr.solve(b);
     return toArray(x, vec);
   }
-  // Rank-deficient: the minimum-norm least-squares solution from the SVD.
+  // Rank-deficient: the minimum-norm least-squares solution from the SVD. (An SVD of a
+  // matrix with a NaN or infinity fails, and solving with a failed one reads out of
+  // bounds in Eigen: such input is an error first.)
+  if (!A.allFinite() || !b.allFinite()) fail(errc::Value, what, "A and b must be finite (a NaN or infinity has no least-squares solution)");
   Eigen::BDCSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  if (svd.info() != Eigen::Success) fail(errc::Value, what, "the SVD did not converge");
   const Eigen::MatrixXd x = svd.solve(b);
   return toArray(x, vec);
 }
