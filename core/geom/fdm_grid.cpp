@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <unordered_map>
 
 #include "geom/geom_error.h"
 #include "geom/predicates.h"
@@ -231,6 +230,8 @@ std::vector<double> FdmGrid::fastMarching() const {
   const double R = 1.5 * h_;
   std::vector<double> d = bandDistances(R);
   std::vector<uint8_t> known(N, 0);
+  const std::array<int64_t, 3> stride{n_[1] * n_[2], n_[2], 1};
+  auto coord = [&](int64_t v, int a) { return (v / stride[static_cast<size_t>(a)]) % n_[static_cast<size_t>(a)]; };
   size_t band = 0;
   for (size_t v = 0; v < N; ++v) band += (known[v] = d[v] <= R);
   if (band == 0) {
@@ -239,8 +240,7 @@ std::vector<double> FdmGrid::fastMarching() const {
     for (size_t v = 0; v < N; ++v) {
       bool outer = false;
       for (int a = 0; a < dim_; ++a) {
-        const int64_t st = (a == 0 ? n_[1] * n_[2] : a == 1 ? n_[2] : 1);
-        const int64_t c = (static_cast<int64_t>(v) / st) % n_[static_cast<size_t>(a)];
+        const int64_t c = coord(static_cast<int64_t>(v), a);
         outer = outer || c == 0 || c == n_[static_cast<size_t>(a)] - 1;
       }
       if (!outer) continue;
@@ -250,14 +250,6 @@ std::vector<double> FdmGrid::fastMarching() const {
   }
   // Fast marching from the band (Sethian 1996): the smallest tentative value becomes known
   // and updates its neighbours; ties go by node index, so the result is deterministic.
-  const std::array<int64_t, 3> stride{n_[1] * n_[2], n_[2], 1};
-  // every node's coordinates, once (a division per axis per look was a third of the time)
-  std::vector<int32_t> coords(N * static_cast<size_t>(dim_));
-  for (size_t v = 0; v < N; ++v)
-    for (int a = 0; a < dim_; ++a)
-      coords[v * static_cast<size_t>(dim_) + static_cast<size_t>(a)] =
-          static_cast<int32_t>((static_cast<int64_t>(v) / stride[static_cast<size_t>(a)]) % n_[static_cast<size_t>(a)]);
-  auto coord = [&](int64_t v, int a) -> int64_t { return coords[static_cast<size_t>(v) * static_cast<size_t>(dim_) + static_cast<size_t>(a)]; };
   auto sameSide = [&](int64_t v, int64_t w) {
     const auto a = static_cast<size_t>(v), b = static_cast<size_t>(w);
     return onBoundary_[b] || (!onBoundary_[a] && inside_[a] == inside_[b]);

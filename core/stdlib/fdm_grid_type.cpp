@@ -56,6 +56,17 @@ struct FdmCall {
     if (grid().dimension() == 3) s.push_back(d[2]);
     return s;
   }
+  // One value per node from argument k (any numeric array of nodeCount() elements);
+  // `expected` begins the message otherwise ("N numbers (one per node)").
+  std::vector<double> nodeValues(int k, const std::string& expected) {
+    ArrayObject* v = g.array(k);
+    if (v->dtype == DType::Bool || v->size() != grid().nodeCount())
+      throwError(errc::Value, std::string(what) + ": expected " + expected + ", got " + std::string(dtypeName(v->dtype)) +
+                                  " array of shape " + shapeString(v->shape));
+    std::vector<double> f(static_cast<size_t>(v->size()));
+    for (int64_t i = 0; i < v->size(); ++i) f[static_cast<size_t>(i)] = v->getDouble(i);
+    return f;
+  }
   // Stores a field under `name` and returns a view of it.
   Value putField(const std::string& name, std::vector<double>&& values) {
     obj->detachViews();  // views of the field being replaced keep their copy
@@ -153,20 +164,10 @@ FDM_METHOD(mField, "field",
            }
            return makeArrayView(it->second.data(), c.fieldShape(), c.self, c.obj).value())
 FDM_METHOD(mSetField, "setField",
-           ArrayObject* v = c.g.array(2);
-           if (v->dtype == DType::Bool || v->size() != c.grid().nodeCount())
-             throwError(errc::Value, std::string(c.what) + ": expected " + std::to_string(c.grid().nodeCount()) +
-                                         " numbers (one per node), got " + std::string(dtypeName(v->dtype)) + " array of shape " + shapeString(v->shape));
-           std::vector<double> f(static_cast<size_t>(v->size()));
-           for (int64_t k = 0; k < v->size(); ++k) f[static_cast<size_t>(k)] = v->getDouble(k);
+           std::vector<double> f = c.nodeValues(2, std::to_string(c.grid().nodeCount()) + " numbers (one per node)");
            return c.putField(c.g.str(1), std::move(f)))
 FDM_METHOD(mGradient, "gradient",
-           ArrayObject* v = c.g.array(1);
-           if (v->dtype == DType::Bool || v->size() != c.grid().nodeCount())
-             throwError(errc::Value, std::string(c.what) + ": expected a field of " + std::to_string(c.grid().nodeCount()) +
-                                         " numbers, got " + std::string(dtypeName(v->dtype)) + " array of shape " + shapeString(v->shape));
-           std::vector<double> f(static_cast<size_t>(v->size()));
-           for (int64_t k = 0; k < v->size(); ++k) f[static_cast<size_t>(k)] = v->getDouble(k);
+           const std::vector<double> f = c.nodeValues(1, "a field of " + std::to_string(c.grid().nodeCount()) + " numbers");
            std::vector<int64_t> shape = c.fieldShape();
            shape.push_back(c.grid().dimension());
            return doubleArray(c.grid().gradient(f), shape))
